@@ -1,0 +1,24 @@
+# MARSIS flexible-spacecraft simulator. `make run` and `make test` bootstrap what they need.
+SHELL := /bin/bash
+ROOT := $(abspath .)
+ENV := source $(ROOT)/tools/env.sh
+SCENARIO ?= ros_ws/scenarios/paper_closed_loop.yaml
+
+.PHONY: bootstrap run test bench clean
+
+bootstrap:
+	@bash tools/bootstrap.sh
+
+run: bootstrap
+	@$(ENV) && marsis launch $(SCENARIO)
+
+# pytest exits 5 when it collects no test: that is a failure here, never a silent pass.
+test: bootstrap
+	@$(ENV) && python -m pytest -q tests; rc=$$?; \
+	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests" >&2; exit 1; fi; exit $$rc
+
+bench: bootstrap
+	@$(ENV) && python -m benchmarks.run_all
+
+clean:
+	rm -rf ros_ws/build ros_ws/install ros_ws/log ros_ws/colcon_build.log

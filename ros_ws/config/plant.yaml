@@ -1,0 +1,25 @@
+# Plant node (marsis_sim truth model). Version 1.
+plant:
+  ros__parameters:
+    duration_s: 100.0                # simulated span [s] (paper: 100 s around periapsis)
+    plant:
+      gravity_gradient: true
+      t_start_s: 0.0                 # simulation time of step 0
+      initial:
+        euler_lvlh_to_body_deg: [0.0, 0.0, 0.0]   # (roll, pitch, yaw), Z-X-Y sequence
+        omega_body_lvlh_rad_s: [0.0, 0.0, 0.0]
+        wheel_speed_rad_s: [0.0, 0.0, 0.0]
+    loop:
+      mode: lockstep                 # lockstep | realtime
+      input_timeout_s: 10.0          # lock-step: wall time to wait for a step's inputs
+      start_timeout_s: 60.0          # wall time to wait for the other nodes at start
+      start_settle_s: 0.3            # the start gate must hold this long before step 0
+      recorder_window_steps: 200     # lock-step: never run further ahead of the recorder
+    topics:
+      attitude: /marsis/attitude
+      wheels: /marsis/wheels
+      orbit: /marsis/orbit
+      booms: /marsis/booms
+      command: /marsis/wheel_cmd
+      disturbance: /marsis/disturbance
+      recorder_status: /marsis/recorder/status

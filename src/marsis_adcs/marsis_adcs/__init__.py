@@ -1,0 +1,1 @@
+"""marsis_adcs."""

@@ -1,0 +1,88 @@
+"""Reaction-wheel torque allocation with torque and momentum limits.
+
+Wheel i spins about the unit axis ``a_i`` (column i of the 3 x N matrix ``A``, body axes).
+A motor torque ``u_i`` applies ``-u_i a_i`` to the bus, so a requested bus torque ``tau``
+needs ``A u = -tau``. The unlimited solution is the minimum-norm one, ``u = -pinv(A) tau``.
+
+Limits: ``|u_i| <= max_torque_nm`` and the wheel's spin momentum must stay within
+``+/- max_momentum_nms`` over the control period ``dt``. They are enforced by the
+redistributed pseudo-inverse: wheels that would exceed a bound are fixed at it, and the
+remaining wheels are re-solved (minimum norm) for what is still missing; with N > 3 the
+redundant wheels take over from a saturated one. Whatever cannot be delivered is reported.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from .config import ConfigError, number, vector
+
+
+@dataclass(frozen=True)
+class WheelConfig:
+    axes_body: np.ndarray          # 3 x N, unit columns
+    max_torque_nm: float
+    max_momentum_nms: float
+
+    @classmethod
+    def from_dict(cls, p: Mapping) -> "WheelConfig":
+        flat = vector(p, "wheels.axes_body")
+        if flat.size % 3 or flat.size < 9:
+            raise ConfigError("parameter 'wheels.axes_body' must hold 3 values per wheel, "
+                              f"at least 3 wheels; got {flat.size} values")
+        A = flat.reshape(-1, 3).T
+        if np.any(np.abs(np.linalg.norm(A, axis=0) - 1.0) > 1e-6):
+            raise ConfigError("parameter 'wheels.axes_body' must hold unit vectors")
+        if np.linalg.matrix_rank(A, tol=1e-6) < 3:
+            raise ConfigError("parameter 'wheels.axes_body' must span 3-D space")
+        return cls(A, number(p, "wheels.max_torque_nm", 1e-4, 100.0),
+                   number(p, "wheels.max_momentum_nms", 1e-3, 1e4))
+
+
+@dataclass
+class Allocation:
+    motor_torque_nm: np.ndarray    # per wheel, what is sent
+    torque_body_nm: np.ndarray     # the bus torque it delivers, -A u
+    torque_limited: np.ndarray     # bool per wheel: at the torque bound
+    momentum_limited: np.ndarray   # bool per wheel: at a momentum bound
+
+
+def allocate(cfg: WheelConfig, tau_body_nm: np.ndarray, wheel_momentum_nms: np.ndarray,
+             dt_s: float) -> Allocation:
+    """Motor torques that best produce ``tau_body_nm`` within the limits (see module doc)."""
+    tau = np.asarray(tau_body_nm, dtype=float)
+    h = np.asarray(wheel_momentum_nms, dtype=float)
+    A = cfg.axes_body
+    n = A.shape[1]
+    if tau.shape != (3,) or not np.all(np.isfinite(tau)):
+        raise ValueError(f"tau_body_nm must be 3 finite values, got {tau}")
+    if h.shape != (n,) or not np.all(np.isfinite(h)):
+        raise ValueError(f"wheel_momentum_nms must be {n} finite values, got {h}")
+    if not dt_s > 0:
+        raise ValueError(f"dt_s must be > 0, got {dt_s}")
+    # bounds: torque limit intersected with what keeps |h| <= h_max after dt
+    t_lo = np.full(n, -cfg.max_torque_nm)
+    t_hi = np.full(n, cfg.max_torque_nm)
+    m_lo = np.minimum((-cfg.max_momentum_nms - h) / dt_s, 0.0)
+    m_hi = np.maximum((cfg.max_momentum_nms - h) / dt_s, 0.0)
+    lo, hi = np.maximum(t_lo, m_lo), np.minimum(t_hi, m_hi)
+    u = np.zeros(n)
+    free = np.ones(n, dtype=bool)
+    for _ in range(n):
+        missing = -tau - A[:, ~free] @ u[~free]
+        u[free] = np.linalg.pinv(A[:, free]) @ missing
+        viol = free & ((u < lo - 1e-15) | (u > hi + 1e-15))
+        if not viol.any():
+            break
+        u[viol] = np.clip(u[viol], lo[viol], hi[viol])
+        free &= ~viol
+        if not free.any():
+            break
+    u = np.clip(u, lo, hi)
+    at_lo, at_hi = np.isclose(u, lo, rtol=0, atol=1e-12), np.isclose(u, hi, rtol=0, atol=1e-12)
+    bound = (at_lo | at_hi) & ~free
+    torque_lim = bound & ((at_lo & (lo == t_lo)) | (at_hi & (hi == t_hi)))
+    mom_lim = bound & ~torque_lim
+    return Allocation(u, -A @ u, torque_lim, mom_lim)

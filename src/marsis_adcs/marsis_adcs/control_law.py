@@ -1,0 +1,85 @@
+"""Proportional-plus-derivative-plus-feedforward attitude law (paper eq. 28).
+
+    tau = Gamma_p (theta lambda) + Gamma_v (omega_cmd - omega_est) + J alpha_cmd
+
+with ``theta lambda`` the eigenaxis error from the estimated to the commanded attitude
+(:func:`marsis_adcs.attitude.eigenaxis_error`). For nadir hold the commanded attitude is the
+LVLH frame itself, ``omega_cmd`` is the LVLH rate relative to inertial and ``alpha_cmd`` its
+derivative, both about LVLH z (orbit normal) and expressed in body axes. Gains per body axis:
+roll (X), yaw (Y), pitch (Z), from Table 3 of the paper.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+
+from .attitude import eigenaxis_error, rotate_to_body
+from .config import ConfigError, number, vector
+
+IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class Gains:
+    """Diagonal gains in body axes (X roll, Y yaw, Z pitch)."""
+
+    kp_nm_per_rad: np.ndarray
+    kd_nms_per_rad: np.ndarray
+
+    @classmethod
+    def from_dict(cls, p: Mapping) -> "Gains":
+        def axes(kind, lo, hi):
+            return np.array([number(p, f"gains.{ax}.{kind}", lo, hi) for ax in ("roll", "yaw", "pitch")])
+        return cls(axes("kp_nm_per_rad", 0.0, 1e6), axes("kd_nms_per_rad", 0.0, 1e6))
+
+
+@dataclass
+class ControlOutput:
+    torque_body_nm: np.ndarray
+    attitude_error_rad: np.ndarray   # theta * lambda, body axes
+    attitude_error_angle_rad: float
+    rate_error_rad_s: np.ndarray
+
+
+@dataclass
+class NadirHoldLaw:
+    """Eq. 28 for holding the nominal LVLH attitude (body axes = LVLH axes)."""
+
+    gains: Gains
+    inertia_kgm2: np.ndarray
+    q_lvlh_to_body_cmd: np.ndarray = field(default_factory=IDENTITY.copy)
+    feedforward: bool = True
+
+    @classmethod
+    def from_dict(cls, p: Mapping) -> "NadirHoldLaw":
+        J = vector(p, "spacecraft.inertia_kgm2", 9).reshape(3, 3)
+        ff = p.get("control", {}).get("feedforward", True)
+        if not isinstance(ff, bool):
+            raise ConfigError(f"parameter 'control.feedforward' must be true or false, got {ff!r}")
+        return cls(Gains.from_dict(p), J, IDENTITY.copy(), ff)
+
+    def compute(self, q_lvlh_to_body_est, omega_body_mci_est_rad_s, lvlh_rate_rad_s: float,
+                lvlh_accel_rad_s2: float) -> ControlOutput:
+        """Torque request on the bus [N m, body axes] from the estimated state."""
+        q_est = np.asarray(q_lvlh_to_body_est, dtype=float)
+        w_est = np.asarray(omega_body_mci_est_rad_s, dtype=float)
+        for name, arr in (("q_lvlh_to_body", q_est), ("omega_body_mci_rad_s", w_est)):
+            if not np.all(np.isfinite(arr)):
+                raise ValueError(f"{name} is not finite: {arr}")
+        if not (np.isfinite(lvlh_rate_rad_s) and np.isfinite(lvlh_accel_rad_s2)):
+            raise ValueError("lvlh_rate_rad_s / lvlh_accel_rad_s2 are not finite")
+        n = np.linalg.norm(q_est)
+        if abs(n - 1.0) > 1e-6:
+            raise ValueError(f"q_lvlh_to_body has norm {n}, expected 1 within 1e-6")
+        e_vec, e_ang = eigenaxis_error(q_est, self.q_lvlh_to_body_cmd)
+        # commanded motion: rotate with LVLH (about its z axis), seen in the *current* body axes
+        z_body = rotate_to_body(q_est, np.array([0.0, 0.0, 1.0]))
+        w_cmd = lvlh_rate_rad_s * z_body
+        a_cmd = lvlh_accel_rad_s2 * z_body
+        rate_err = w_cmd - w_est
+        tau = self.gains.kp_nm_per_rad * e_vec + self.gains.kd_nms_per_rad * rate_err
+        if self.feedforward:
+            tau = tau + self.inertia_kgm2 @ a_cmd
+        return ControlOutput(tau, e_vec, e_ang, rate_err)

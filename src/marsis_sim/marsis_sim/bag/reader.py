@@ -1,0 +1,52 @@
+"""Reading rosbag2 MCAP bags back into Python messages (no ROS imports needed)."""
+from __future__ import annotations
+
+from collections import defaultdict
+from pathlib import Path
+
+import yaml
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+
+
+def mcap_path(bag_dir: str | Path) -> Path:
+    bag_dir = Path(bag_dir)
+    meta = yaml.safe_load((bag_dir / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    return bag_dir / meta["relative_file_paths"][0]
+
+
+def metadata(bag_dir: str | Path) -> dict:
+    return yaml.safe_load((Path(bag_dir) / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+
+
+def raw_messages(bag_dir: str | Path, topics=None):
+    """Yield ``(topic, log_time_ns, cdr_bytes)`` in file order."""
+    with open(mcap_path(bag_dir), "rb") as f:
+        for _schema, channel, message in make_reader(f).iter_messages(topics=topics, log_time_order=False):
+            yield channel.topic, message.log_time, message.data
+
+
+def decoded(bag_dir: str | Path, topics=None) -> dict[str, list]:
+    """All messages of ``topics`` (default: all), decoded from their stored schema."""
+    out: dict[str, list] = defaultdict(list)
+    with open(mcap_path(bag_dir), "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        for _s, channel, _m, msg in reader.iter_decoded_messages(topics=topics, log_time_order=False):
+            out[channel.topic].append(msg)
+    return dict(out)
+
+
+def channels(bag_dir: str | Path) -> dict[str, dict]:
+    """Per topic: schema name and encoding, message encoding, channel metadata."""
+    with open(mcap_path(bag_dir), "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        header = reader.get_header()
+    out = {}
+    for ch in summary.channels.values():
+        sc = summary.schemas[ch.schema_id]
+        out[ch.topic] = {"schema_name": sc.name, "schema_encoding": sc.encoding,
+                         "schema_text": sc.data.decode(), "message_encoding": ch.message_encoding,
+                         "metadata": dict(ch.metadata), "profile": header.profile,
+                         "count": summary.statistics.channel_message_counts.get(ch.id, 0)}
+    return out

@@ -1,0 +1,51 @@
+"""The ``marsis`` command: front door of the MARSIS workspace.
+
+    marsis launch SCENARIO.yaml [--out DIR] [--domain-id N]   run a scenario, print a summary
+    marsis summary BAG_DIR                                     summary of a recorded bag
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .params import ParameterError
+
+
+def cmd_launch(a) -> int:
+    from .bag.summary import summarize
+    from .launch import Scenario, run_scenario
+    sc = Scenario.load(a.scenario, a.out)
+    res = run_scenario(sc, a.domain_id)
+    if res.code == 0:
+        print(summarize(res.bag_dir).text())
+        print(f"  wall time       : {res.wall_s:.2f} s")
+    return res.code
+
+
+def cmd_summary(a) -> int:
+    from .bag.summary import summarize
+    print(summarize(a.bag).text())
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="marsis", description="MARSIS flexible-spacecraft simulator")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("launch", help="run a scenario with every node as its own process")
+    p.add_argument("scenario")
+    p.add_argument("--out", help="directory for the bag (default: the scenario's out_dir)")
+    p.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID (default: a free one)")
+    p.set_defaults(fn=cmd_launch)
+    p = sub.add_parser("summary", help="print the summary of a recorded bag")
+    p.add_argument("bag")
+    p.set_defaults(fn=cmd_summary)
+    a = ap.parse_args(argv)
+    try:
+        return a.fn(a)
+    except (ParameterError, FileNotFoundError, FileExistsError) as exc:
+        print(f"marsis: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,71 @@
+"""Torque profiles of the disturbance node (no ROS).
+
+``profile.kind``:
+  * ``doublet``: +amplitude for ``pulse_s``, then -amplitude for ``pulse_s`` (net zero
+    momentum). The paper's default: 0.33 N m, 6 s + 6 s, on the pitch (body Z) axis.
+  * ``pulse``: +amplitude for ``pulse_s``.
+  * ``sine``: amplitude * sin(2 pi f (t - start)) for ``cycles`` cycles.
+  * ``none``: zero.
+All start at ``start_s`` (simulation time) on the unit body ``axis``. The node holds the
+profile over each step: the value at the step's midpoint ``t_k + dt/2`` applies over
+``[t_k, t_k + dt)``, so that edges on the step grid are not at the mercy of rounding.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from .params import ParameterError, require, require_vector
+
+KINDS = ("doublet", "pulse", "sine", "none")
+ROUTES = ("wheels", "external")
+
+
+@dataclass(frozen=True)
+class TorqueProfile:
+    kind: str
+    axis_body: np.ndarray
+    amplitude_nm: float
+    start_s: float
+    pulse_s: float = 0.0
+    frequency_hz: float = 0.0
+    cycles: float = 0.0
+    route: str = "wheels"
+
+    @classmethod
+    def from_dict(cls, p: Mapping) -> "TorqueProfile":
+        kind = require(p, "profile.kind", kind=str)
+        if kind not in KINDS:
+            raise ParameterError(f"parameter 'profile.kind' = {kind!r}: allowed {KINDS}")
+        route = require(p, "profile.route", kind=str, default="wheels")
+        if route not in ROUTES:
+            raise ParameterError(f"parameter 'profile.route' = {route!r}: allowed {ROUTES}")
+        axis = require_vector(p, "profile.axis_body", 3, -1.0, 1.0)
+        if abs(np.linalg.norm(axis) - 1.0) > 1e-9:
+            raise ParameterError(f"parameter 'profile.axis_body' must be a unit vector, got {axis}")
+        return cls(kind, axis, require(p, "profile.amplitude_nm", -100.0, 100.0),
+                   require(p, "profile.start_s", -1e7, 1e7),
+                   require(p, "profile.pulse_s", 0.0, 1e6, default=0.0),
+                   require(p, "profile.frequency_hz", 0.0, 1e3, default=0.0),
+                   require(p, "profile.cycles", 0.0, 1e6, default=0.0), route)
+
+    def magnitude(self, t: float) -> float:
+        """Signed torque magnitude [N m] along ``axis_body`` at time ``t`` [s]."""
+        s = t - self.start_s
+        if self.kind == "none" or s < 0:
+            return 0.0
+        if self.kind == "doublet":
+            return self.amplitude_nm if s < self.pulse_s else \
+                (-self.amplitude_nm if s < 2 * self.pulse_s else 0.0)
+        if self.kind == "pulse":
+            return self.amplitude_nm if s < self.pulse_s else 0.0
+        if self.kind == "sine":
+            if self.frequency_hz <= 0 or s >= self.cycles / self.frequency_hz:
+                return 0.0
+            return self.amplitude_nm * float(np.sin(2 * np.pi * self.frequency_hz * s))
+        raise AssertionError(self.kind)
+
+    def torque_body_nm(self, t: float) -> np.ndarray:
+        return self.magnitude(t) * self.axis_body

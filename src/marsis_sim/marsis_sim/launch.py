@@ -1,0 +1,223 @@
+"""``marsis launch``: run a scenario with each node as its own OS process.
+
+A scenario YAML names the nodes, their parameter files, the duration, step and mode, and
+the output directory. The launcher
+
+* gives the run its own ``ROS_DOMAIN_ID`` (a free one, held by a lock file in the system
+  temp directory for the whole run) unless told one, and keeps discovery on this machine
+  (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``);
+* starts the recorder first, then the plant, then the other nodes, with standard ROS
+  arguments (``--ros-args --params-file ...``) and their output in ``<bag>/launch/<node>.log``;
+* waits for the plant to finish the scenario, then stops every node with SIGINT (the
+  recorder last, so it drains and closes the bag);
+* if any node dies first, stops the run, names the node and its exit status, keeps the bag
+  and returns non-zero.
+"""
+from __future__ import annotations
+
+import fcntl
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from .params import ParameterError, load_yaml, require
+
+MODULES = {
+    "plant": "marsis_sim.nodes.plant_node",
+    "disturbance": "marsis_sim.nodes.disturbance_node",
+    "recorder": "marsis_sim.nodes.recorder_node",
+    "adcs": "marsis_adcs.adcs_node",
+}
+START_ORDER = ("recorder", "plant", "disturbance", "adcs")
+
+
+@dataclass
+class NodeSpec:
+    name: str
+    command: list[str]                   # executable and its arguments, before --ros-args
+    params: list[Path]
+    overrides: dict = field(default_factory=dict)
+
+
+@dataclass
+class Scenario:
+    name: str
+    duration_s: float
+    step_s: float
+    mode: str
+    out_dir: Path
+    nodes: dict[str, NodeSpec]
+    wall_timeout_s: float
+    domain_id: int | None
+
+    @classmethod
+    def load(cls, path: str | Path, out_dir: str | Path | None = None) -> "Scenario":
+        path = Path(path).resolve()
+        d = load_yaml(path)
+        base = path.parent
+        pdir = (base / d.get("params_dir", "../config")).resolve()
+        nodes_d = d.get("nodes")
+        if not isinstance(nodes_d, dict) or "plant" not in nodes_d:
+            raise ParameterError(f"{path}: 'nodes' must be a mapping that includes 'plant'")
+        nodes = {}
+        for name, nd in nodes_d.items():
+            nd = nd or {}
+            if "command" in nd:
+                cmd = [str(c) for c in nd["command"]]
+            elif name in MODULES:
+                cmd = [sys.executable, "-m", MODULES[name]]
+            else:
+                raise ParameterError(f"{path}: node '{name}' needs a 'command' (known nodes: "
+                                     f"{sorted(MODULES)})")
+            files = []
+            for f in nd.get("params", []):
+                fp = (pdir / f).resolve()
+                if not fp.is_file():
+                    raise ParameterError(f"{path}: node '{name}': parameter file {fp} not found")
+                load_yaml(fp)   # malformed YAML is reported now, not by a node later
+                files.append(fp)
+            nodes[name] = NodeSpec(name, cmd, files, nd.get("overrides") or {})
+        mode = require(d, "mode", kind=str, default="lockstep")
+        if mode not in ("lockstep", "realtime"):
+            raise ParameterError(f"{path}: 'mode' = {mode!r}: allowed lockstep, realtime")
+        root = Path(os.environ.get("MARSIS_ROOT", base.parents[1]))
+        out = Path(out_dir) if out_dir else root / d.get("out_dir", "bags")
+        dom = d.get("domain_id")
+        return cls(require(d, "name", kind=str), require(d, "duration_s", 0.0, 1e7),
+                   require(d, "step_s", 1e-4, 10.0), mode, out.resolve(), nodes,
+                   require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
+                   None if dom is None else int(require(d, "domain_id", 0, 101, kind=int)))
+
+
+def acquire_domain_id(preferred: int | None = None):
+    """A ROS domain id no other marsis run on this machine holds, and its lock file."""
+    lock_dir = Path(tempfile.gettempdir())
+    ids = [preferred] if preferred is not None else list(range(1, 101))
+    start = os.getpid() % len(ids)
+    for i in ids[start:] + ids[:start]:
+        fh = open(lock_dir / f"marsis_ros_domain_{i}.lock", "w")
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return i, fh
+        except OSError:
+            fh.close()
+    raise RuntimeError("no free ROS_DOMAIN_ID in 1..100 (another marsis run holds each)")
+
+
+def unique_dir(parent: Path, name: str) -> Path:
+    d = parent / name
+    n = 1
+    while d.exists():
+        n += 1
+        d = parent / f"{name}_{n}"
+    return d
+
+
+@dataclass
+class RunResult:
+    code: int
+    bag_dir: Path
+    message: str
+    wall_s: float
+
+
+def _ros_args(spec: NodeSpec, run_params: Path) -> list[str]:
+    args = ["--ros-args", "-r", f"__node:={spec.name}"]
+    for f in spec.params + [run_params]:
+        args += ["--params-file", str(f)]
+    return args
+
+
+def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False,
+                 bag_name: str | None = None) -> RunResult:
+    """Run ``sc`` to the end; returns the exit code and the bag directory."""
+    sc.out_dir.mkdir(parents=True, exist_ok=True)
+    bag_dir = unique_dir(sc.out_dir, bag_name or sc.name)
+    launch_dir = bag_dir / "launch"
+    launch_dir.mkdir(parents=True)
+    dom, lock = acquire_domain_id(domain_id if domain_id is not None else sc.domain_id)
+    recorder = "recorder" in sc.nodes
+    required = [n for n, present in (("command", "adcs" in sc.nodes or "controller" in sc.nodes),
+                                     ("disturbance", "disturbance" in sc.nodes)) if present]
+    run_params = {"/**": {"ros__parameters": {"step_s": sc.step_s}}}
+    node_run = {
+        "plant": {"duration_s": sc.duration_s, "use_sim_time": False,
+                  "loop": {"mode": sc.mode, "wait_for_recorder": recorder,
+                           "required_inputs": required or [""]}},
+        "recorder": {"bag_dir": str(bag_dir), "use_sim_time": True},
+    }
+    env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get(
+        "ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"), PYTHONUNBUFFERED="1",
+        _ROS_WHEELS_BOOTSTRAP_COMPLETE=os.environ.get("_ROS_WHEELS_BOOTSTRAP_COMPLETE", "1"))
+    say = (lambda *a: None) if quiet else (lambda *a: print("[marsis launch]", *a, flush=True))
+    procs: dict[str, subprocess.Popen] = {}
+    logs = {}
+    order = [n for n in START_ORDER if n in sc.nodes] + [n for n in sc.nodes if n not in START_ORDER]
+    t0 = time.monotonic()
+    code, message = 0, ""
+    try:
+        for name in order:
+            spec = sc.nodes[name]
+            params = {name: {"ros__parameters": {**node_run.get(name, {"use_sim_time": True}),
+                                                 **spec.overrides}}}
+            params.update(run_params)
+            pf = launch_dir / f"{name}.run.yaml"
+            pf.write_text(yaml.safe_dump(params, sort_keys=False))
+            logs[name] = open(launch_dir / f"{name}.log", "wb")
+            procs[name] = subprocess.Popen(spec.command + _ros_args(spec, pf), env=env,
+                                           stdout=logs[name], stderr=subprocess.STDOUT,
+                                           stdin=subprocess.DEVNULL, start_new_session=True)
+            say(f"started {name} (pid {procs[name].pid})")
+        say(f"ROS_DOMAIN_ID={dom}, {sc.mode}, {sc.duration_s} s at {sc.step_s} s steps, bag {bag_dir}")
+        while True:
+            time.sleep(0.05)
+            rc = procs["plant"].poll()
+            if rc is not None:
+                if rc != 0:
+                    code, message = 1, f"node 'plant' exited with status {rc}"
+                break
+            dead = [(n, p.returncode) for n, p in procs.items() if n != "plant" and p.poll() is not None]
+            if dead:
+                n, rc = dead[0]
+                code, message = 1, f"node '{n}' died with exit status {rc} before the end of the run"
+                break
+            if time.monotonic() - t0 > sc.wall_timeout_s:
+                code, message = 1, f"run exceeded wall_timeout_s = {sc.wall_timeout_s} s"
+                break
+    except KeyboardInterrupt:
+        code, message = 130, "interrupted"
+    finally:
+        stop_order = [n for n in procs if n != "recorder"] + (["recorder"] if "recorder" in procs else [])
+        for name in stop_order:
+            _stop(procs[name])
+        for fh in logs.values():
+            fh.close()
+        lock.close()
+    if code:
+        for n, p in procs.items():
+            if (p.returncode not in (0, None, -signal.SIGINT)) or n in message:
+                tail = (launch_dir / f"{n}.log").read_text(errors="replace").splitlines()[-15:]
+                say(f"--- last lines of {n}.log ---\n" + "\n".join(tail))
+        say(f"ERROR: {message}; bag kept at {bag_dir}")
+    return RunResult(code, bag_dir, message, time.monotonic() - t0)
+
+
+def _stop(p: subprocess.Popen, timeout_s: float = 10.0) -> None:
+    if p.poll() is not None:
+        return
+    try:
+        os.killpg(p.pid, signal.SIGINT)
+        p.wait(timeout=timeout_s)
+    except (subprocess.TimeoutExpired, ProcessLookupError):
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        p.wait()

@@ -1,0 +1,84 @@
+"""Helpers shared by the simulator's nodes: QoS, parameters, signals, message fields."""
+from __future__ import annotations
+
+import signal
+from typing import Callable
+
+import numpy as np
+import rclpy
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Quaternion, Vector3
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from ..params import nest
+
+#: Data topics: reliable, deep enough for the recorder's flow-control window.
+DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                      reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+#: Latched status (the last value reaches late joiners).
+LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def node_params(node: Node) -> dict:
+    """All parameters of a node (declared from overrides) as a nested dict."""
+    names = node.list_parameters([], 0).names
+    return nest({n: node.get_parameter(n).value for n in names})
+
+
+def stamp(t_s: float) -> Time:
+    """builtin_interfaces/Time of a simulation time [s] (t >= 0)."""
+    ns = int(round(t_s * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def vec3(v) -> Vector3:
+    return Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2]))
+
+
+def quat(q) -> Quaternion:
+    return Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
+
+
+def to_array(v: Vector3) -> np.ndarray:
+    return np.array([v.x, v.y, v.z])
+
+
+def run(node_factory: Callable[[], Node], args=None) -> int:
+    """Spin a node until it sets ``exit_code`` or SIGINT/SIGTERM arrives; return the code.
+
+    rclpy's own signal handler is off so that a node can finish cleanly after a signal
+    (the recorder drains and closes its bag). ``node.on_shutdown()`` runs if defined.
+    """
+    rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop = {"sig": None}
+
+    def handler(signum, _frame):
+        stop["sig"] = signum
+
+    signal.signal(signal.SIGINT, handler)
+    signal.signal(signal.SIGTERM, handler)
+    node = None
+    code = 0
+    try:
+        node = node_factory()
+        executor = rclpy.executors.SingleThreadedExecutor()
+        executor.add_node(node)
+        while stop["sig"] is None and getattr(node, "exit_code", None) is None:
+            executor.spin_once(timeout_sec=0.1)
+        code = getattr(node, "exit_code", None) or 0
+        if hasattr(node, "on_shutdown"):
+            node.on_shutdown(executor)
+    except Exception as exc:  # a clear one-line error, non-zero exit
+        import traceback
+        traceback.print_exc()
+        print(f"[FATAL] {type(exc).__name__}: {exc}", flush=True)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code

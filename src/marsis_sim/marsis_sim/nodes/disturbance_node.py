@@ -1,0 +1,48 @@
+"""Disturbance node: one ``DisturbanceTorque`` per plant step, from a configured profile.
+
+It answers each plant state (the trigger topic, by default the attitude) with the torque for
+that step, the profile value at the step's midpoint. Default profile: the paper's doublet on
+the pitch (body Z) wheel, +0.33 N m for 6 s then -0.33 N m for 6 s.
+"""
+from __future__ import annotations
+
+from marsis_msgs.msg import AttitudeState, DisturbanceTorque
+from rclpy.node import Node
+
+from ..disturbance import TorqueProfile
+from ..params import require
+from .common import DATA_QOS, node_params, run, vec3
+
+ROUTE = {"wheels": DisturbanceTorque.ROUTE_WHEELS, "external": DisturbanceTorque.ROUTE_EXTERNAL}
+
+
+class DisturbanceNode(Node):
+    def __init__(self):
+        super().__init__("disturbance", automatically_declare_parameters_from_overrides=True)
+        self.exit_code = None
+        p = node_params(self)
+        self.profile = TorqueProfile.from_dict(p)
+        self.dt = require(p, "step_s", 1e-4, 10.0)
+        self.route = ROUTE[self.profile.route]
+        out = require(p, "topics.output", kind=str, default="/marsis/disturbance")
+        trig = require(p, "topics.trigger", kind=str, default="/marsis/attitude")
+        self.pub = self.create_publisher(DisturbanceTorque, out, DATA_QOS)
+        self.create_subscription(AttitudeState, trig, self.on_state, DATA_QOS)
+        self.get_logger().info(f"disturbance ready: {self.profile.kind} {self.profile.amplitude_nm} N m "
+                               f"from t={self.profile.start_s} s")
+
+    def on_state(self, state: AttitudeState) -> None:
+        t = state.header.stamp.sec + state.header.stamp.nanosec * 1e-9
+        msg = DisturbanceTorque(step=state.step, route=self.route,
+                                torque_body_nm=vec3(self.profile.torque_body_nm(t + 0.5 * self.dt)))
+        msg.header.stamp = state.header.stamp
+        msg.header.frame_id = "body"
+        self.pub.publish(msg)
+
+
+def main(args=None):
+    raise SystemExit(run(DisturbanceNode, args))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,312 @@
+"""Plant node: integrates the truth model and publishes ``/clock`` and the states.
+
+Lock-step mode (default): the plant is the only clock. It publishes the state of step k,
+waits until every input the scenario names (``loop.required_inputs``: ``command``,
+``disturbance``) has arrived for step k, integrates k -> k+1 and publishes again. A missing
+input ends the run after ``loop.input_timeout_s`` with an error naming the topic (exit 3).
+When a recorder is expected (``loop.wait_for_recorder``) the plant also waits for it to
+have subscribed to every topic before step 0 and never runs more than
+``loop.recorder_window_steps`` ahead of it, so no sample falls out of a bounded DDS history.
+
+Real-time mode: a wall-clock timer steps the model every ``step_s``; the last command is
+held, and late and missing commands are counted.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from marsis_msgs.msg import (AttitudeState, BoomState, DisturbanceTorque, OrbitState,
+                             RecorderStatus, WheelState, WheelTorqueCommand)
+from geometry_msgs.msg import Point
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from ..params import ParameterError, require
+from ..plant_model import PlantModel, PlantOutputs
+from .common import DATA_QOS, LATCHED_QOS, node_params, quat, run, stamp, to_array, vec3
+
+INPUT_NAMES = ("command", "disturbance")
+IGNORED_TOPICS = ("/rosout", "/parameter_events")
+
+
+class PlantNode(Node):
+    def __init__(self):
+        super().__init__("plant", automatically_declare_parameters_from_overrides=True)
+        self.exit_code = None
+        p = node_params(self)
+        self.model = PlantModel(p)
+        self.dt = require(p, "step_s", 1e-4, 10.0)
+        self.n_steps = int(round(require(p, "duration_s", 0.0, 1e7) / self.dt))
+        self.mode = require(p, "loop.mode", kind=str, default="lockstep")
+        if self.mode not in ("lockstep", "realtime"):
+            raise ParameterError(f"parameter 'loop.mode' = {self.mode!r}: allowed lockstep, realtime")
+        req = p.get("loop", {}).get("required_inputs", ["command", "disturbance"])
+        req = [r for r in (req if isinstance(req, list) else [req]) if r]
+        for r in req:
+            if r not in INPUT_NAMES:
+                raise ParameterError(f"parameter 'loop.required_inputs' has {r!r}: allowed {INPUT_NAMES}")
+        self.required = tuple(req)
+        self.timeout_s = require(p, "loop.input_timeout_s", 0.01, 1e5, default=10.0)
+        self.start_timeout_s = require(p, "loop.start_timeout_s", 0.1, 1e5, default=60.0)
+        self.settle_s = require(p, "loop.start_settle_s", 0.0, 60.0, default=0.3)
+        self.wait_recorder = require(p, "loop.wait_for_recorder", kind=bool, default=False)
+        self.window = require(p, "loop.recorder_window_steps", 1, 100000, kind=int, default=200)
+        if self.wait_recorder and self.window >= DATA_QOS.depth:
+            raise ParameterError(f"parameter 'loop.recorder_window_steps' must be below the "
+                                 f"history depth {DATA_QOS.depth}")
+        tp = lambda name, default: require(p, f"topics.{name}", kind=str, default=default)  # noqa: E731
+        self.topic = {n: tp(n, f"/marsis/{n}") for n in ("attitude", "wheels", "orbit", "booms")}
+        self.topic["command"] = tp("command", "/marsis/wheel_cmd")
+        self.topic["disturbance"] = tp("disturbance", "/marsis/disturbance")
+        self.topic["recorder_status"] = tp("recorder_status", "/marsis/recorder/status")
+
+        self.pub_clock = self.create_publisher(Clock, "/clock", DATA_QOS)
+        self.pub_att = self.create_publisher(AttitudeState, self.topic["attitude"], DATA_QOS)
+        self.pub_whl = self.create_publisher(WheelState, self.topic["wheels"], DATA_QOS)
+        self.pub_orb = self.create_publisher(OrbitState, self.topic["orbit"], DATA_QOS)
+        self.pub_boom = self.create_publisher(BoomState, self.topic["booms"], DATA_QOS)
+        self.subs = {
+            "command": self.create_subscription(WheelTorqueCommand, self.topic["command"],
+                                                lambda m: self.on_input("command", m), DATA_QOS),
+            "disturbance": self.create_subscription(DisturbanceTorque, self.topic["disturbance"],
+                                                    lambda m: self.on_input("disturbance", m), DATA_QOS),
+        }
+        self.create_subscription(RecorderStatus, self.topic["recorder_status"], self.on_recorder, LATCHED_QOS)
+        self.pending = {n: {} for n in INPUT_NAMES}
+        self.latest = {n: None for n in INPUT_NAMES}
+        self.recorder_topics: set[str] = set()
+        self.recorder_progress = 0
+        self.k = 0
+        self.state = "gating"
+        self.gate_since = None
+        self.t_created = time.monotonic()
+        self.wait_since = time.monotonic()
+        self.stats = {"late": 0, "missing": 0, "stale": 0}
+        self.wall_start = None
+        self.wheel_names = list(self.model.wheel_names)
+        self.create_timer(0.02, self.on_watchdog)
+        self.rt_timer = None
+        self.get_logger().info(
+            f"plant ready: {self.mode}, dt={self.dt} s, {self.n_steps} steps, "
+            f"inputs={list(self.required)}, recorder={'yes' if self.wait_recorder else 'no'}")
+
+    # ---- inputs --------------------------------------------------------------------------
+    def on_input(self, name: str, msg) -> None:
+        if self.mode == "realtime":
+            self.latest[name] = msg
+            return
+        if msg.step < self.k or self.state != "running":
+            self.stats["stale"] += 1
+            return
+        self.pending[name][msg.step] = msg
+        self.try_advance()
+
+    def on_recorder(self, msg: RecorderStatus) -> None:
+        self.recorder_topics = set(msg.topics)
+        self.recorder_progress = int(msg.progress_count)
+        if self.state == "running":
+            self.try_advance()
+        elif self.state == "draining" and self.recorder_progress >= self.n_steps + 1:
+            self.finish(0)
+
+    def inputs_for(self, k: int):
+        """Validated (motor torque, disturbance) for step k, from the pending messages."""
+        u = np.zeros(self.model.n_wheels)
+        d_wheels = d_ext = None
+        cmd = self.pending["command"].pop(k, None) if "command" in self.required else None
+        if cmd is not None:
+            u = self.check_command(cmd)
+        dist = self.pending["disturbance"].pop(k, None) if "disturbance" in self.required else None
+        if dist is not None:
+            d_wheels, d_ext = self.check_disturbance(dist)
+        return u, d_wheels, d_ext
+
+    def check_command(self, cmd: WheelTorqueCommand) -> np.ndarray:
+        u = np.asarray(cmd.motor_torque_nm, dtype=float)
+        if u.size != self.model.n_wheels:
+            raise ValueError(f"{self.topic['command']} step {cmd.step}: motor_torque_nm has "
+                             f"{u.size} values, the plant has {self.model.n_wheels} wheels")
+        if not np.all(np.isfinite(u)):
+            raise ValueError(f"{self.topic['command']} step {cmd.step}: motor_torque_nm is not "
+                             f"finite: {list(u)} (allowed: finite values; the plant clips to "
+                             f"+/-{self.model.sc_params.wheels.max_torque_nm} N m)")
+        return u
+
+    def check_disturbance(self, d: DisturbanceTorque):
+        tau = to_array(d.torque_body_nm)
+        if not np.all(np.isfinite(tau)):
+            raise ValueError(f"{self.topic['disturbance']} step {d.step}: torque_body_nm is not finite: {tau}")
+        if d.route == DisturbanceTorque.ROUTE_WHEELS:
+            return tau, None
+        if d.route == DisturbanceTorque.ROUTE_EXTERNAL:
+            return None, tau
+        raise ValueError(f"{self.topic['disturbance']} step {d.step}: route {d.route} not in "
+                         f"{{ROUTE_WHEELS=0, ROUTE_EXTERNAL=1}}")
+
+    # ---- stepping ------------------------------------------------------------------------
+    def try_advance(self) -> None:
+        while self.state == "running":
+            k = self.k
+            if any(k not in self.pending[n] for n in self.required):
+                return
+            if self.wait_recorder and k + 1 - self.recorder_progress >= self.window:
+                return
+            try:
+                u, dw, de = self.inputs_for(k)
+            except ValueError as exc:
+                self.get_logger().error(f"rejected input, stopping the run: {exc}")
+                self.finish(4)
+                return
+            if k >= self.n_steps:       # answers to the final state have all arrived
+                self.end_of_run()
+                return
+            self.model.step(self.dt, u, dw, de)
+            self.k = k + 1
+            self.publish_state()
+
+    def end_of_run(self) -> None:
+        wall = time.monotonic() - self.wall_start
+        self.get_logger().info(
+            f"run complete: {self.n_steps} steps, {self.n_steps * self.dt:.3f} s simulated in "
+            f"{wall:.3f} s wall ({self.n_steps / max(wall, 1e-9):.0f} steps/s); "
+            f"late={self.stats['late']} missing={self.stats['missing']} stale={self.stats['stale']}")
+        self.state = "draining"
+        self.wait_since = time.monotonic()
+        if not self.wait_recorder or self.recorder_progress >= self.n_steps + 1:
+            self.finish(0)
+
+    def finish(self, code: int) -> None:
+        self.state = "done"
+        if self.rt_timer is not None:
+            self.rt_timer.cancel()
+        self.exit_code = code
+
+    def publish_state(self) -> None:
+        out: PlantOutputs = self.model.outputs()
+        k, st = self.k, stamp(out.t_s)
+        self.pub_clock.publish(Clock(clock=st))
+        a = AttitudeState(step=k, q_lvlh_to_body=quat(out.q_lvlh_to_body),
+                          q_mci_to_body=quat(out.q_mci_to_body),
+                          omega_body_mci_rad_s=vec3(out.omega_body_mci_rad_s),
+                          omega_body_lvlh_rad_s=vec3(out.omega_body_lvlh_rad_s),
+                          roll_rad=out.euler_rad[0], pitch_rad=out.euler_rad[1], yaw_rad=out.euler_rad[2])
+        a.header.stamp, a.header.frame_id = st, "body"
+        self.pub_att.publish(a)
+        axes = self.model.sc_params.wheels.axes_body
+        w = WheelState(step=k, wheel_names=self.wheel_names,
+                       axis_body=[vec3(axes[:, i]) for i in range(axes.shape[1])],
+                       speed_rad_s=out.wheel_speed_rad_s.tolist(),
+                       momentum_nms=out.wheel_momentum_nms.tolist(),
+                       applied_torque_nm=out.wheel_applied_torque_nm.tolist(),
+                       torque_saturated=[bool(b) for b in out.wheel_torque_saturated],
+                       momentum_saturated=[bool(b) for b in out.wheel_momentum_saturated],
+                       momentum_body_nms=vec3(out.wheel_momentum_body_nms))
+        w.header.stamp, w.header.frame_id = st, "body"
+        self.pub_whl.publish(w)
+        o = out.orbit
+        om = OrbitState(step=k, position_mci_m=Point(x=float(o.r_mci_m[0]), y=float(o.r_mci_m[1]),
+                                                      z=float(o.r_mci_m[2])),
+                        velocity_mci_m_s=vec3(o.v_mci_m_s), true_anomaly_rad=o.true_anomaly_rad,
+                        radius_m=o.radius_m, altitude_m=o.radius_m - self.model.orbit.p.mars_radius_m,
+                        lvlh_rate_rad_s=o.lvlh_rate_rad_s, lvlh_accel_rad_s2=o.lvlh_accel_rad_s2,
+                        q_mci_to_lvlh=quat(o.q_mci_to_lvlh))
+        om.header.stamp, om.header.frame_id = st, "mci"
+        self.pub_orb.publish(om)
+        b = BoomState(step=k, boom_names=list(out.boom_names),
+                      tip_deflection_body_m=[vec3(v) for v in out.boom_tip_deflection_body_m],
+                      modal_coordinates=out.modal_coordinates.tolist(), modal_rates=out.modal_rates.tolist())
+        b.header.stamp, b.header.frame_id = st, "body"
+        self.pub_boom.publish(b)
+        self.wait_since = time.monotonic()
+
+    # ---- start gate, watchdog, real time -----------------------------------------------
+    def gate_open(self) -> bool:
+        for n in self.required:
+            if self.subs[n].get_publisher_count() < 1:
+                return False
+        pubs = (self.pub_clock, self.pub_att, self.pub_whl, self.pub_orb, self.pub_boom)
+        for pub in pubs:   # every subscriber the graph knows of is matched
+            if pub.get_subscription_count() < self.count_subscribers(pub.topic_name):
+                return False
+        for n, sub in self.subs.items():
+            if sub.get_publisher_count() < self.count_publishers(sub.topic_name):
+                return False
+        if self.wait_recorder:
+            graph = {t for t, _ in self.get_topic_names_and_types()}
+            graph -= set(IGNORED_TOPICS) | {self.topic["recorder_status"]}
+            if not graph <= self.recorder_topics:
+                return False
+            if not {p.topic_name for p in pubs} <= self.recorder_topics:
+                return False
+        return True
+
+    def on_watchdog(self) -> None:
+        now = time.monotonic()
+        if self.state == "gating":
+            if self.gate_open():
+                self.gate_since = self.gate_since or now
+                if now - self.gate_since >= self.settle_s:
+                    self.start()
+            else:
+                self.gate_since = None
+                if now - self.t_created > self.start_timeout_s:
+                    missing = [self.topic[n] for n in self.required if self.subs[n].get_publisher_count() < 1]
+                    self.get_logger().error(
+                        f"start gate not open after {self.start_timeout_s} s: no publisher on "
+                        f"{missing or 'none'}; recorder topics {sorted(self.recorder_topics)}")
+                    self.finish(3)
+        elif self.state == "running" and self.mode == "lockstep":
+            if now - self.wait_since > self.timeout_s:
+                k = self.k
+                missing = [self.topic[n] for n in self.required if k not in self.pending[n]]
+                what = (f"no message on {', '.join(missing)} for step {k}" if missing else
+                        f"the recorder is {k + 1 - self.recorder_progress} steps behind")
+                self.get_logger().error(f"input timeout after {self.timeout_s} s: {what}; stopping the run")
+                self.finish(3)
+        elif self.state == "draining" and now - self.wait_since > self.timeout_s:
+            self.get_logger().error("recorder did not confirm the final step; stopping anyway")
+            self.finish(3)
+
+    def start(self) -> None:
+        self.state = "running"
+        self.wall_start = time.monotonic()
+        self.get_logger().info("start gate open: step 0")
+        self.publish_state()
+        if self.mode == "realtime":
+            self.rt_timer = self.create_timer(self.dt, self.on_realtime_tick)
+
+    def on_realtime_tick(self) -> None:
+        k = self.k
+        u = np.zeros(self.model.n_wheels)
+        dw = de = None
+        try:
+            cmd = self.latest["command"]
+            if "command" in self.required:
+                if cmd is None:
+                    self.stats["missing"] += 1
+                else:
+                    if cmd.step != k:
+                        self.stats["late"] += 1
+                    u = self.check_command(cmd)
+            dist = self.latest["disturbance"]
+            if "disturbance" in self.required and dist is not None:
+                dw, de = self.check_disturbance(dist)
+        except ValueError as exc:
+            self.get_logger().error(f"rejected input, stopping the run: {exc}")
+            self.finish(4)
+            return
+        if k >= self.n_steps:
+            self.end_of_run()
+            return
+        self.model.step(self.dt, u, dw, de)
+        self.k = k + 1
+        self.publish_state()
+
+
+def main(args=None):
+    raise SystemExit(run(PlantNode, args))
+
+
+if __name__ == "__main__":
+    main()

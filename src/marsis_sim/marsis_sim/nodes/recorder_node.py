@@ -1,0 +1,114 @@
+"""Recorder node: every topic of the graph into a rosbag2 MCAP bag directory.
+
+It scans the graph every ``discovery_period_s`` and subscribes (serialized, ``raw=True``) to
+each new topic that has a publisher, with the QoS adapted to the offers as rosbag2 does
+(reliable if all publishers are, transient-local if all are). Messages are stored as the
+CDR bytes received, stamped with the recorder's ROS time (``use_sim_time``: simulation time).
+It publishes ``RecorderStatus`` (latched): the topics it has matched and how many messages
+it has received on ``progress_topic``, which the plant uses for flow control. On SIGINT or
+SIGTERM it drains what is still in flight, then closes the bag and writes metadata.yaml.
+"""
+from __future__ import annotations
+
+import importlib
+import re
+import time
+
+from marsis_msgs.msg import RecorderStatus
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from ..bag.writer import BagWriter, qos_dict
+from ..params import require
+from .common import LATCHED_QOS, node_params, run
+
+_NAMES = {
+    "history": {HistoryPolicy.KEEP_LAST: "keep_last", HistoryPolicy.KEEP_ALL: "keep_all"},
+    "reliability": {ReliabilityPolicy.RELIABLE: "reliable", ReliabilityPolicy.BEST_EFFORT: "best_effort"},
+    "durability": {DurabilityPolicy.VOLATILE: "volatile", DurabilityPolicy.TRANSIENT_LOCAL: "transient_local"},
+}
+
+
+def message_class(type_name: str):
+    pkg, ns, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{ns}"), name)
+
+
+class RecorderNode(Node):
+    def __init__(self):
+        super().__init__("recorder", automatically_declare_parameters_from_overrides=True)
+        self.exit_code = None
+        p = node_params(self)
+        self.bag = BagWriter(require(p, "bag_dir", kind=str))
+        ex = require(p, "exclude_regex", kind=str, default="")
+        self.exclude = re.compile(ex) if ex else None
+        self.status_topic = require(p, "status_topic", kind=str, default="/marsis/recorder/status")
+        self.progress_topic = require(p, "progress_topic", kind=str, default="/marsis/attitude")
+        self.every = require(p, "status_every_n", 1, 100000, kind=int, default=20)
+        self.subs: dict[str, object] = {}
+        self.progress = 0
+        self.last_rx = time.monotonic()
+        self.pub = self.create_publisher(RecorderStatus, self.status_topic, LATCHED_QOS)
+        self.create_timer(require(p, "discovery_period_s", 0.001, 10.0, default=0.05), self.discover)
+        self.create_timer(0.2, self.publish_status)
+        self.get_logger().info(f"recording into {self.bag.dir}")
+
+    def discover(self) -> None:
+        changed = False
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.subs or (self.exclude and self.exclude.search(topic)):
+                continue
+            infos = self.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue
+            if len(types) != 1:
+                self.get_logger().warn(f"topic {topic} has several types {types}; not recorded")
+                self.subs[topic] = None
+                continue
+            offers = [i.qos_profile for i in infos]
+            reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offers)
+            latched = all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offers)
+            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                             reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+            offered = [qos_dict(_NAMES["history"].get(q.history, "unknown"), q.depth,
+                                _NAMES["reliability"].get(q.reliability, "unknown"),
+                                _NAMES["durability"].get(q.durability, "unknown")) for q in offers]
+            self.bag.add_topic(topic, types[0], offered)
+            self.subs[topic] = self.create_subscription(
+                message_class(types[0]), topic, lambda data, t=topic: self.on_message(t, data), qos, raw=True)
+            changed = True
+        if changed:
+            self.publish_status()
+
+    def on_message(self, topic: str, data: bytes) -> None:
+        self.bag.write(topic, data, self.get_clock().now().nanoseconds)
+        self.last_rx = time.monotonic()
+        if topic == self.progress_topic:
+            self.progress += 1
+            if self.progress % self.every == 0:
+                self.publish_status()
+
+    def publish_status(self) -> None:
+        msg = RecorderStatus(progress_count=self.progress, progress_topic=self.progress_topic,
+                             topics=sorted(t for t, s in self.subs.items()
+                                           if s is not None and s.get_publisher_count() > 0))
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.pub.publish(msg)
+
+    def on_shutdown(self, executor) -> None:
+        t_end = time.monotonic() + 5.0
+        while time.monotonic() < t_end and time.monotonic() - self.last_rx < 0.3:
+            executor.spin_once(timeout_sec=0.05)
+        self.publish_status()
+        path = self.bag.close()
+        n = sum(t.count for t in self.bag.topics.values())
+        self.get_logger().info(f"bag closed: {path} ({n} messages, {len(self.bag.topics)} topics)")
+
+
+def main(args=None):
+    raise SystemExit(run(RecorderNode, args))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,124 @@
+"""Keplerian orbit of the spacecraft centre of mass around Mars and its LVLH frame.
+
+The orbit is evaluated in closed form (Kepler's equation solved by Newton iteration), so it
+carries no integration error. LVLH axes (this project): x along-track, y nadir (towards the
+Mars centre), z orbit normal ``h = r x v``. At the nominal attitude the body axes coincide
+with them: body Y (monopole) to nadir, body Z (pitch axis) along the orbit normal.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from .frames import from_dcm
+from .params import require
+
+
+@dataclass(frozen=True)
+class OrbitParams:
+    """Mars and orbit constants [SI]. Angles in radians, times in seconds."""
+
+    mu_m3_s2: float            # Mars gravitational parameter
+    mars_radius_m: float       # Mars mean radius (altitude reference)
+    periapsis_altitude_m: float
+    apoapsis_altitude_m: float
+    inclination_rad: float
+    raan_rad: float
+    arg_periapsis_rad: float
+    t_periapsis_s: float       # simulation time of the periapsis passage
+
+    @classmethod
+    def from_dict(cls, p: Mapping) -> "OrbitParams":
+        rp = require(p, "orbit.periapsis_altitude_m", 1.0, 1e9)
+        return cls(
+            mu_m3_s2=require(p, "orbit.mu_m3_s2", 1e10, 1e16),
+            mars_radius_m=require(p, "orbit.mars_radius_m", 1e5, 1e8),
+            periapsis_altitude_m=rp,
+            apoapsis_altitude_m=require(p, "orbit.apoapsis_altitude_m", rp, 1e10),
+            inclination_rad=np.deg2rad(require(p, "orbit.inclination_deg", 0.0, 180.0)),
+            raan_rad=np.deg2rad(require(p, "orbit.raan_deg", -360.0, 360.0)),
+            arg_periapsis_rad=np.deg2rad(require(p, "orbit.arg_periapsis_deg", -360.0, 360.0)),
+            t_periapsis_s=require(p, "orbit.t_periapsis_s", -1e7, 1e7),
+        )
+
+
+@dataclass(frozen=True)
+class OrbitSample:
+    """Orbit at one instant. Vectors in MCI [m, m/s]."""
+
+    r_mci_m: np.ndarray
+    v_mci_m_s: np.ndarray
+    true_anomaly_rad: float
+    radius_m: float
+    lvlh_rate_rad_s: float       # d(nu)/dt, about LVLH z
+    lvlh_accel_rad_s2: float     # d2(nu)/dt2
+    C_mci_lvlh: np.ndarray       # columns = LVLH axes in MCI; v_mci = C @ v_lvlh
+
+    @property
+    def q_mci_to_lvlh(self) -> np.ndarray:
+        return from_dcm(self.C_mci_lvlh)
+
+
+class KeplerOrbit:
+    """Closed-form two-body orbit. ``sample(t)`` gives position, velocity and LVLH."""
+
+    def __init__(self, p: OrbitParams):
+        self.p = p
+        rp = p.mars_radius_m + p.periapsis_altitude_m
+        ra = p.mars_radius_m + p.apoapsis_altitude_m
+        self.a = 0.5 * (rp + ra)
+        self.e = (ra - rp) / (ra + rp)
+        self.rp = rp
+        self.n = np.sqrt(p.mu_m3_s2 / self.a**3)                 # mean motion [rad/s]
+        self.period_s = 2.0 * np.pi / self.n
+        self.h = np.sqrt(p.mu_m3_s2 * self.a * (1.0 - self.e**2))  # specific ang. momentum
+        ci, si = np.cos(p.inclination_rad), np.sin(p.inclination_rad)
+        cO, sO = np.cos(p.raan_rad), np.sin(p.raan_rad)
+        cw, sw = np.cos(p.arg_periapsis_rad), np.sin(p.arg_periapsis_rad)
+        # perifocal (P toward periapsis, Q, W orbit normal) -> MCI
+        self.C_mci_pqw = np.array([
+            [cO * cw - sO * sw * ci, -cO * sw - sO * cw * ci, sO * si],
+            [sO * cw + cO * sw * ci, -sO * sw + cO * cw * ci, -cO * si],
+            [sw * si, cw * si, ci],
+        ])
+
+    def eccentric_anomaly(self, t: float) -> float:
+        M = self.n * (t - self.p.t_periapsis_s)
+        M = np.mod(M + np.pi, 2.0 * np.pi) - np.pi
+        E = M if self.e < 0.8 else np.pi * np.sign(M) if M != 0 else 0.0
+        for _ in range(50):
+            f = E - self.e * np.sin(E) - M
+            dE = -f / (1.0 - self.e * np.cos(E))
+            E += dE
+            if abs(dE) < 1e-15:
+                break
+        return float(E)
+
+    def sample(self, t: float) -> OrbitSample:
+        E = self.eccentric_anomaly(t)
+        e = self.e
+        nu = 2.0 * np.arctan2(np.sqrt(1 + e) * np.sin(E / 2), np.sqrt(1 - e) * np.cos(E / 2))
+        r = self.a * (1.0 - e * np.cos(E))
+        mu = self.p.mu_m3_s2
+        r_pqw = r * np.array([np.cos(nu), np.sin(nu), 0.0])
+        v_pqw = np.sqrt(mu / (self.a * (1 - e**2))) * np.array([-np.sin(nu), e + np.cos(nu), 0.0])
+        r_mci = self.C_mci_pqw @ r_pqw
+        v_mci = self.C_mci_pqw @ v_pqw
+        nu_dot = self.h / r**2
+        r_dot = mu / self.h * e * np.sin(nu)
+        nu_ddot = -2.0 * self.h * r_dot / r**3
+        z = np.cross(r_mci, v_mci)
+        z /= np.linalg.norm(z)
+        y = -r_mci / r
+        x = np.cross(y, z)
+        return OrbitSample(r_mci, v_mci, float(nu), float(r), float(nu_dot), float(nu_ddot),
+                           np.column_stack([x, y, z]))
+
+
+def gravity_gradient_torque(mu: float, r_body_m: np.ndarray, J_kgm2: np.ndarray) -> np.ndarray:
+    """Gravity-gradient torque [N m] on a body of inertia ``J`` at position ``r`` (body axes)."""
+    r = np.linalg.norm(r_body_m)
+    u = r_body_m / r
+    return 3.0 * mu / r**3 * np.cross(u, J_kgm2 @ u)

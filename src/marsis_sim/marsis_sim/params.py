@@ -1,0 +1,152 @@
+"""Reading and validating the versioned YAML parameter files of ``ros_ws/config``.
+
+The files use the ROS 2 ``--params-file`` layout (``<node>: {ros__parameters: {...}}``, with
+``/**`` for values every node receives), so that the nodes and the pure libraries read the
+very same file. Every read goes through :func:`require` / :func:`require_vector`, which name
+the missing or bad field and its allowed range.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+import yaml
+
+
+class ParameterError(ValueError):
+    """A parameter is missing, malformed or out of its allowed range."""
+
+
+def load_yaml(path: str | Path) -> dict:
+    """Parse a YAML file into a dict, with a clear error for a missing or malformed file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ParameterError(f"cannot read parameter file {path}: {exc.strerror}") from exc
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ParameterError(f"malformed YAML in {path}: {exc}") from exc
+    if not isinstance(data, dict):
+        raise ParameterError(f"{path}: top level must be a mapping, got {type(data).__name__}")
+    return data
+
+
+def node_parameters(path: str | Path, node_name: str) -> dict:
+    """The ``ros__parameters`` a node named ``node_name`` gets from a params file.
+
+    ``/**`` entries apply to every node and are overridden by the node's own section.
+    """
+    data = load_yaml(path)
+    merged: dict = {}
+    for key in ("/**", node_name, "/" + node_name):
+        section = data.get(key)
+        if section is None:
+            continue
+        if not isinstance(section, dict) or "ros__parameters" not in section:
+            raise ParameterError(f"{path}: section '{key}' must hold 'ros__parameters'")
+        deep_update(merged, section["ros__parameters"] or {})
+    return merged
+
+
+def deep_update(base: dict, extra: Mapping) -> dict:
+    """Recursively merge ``extra`` into ``base`` (in place) and return ``base``."""
+    for k, v in extra.items():
+        if isinstance(v, Mapping) and isinstance(base.get(k), dict):
+            deep_update(base[k], v)
+        else:
+            base[k] = v
+    return base
+
+
+def nest(flat: Mapping[str, Any]) -> dict:
+    """Turn ROS dotted parameter names (``a.b.c``) back into nested dicts."""
+    out: dict = {}
+    for name, value in flat.items():
+        node = out
+        *parents, leaf = name.split(".")
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[leaf] = value
+    return out
+
+
+def _lookup(params: Mapping, field: str):
+    node: Any = params
+    for part in field.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            raise ParameterError(f"missing parameter '{field}'")
+        node = node[part]
+    return node
+
+
+def require(params: Mapping, field: str, lo: float | None = None, hi: float | None = None,
+            kind: type = float, default: Any = ...) -> Any:
+    """Read ``field`` (dotted path) as ``kind``; check ``lo <= value <= hi`` for numbers."""
+    try:
+        value = _lookup(params, field)
+    except ParameterError:
+        if default is not ...:
+            return default
+        raise
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(f"parameter '{field}' must be a number, got {value!r}")
+        value = float(value)
+        if not np.isfinite(value):
+            raise ParameterError(f"parameter '{field}' must be finite, got {value}")
+    elif kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ParameterError(f"parameter '{field}' must be an integer, got {value!r}")
+    elif kind is bool:
+        if not isinstance(value, bool):
+            raise ParameterError(f"parameter '{field}' must be true or false, got {value!r}")
+    elif kind is str:
+        if not isinstance(value, str):
+            raise ParameterError(f"parameter '{field}' must be a string, got {value!r}")
+    if kind in (float, int):
+        if (lo is not None and value < lo) or (hi is not None and value > hi):
+            raise ParameterError(
+                f"parameter '{field}' = {value} is outside the allowed range "
+                f"[{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}]")
+    return value
+
+
+def require_vector(params: Mapping, field: str, length: int | None = None,
+                   lo: float | None = None, hi: float | None = None,
+                   default: Any = ...) -> np.ndarray:
+    """Read ``field`` as a finite float array (optionally of a given length and range)."""
+    try:
+        value = _lookup(params, field)
+    except ParameterError:
+        if default is not ...:
+            return np.asarray(default, dtype=float)
+        raise
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"parameter '{field}' must be a list of numbers, got {value!r}") from exc
+    if length is not None and arr.size != length:
+        raise ParameterError(f"parameter '{field}' must have {length} values, got {arr.size}")
+    if not np.all(np.isfinite(arr)):
+        raise ParameterError(f"parameter '{field}' must be finite, got {value!r}")
+    if (lo is not None and np.any(arr < lo)) or (hi is not None and np.any(arr > hi)):
+        raise ParameterError(
+            f"parameter '{field}' = {value} has values outside the allowed range "
+            f"[{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}]")
+    return arr
+
+
+def config_dir() -> Path:
+    """``ros_ws/config`` of this repository (``MARSIS_CONFIG_DIR`` overrides it)."""
+    import os
+    env = os.environ.get("MARSIS_CONFIG_DIR")
+    if env:
+        return Path(env)
+    root = os.environ.get("MARSIS_ROOT")
+    if root:
+        return Path(root) / "ros_ws" / "config"
+    # source checkout: src/marsis_sim/marsis_sim/params.py -> repo root is parents[3]
+    return Path(__file__).resolve().parents[3] / "ros_ws" / "config"

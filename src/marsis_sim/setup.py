@@ -1,0 +1,22 @@
+from setuptools import find_packages, setup
+
+package_name = "marsis_sim"
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=False,
+    entry_points={
+        "console_scripts": [
+            "plant = marsis_sim.nodes.plant_node:main",
+            "disturbance = marsis_sim.nodes.disturbance_node:main",
+            "recorder = marsis_sim.nodes.recorder_node:main",
+            "marsis = marsis_sim.cli:main",
+        ],
+    },
+)
