@@ -2,7 +2,7 @@
 /**:
   ros__parameters:
     orbit:
-      mu_m3_s2: 4.282837e13          # Mars GM (JPL planetary constants)
+      mu_m3_s2: 4.282837e+13         # Mars GM (JPL planetary constants)
       mars_radius_m: 3389500.0       # Mars volumetric mean radius (altitude reference)
       periapsis_altitude_m: 250000.0 # paper: 250 km periapsis altitude
       apoapsis_altitude_m: 15000000.0 # paper: 15,000 km apoapsis altitude

@@ -9,6 +9,7 @@ It shares no code with the simulator: only marsis_msgs and the parameter files.
 """
 from __future__ import annotations
 
+import os
 import signal
 
 import numpy as np
@@ -114,7 +115,11 @@ def main(args=None):
     node = None
     try:
         node = AdcsNode()
-        ex = rclpy.executors.SingleThreadedExecutor()
+        if os.environ.get("MARSIS_EXECUTOR", "events") == "single":
+            ex = rclpy.executors.SingleThreadedExecutor()
+        else:   # the C++ events executor: much less overhead per callback
+            from rclpy.experimental import EventsExecutor
+            ex = EventsExecutor()
         ex.add_node(node)
         while not stop:
             ex.spin_once(timeout_sec=0.1)

@@ -13,6 +13,7 @@ redundant wheels take over from a saturated one. Whatever cannot be delivered is
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Mapping
 
 import numpy as np
@@ -25,6 +26,11 @@ class WheelConfig:
     axes_body: np.ndarray          # 3 x N, unit columns
     max_torque_nm: float
     max_momentum_nms: float
+
+    @cached_property
+    def pinv(self) -> np.ndarray:
+        """Minimum-norm pseudo-inverse of ``axes_body`` (N x 3), computed once."""
+        return np.linalg.pinv(self.axes_body)
 
     @classmethod
     def from_dict(cls, p: Mapping) -> "WheelConfig":
@@ -72,7 +78,7 @@ def allocate(cfg: WheelConfig, tau_body_nm: np.ndarray, wheel_momentum_nms: np.n
     free = np.ones(n, dtype=bool)
     for _ in range(n):
         missing = -tau - A[:, ~free] @ u[~free]
-        u[free] = np.linalg.pinv(A[:, free]) @ missing
+        u[free] = (cfg.pinv if free.all() else np.linalg.pinv(A[:, free])) @ missing
         viol = free & ((u < lo - 1e-15) | (u > hi + 1e-15))
         if not viol.any():
             break

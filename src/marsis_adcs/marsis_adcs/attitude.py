@@ -12,9 +12,10 @@ import numpy as np
 
 def quat_product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Hamilton product p * q (scalar last), written with vector algebra."""
-    pv, pw = np.asarray(p[:3]), p[3]
-    qv, qw = np.asarray(q[:3]), q[3]
-    return np.concatenate([pw * qv + qw * pv + np.cross(pv, qv), [pw * qw - pv @ qv]])
+    (a, b, c), pw = p[:3], p[3]
+    (d, e, f), qw = q[:3], q[3]
+    return np.array([pw * d + qw * a + (b * f - c * e), pw * e + qw * b + (c * d - a * f),
+                     pw * f + qw * c + (a * e - b * d), pw * qw - (a * d + b * e + c * f)])
 
 
 def quat_inverse(q: np.ndarray) -> np.ndarray:

@@ -87,7 +87,7 @@ class Scenario:
         mode = require(d, "mode", kind=str, default="lockstep")
         if mode not in ("lockstep", "realtime"):
             raise ParameterError(f"{path}: 'mode' = {mode!r}: allowed lockstep, realtime")
-        root = Path(os.environ.get("MARSIS_ROOT", base.parents[1]))
+        root = Path(os.environ.get("MARSIS_ROOT") or Path.cwd())
         out = Path(out_dir) if out_dir else root / d.get("out_dir", "bags")
         dom = d.get("domain_id")
         return cls(require(d, "name", kind=str), require(d, "duration_s", 0.0, 1e7),

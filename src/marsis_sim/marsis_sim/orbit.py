@@ -12,7 +12,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .frames import from_dcm
+from .frames import cross3, from_dcm
 from .params import require
 
 
@@ -73,6 +73,7 @@ class KeplerOrbit:
         self.rp = rp
         self.n = np.sqrt(p.mu_m3_s2 / self.a**3)                 # mean motion [rad/s]
         self.period_s = 2.0 * np.pi / self.n
+        self._cache: dict[float, OrbitSample] = {}
         self.h = np.sqrt(p.mu_m3_s2 * self.a * (1.0 - self.e**2))  # specific ang. momentum
         ci, si = np.cos(p.inclination_rad), np.sin(p.inclination_rad)
         cO, sO = np.cos(p.raan_rad), np.sin(p.raan_rad)
@@ -97,6 +98,16 @@ class KeplerOrbit:
         return float(E)
 
     def sample(self, t: float) -> OrbitSample:
+        """Orbit at time ``t`` [s]; the last few samples are cached (RK stages share them)."""
+        hit = self._cache.get(t)
+        if hit is None:
+            hit = self._sample(t)
+            if len(self._cache) > 8:
+                self._cache.clear()
+            self._cache[t] = hit
+        return hit
+
+    def _sample(self, t: float) -> OrbitSample:
         E = self.eccentric_anomaly(t)
         e = self.e
         nu = 2.0 * np.arctan2(np.sqrt(1 + e) * np.sin(E / 2), np.sqrt(1 - e) * np.cos(E / 2))
@@ -109,10 +120,10 @@ class KeplerOrbit:
         nu_dot = self.h / r**2
         r_dot = mu / self.h * e * np.sin(nu)
         nu_ddot = -2.0 * self.h * r_dot / r**3
-        z = np.cross(r_mci, v_mci)
+        z = cross3(r_mci, v_mci)
         z /= np.linalg.norm(z)
         y = -r_mci / r
-        x = np.cross(y, z)
+        x = cross3(y, z)
         return OrbitSample(r_mci, v_mci, float(nu), float(r), float(nu_dot), float(nu_ddot),
                            np.column_stack([x, y, z]))
 
@@ -121,4 +132,4 @@ def gravity_gradient_torque(mu: float, r_body_m: np.ndarray, J_kgm2: np.ndarray)
     """Gravity-gradient torque [N m] on a body of inertia ``J`` at position ``r`` (body axes)."""
     r = np.linalg.norm(r_body_m)
     u = r_body_m / r
-    return 3.0 * mu / r**3 * np.cross(u, J_kgm2 @ u)
+    return 3.0 * mu / r**3 * cross3(u, J_kgm2 @ u)

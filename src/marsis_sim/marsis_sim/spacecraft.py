@@ -21,7 +21,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from .frames import dcm, qmul, qnormalize
+from .frames import cross3, dcm, qmul, qnormalize
 from .params import ParameterError, require, require_vector
 
 
@@ -123,7 +123,7 @@ class RigidSpacecraft:
         q, om, h = self.split(x)
         A = self.params.wheels.axes_body
         H = self.J_eff @ om + A @ h
-        om_dot = self.J_eff_inv @ (-np.cross(om, H) - A @ u_motor_nm + tau_ext_body_nm)
+        om_dot = self.J_eff_inv @ (-cross3(om, H) - A @ u_motor_nm + tau_ext_body_nm)
         q_dot = 0.5 * qmul(q, np.array([om[0], om[1], om[2], 0.0]))
         return np.concatenate([q_dot, om_dot, u_motor_nm])
 

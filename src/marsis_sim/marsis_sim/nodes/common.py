@@ -46,6 +46,17 @@ def to_array(v: Vector3) -> np.ndarray:
     return np.array([v.x, v.y, v.z])
 
 
+def make_executor():
+    """The executor of every MARSIS node: rclpy's C++ EventsExecutor (far less overhead per
+    callback than the Python SingleThreadedExecutor), or the latter if
+    ``MARSIS_EXECUTOR=single``."""
+    import os
+    if os.environ.get("MARSIS_EXECUTOR", "events") == "single":
+        return rclpy.executors.SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
+
+
 def run(node_factory: Callable[[], Node], args=None) -> int:
     """Spin a node until it sets ``exit_code`` or SIGINT/SIGTERM arrives; return the code.
 
@@ -64,7 +75,7 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
     code = 0
     try:
         node = node_factory()
-        executor = rclpy.executors.SingleThreadedExecutor()
+        executor = make_executor()
         executor.add_node(node)
         while stop["sig"] is None and getattr(node, "exit_code", None) is None:
             executor.spin_once(timeout_sec=0.1)

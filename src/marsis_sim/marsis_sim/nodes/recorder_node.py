@@ -15,6 +15,7 @@ import re
 import time
 
 from marsis_msgs.msg import RecorderStatus
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -49,8 +50,10 @@ class RecorderNode(Node):
         self.progress = 0
         self.last_rx = time.monotonic()
         self.pub = self.create_publisher(RecorderStatus, self.status_topic, LATCHED_QOS)
-        self.create_timer(require(p, "discovery_period_s", 0.001, 10.0, default=0.05), self.discover)
-        self.create_timer(0.2, self.publish_status)
+        # wall-clock timers: with use_sim_time the ROS clock stands still until /clock runs
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(require(p, "discovery_period_s", 0.001, 10.0, default=0.05), self.discover, clock=wall)
+        self.create_timer(0.2, self.publish_status, clock=wall)
         self.get_logger().info(f"recording into {self.bag.dir}")
 
     def discover(self) -> None:

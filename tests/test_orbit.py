@@ -1,0 +1,52 @@
+"""Keplerian orbit: vis-viva, period, LVLH frame, against closed-form references."""
+import numpy as np
+import pytest
+
+from marsis_sim.orbit import KeplerOrbit, OrbitParams
+
+from conftest import plant_params
+
+MU, RM = 4.282837e13, 3389500.0
+
+
+def orbit():
+    return KeplerOrbit(OrbitParams.from_dict(plant_params()))
+
+
+def test_periapsis_speed_from_vis_viva_and_period():
+    o = orbit()
+    rp, ra = RM + 250e3, RM + 15000e3
+    a = (rp + ra) / 2
+    s = o.sample(o.p.t_periapsis_s)
+    assert s.radius_m == pytest.approx(rp, rel=1e-14)
+    v_visviva = np.sqrt(MU * (2 / rp - 1 / a))
+    assert np.linalg.norm(s.v_mci_m_s) == pytest.approx(v_visviva, rel=1e-13)
+    assert v_visviva == pytest.approx(4432.49, abs=0.01)   # hand-computed for 250 x 15000 km
+    assert o.period_s == pytest.approx(2 * np.pi * np.sqrt(a**3 / MU), rel=1e-14)
+    assert o.period_s / 3600 == pytest.approx(9.749, abs=0.001)  # hand-computed
+    assert s.true_anomaly_rad == pytest.approx(0.0, abs=1e-14)
+    assert s.lvlh_rate_rad_s == pytest.approx(v_visviva / rp, rel=1e-13)
+    assert s.lvlh_accel_rad_s2 == pytest.approx(0.0, abs=1e-18)
+
+
+def test_orbit_satisfies_two_body_equation_and_energy():
+    o = orbit()
+    for t in (-3000.0, 0.0, 77.0, 9000.0):
+        h = 1.0
+        r0, r1, r2 = (o.sample(t + k * h).r_mci_m for k in (-1, 0, 1))
+        acc = (r0 - 2 * r1 + r2) / h**2
+        np.testing.assert_allclose(acc, -MU * r1 / np.linalg.norm(r1) ** 3, rtol=1e-6)
+        s = o.sample(t)
+        energy = 0.5 * s.v_mci_m_s @ s.v_mci_m_s - MU / s.radius_m
+        assert energy == pytest.approx(-MU / (2 * o.a), rel=1e-13)
+        # LVLH: y nadir, z orbit normal, right-handed and orthonormal
+        C = s.C_mci_lvlh
+        np.testing.assert_allclose(C.T @ C, np.eye(3), atol=1e-14)
+        assert np.linalg.det(C) == pytest.approx(1.0)
+        np.testing.assert_allclose(C[:, 1], -s.r_mci_m / s.radius_m, atol=1e-15)
+        # numerical derivative of the true anomaly equals the LVLH rate
+        h = 1e-2
+        nu = [o.sample(t + k * h).true_anomaly_rad for k in (-1, 1)]
+        assert (nu[1] - nu[0]) / (2 * h) == pytest.approx(s.lvlh_rate_rad_s, rel=1e-7)
+        rate = [o.sample(t + k * h).lvlh_rate_rad_s for k in (-1, 1)]
+        assert (rate[1] - rate[0]) / (2 * h) == pytest.approx(s.lvlh_accel_rad_s2, rel=1e-6, abs=1e-16)
