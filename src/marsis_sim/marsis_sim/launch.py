@@ -15,6 +15,7 @@ the output directory. The launcher
 """
 from __future__ import annotations
 
+import copy
 import fcntl
 import os
 import signal
@@ -27,7 +28,7 @@ from pathlib import Path
 
 import yaml
 
-from .params import ParameterError, load_yaml, require
+from .params import ParameterError, deep_update, load_yaml, require
 
 MODULES = {
     "plant": "marsis_sim.nodes.plant_node",
@@ -165,8 +166,9 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     try:
         for name in order:
             spec = sc.nodes[name]
-            params = {name: {"ros__parameters": {**node_run.get(name, {"use_sim_time": True}),
-                                                 **spec.overrides}}}
+            node_p = deep_update(copy.deepcopy(node_run.get(name, {"use_sim_time": True})),
+                                 spec.overrides)
+            params = {name: {"ros__parameters": node_p}}
             params.update(run_params)
             pf = launch_dir / f"{name}.run.yaml"
             pf.write_text(yaml.safe_dump(params, sort_keys=False))

@@ -221,40 +221,40 @@ class PlantNode(Node):
         self.wait_since = time.monotonic()
 
     # ---- start gate, watchdog, real time -----------------------------------------------
-    def gate_open(self) -> bool:
+    def gate_blocker(self) -> str | None:
+        """Why step 0 cannot be published yet (None: the gate is open)."""
         for n in self.required:
             if self.subs[n].get_publisher_count() < 1:
-                return False
+                return f"no publisher on {self.topic[n]}"
         pubs = (self.pub_clock, self.pub_att, self.pub_whl, self.pub_orb, self.pub_boom)
         for pub in pubs:   # every subscriber the graph knows of is matched
             if pub.get_subscription_count() < self.count_subscribers(pub.topic_name):
-                return False
-        for n, sub in self.subs.items():
+                return f"subscribers of {pub.topic_name} not matched yet"
+        for sub in self.subs.values():
             if sub.get_publisher_count() < self.count_publishers(sub.topic_name):
-                return False
+                return f"publishers of {sub.topic_name} not matched yet"
         if self.wait_recorder:
-            graph = {t for t, _ in self.get_topic_names_and_types()}
+            graph = {t for t, _ in self.get_topic_names_and_types() if self.count_publishers(t) > 0}
             graph -= set(IGNORED_TOPICS) | {self.topic["recorder_status"]}
-            if not graph <= self.recorder_topics:
-                return False
-            if not {p.topic_name for p in pubs} <= self.recorder_topics:
-                return False
-        return True
+            graph |= {p.topic_name for p in pubs}
+            missing = graph - self.recorder_topics
+            if missing:
+                return f"recorder not yet subscribed to {sorted(missing)}"
+        return None
 
     def on_watchdog(self) -> None:
         now = time.monotonic()
         if self.state == "gating":
-            if self.gate_open():
+            blocker = self.gate_blocker()
+            if blocker is None:
                 self.gate_since = self.gate_since or now
                 if now - self.gate_since >= self.settle_s:
                     self.start()
             else:
                 self.gate_since = None
                 if now - self.t_created > self.start_timeout_s:
-                    missing = [self.topic[n] for n in self.required if self.subs[n].get_publisher_count() < 1]
                     self.get_logger().error(
-                        f"start gate not open after {self.start_timeout_s} s: no publisher on "
-                        f"{missing or 'none'}; recorder topics {sorted(self.recorder_topics)}")
+                        f"start gate not open after {self.start_timeout_s} s: {blocker}")
                     self.finish(3)
         elif self.state == "running" and self.mode == "lockstep":
             if now - self.wait_since > self.timeout_s:

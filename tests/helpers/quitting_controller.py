@@ -1,0 +1,42 @@
+"""A test controller that answers the plant for a few steps, then misbehaves.
+
+``--after N --then hang``: stops answering after N steps (the plant must time out).
+``--after N --then exit``: exits with status 7 after N steps (the launcher must notice).
+``--then nan``: sends a NaN torque at step N (the plant must reject it).
+"""
+import argparse
+import sys
+import time
+
+import rclpy
+from marsis_msgs.msg import AttitudeState, WheelTorqueCommand
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--after", type=int, default=50)
+ap.add_argument("--then", choices=["hang", "exit", "nan"], default="hang")
+args, ros_args = ap.parse_known_args()
+
+rclpy.init(args=ros_args)
+node = Node("controller")
+qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+pub = node.create_publisher(WheelTorqueCommand, "/marsis/wheel_cmd", qos)
+
+
+def on_state(m: AttitudeState):
+    if m.step >= args.after:
+        if args.then == "exit":
+            sys.exit(7)
+        if args.then == "hang":
+            return
+        pub.publish(WheelTorqueCommand(header=m.header, step=m.step, motor_torque_nm=[0.0, float("nan"), 0.0]))
+        return
+    pub.publish(WheelTorqueCommand(header=m.header, step=m.step, motor_torque_nm=[0.0, 0.0, 0.0]))
+
+
+node.create_subscription(AttitudeState, "/marsis/attitude", on_state, qos)
+try:
+    rclpy.spin(node)
+except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+    pass

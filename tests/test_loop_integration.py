@@ -1,0 +1,178 @@
+"""The whole loop as separate processes: launch real nodes, assert on the recorded bag."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import CONFIG, ROOT, plant_params
+
+pytestmark = pytest.mark.integration
+
+DATA_TOPICS = ["/clock", "/marsis/attitude", "/marsis/wheels", "/marsis/orbit", "/marsis/booms",
+               "/marsis/disturbance", "/marsis/wheel_cmd", "/marsis/adcs/status"]
+DT, DURATION = 0.01, 2.0
+N = int(DURATION / DT)
+
+
+def scenario(tmp_path: Path, name: str, adcs=True, controller=None, overrides=None, **top) -> Path:
+    nodes = {"recorder": {"params": ["recorder.yaml"]},
+             "plant": {"params": ["timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml"],
+                       "overrides": {"loop": {"input_timeout_s": 2.0, "start_timeout_s": 30.0}}},
+             "disturbance": {"params": ["timing.yaml", "disturbance.yaml"],
+                             "overrides": {"profile": {"start_s": 0.5, "pulse_s": 0.5}}}}
+    if adcs:
+        nodes["adcs"] = {"params": ["timing.yaml", "spacecraft.yaml", "adcs.yaml"]}
+    if controller:
+        nodes["controller"] = {"command": [sys.executable, str(ROOT / "tests/helpers/quitting_controller.py"),
+                                           *controller]}
+    for n, o in (overrides or {}).items():
+        nodes[n].setdefault("overrides", {}).update(o)
+    d = {"name": name, "duration_s": DURATION, "step_s": DT, "mode": "lockstep",
+         "params_dir": str(CONFIG), "nodes": nodes, "wall_timeout_s": 120.0, **top}
+    f = tmp_path / f"{name}.yaml"
+    f.write_text(yaml.safe_dump(d))
+    return f
+
+
+def launch(path, tmp_path):
+    from marsis_sim.launch import Scenario, run_scenario
+    return run_scenario(Scenario.load(path, tmp_path / "bags"), quiet=True)
+
+
+@pytest.fixture(scope="module")
+def closed_loop_runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("closed")
+    f = scenario(tmp, "closed")
+    return [launch(f, tmp) for _ in range(2)]
+
+
+def test_bag_layout_and_rosbag2_metadata(closed_loop_runs):
+    from marsis_sim.bag.reader import channels, metadata
+    res = closed_loop_runs[0]
+    assert res.code == 0, res.message
+    assert (res.bag_dir / "metadata.yaml").is_file()
+    assert (res.bag_dir / f"{res.bag_dir.name}_0.mcap").is_file()
+    meta = metadata(res.bag_dir)
+    assert meta["version"] == 9 and meta["storage_identifier"] == "mcap" and meta["ros_distro"] == "jazzy"
+    counts = {t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]}
+    assert set(DATA_TOPICS) <= set(counts)
+    for t in DATA_TOPICS:                     # one message per published state, steps 0..N
+        assert counts[t] == N + 1, t
+    assert meta["message_count"] == sum(counts.values())
+    ch = channels(res.bag_dir)
+    att = ch["/marsis/attitude"]
+    assert att["profile"] == "ros2" and att["schema_encoding"] == "ros2msg"
+    assert att["message_encoding"] == "cdr" and att["schema_name"] == "marsis_msgs/msg/AttitudeState"
+    text = att["schema_text"]
+    assert text.startswith("# Attitude of the spacecraft bus")
+    for dep in ("MSG: std_msgs/Header", "MSG: builtin_interfaces/Time", "MSG: geometry_msgs/Quaternion",
+                "MSG: geometry_msgs/Vector3"):
+        assert text.count("\n" + "=" * 80 + "\n" + dep + "\n") == 1, dep
+    qos = yaml.safe_load(att["metadata"]["offered_qos_profiles"])
+    assert qos[0]["reliability"] == "reliable" and qos[0]["durability"] == "volatile"
+    assert att["metadata"]["topic_type_hash"].startswith("RIHS01_")
+    tmeta = {t["topic_metadata"]["name"]: t["topic_metadata"] for t in meta["topics_with_message_count"]}
+    assert tmeta["/marsis/attitude"]["type_description_hash"] == att["metadata"]["topic_type_hash"]
+
+
+def test_decoded_values_and_step_indices(closed_loop_runs):
+    from marsis_sim.bag.reader import decoded
+    msgs = decoded(closed_loop_runs[0].bag_dir, topics=DATA_TOPICS)
+    att = msgs["/marsis/attitude"]
+    assert [m.step for m in att] == list(range(N + 1))
+    t = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in att])
+    np.testing.assert_allclose(t, np.arange(N + 1) * DT, atol=1e-9)
+    for topic in ("/marsis/wheel_cmd", "/marsis/disturbance", "/marsis/adcs/status"):
+        assert sorted(m.step for m in msgs[topic]) == list(range(N + 1)), topic
+    dist = {m.step: m.torque_body_nm.z for m in msgs["/marsis/disturbance"]}
+    assert all(dist[k] == 0.0 for k in range(50))
+    assert all(dist[k] == 0.33 for k in range(50, 100))
+    assert all(dist[k] == -0.33 for k in range(100, 150))
+    assert all(dist[k] == 0.0 for k in range(150, N + 1))
+    status = msgs["/marsis/adcs/status"]
+    assert all(s.mode == 1 for s in status)                       # MODE_NADIR_HOLD
+    pitch = np.array([m.pitch_rad for m in att])
+    assert 1e-5 < np.abs(pitch).max() < np.deg2rad(0.2)           # disturbed, and held
+    clock = np.array([m.clock.sec + 1e-9 * m.clock.nanosec for m in msgs["/clock"]])
+    np.testing.assert_allclose(clock, np.arange(N + 1) * DT, atol=1e-9)
+
+
+def test_bag_replays_exactly_through_an_independent_plant(closed_loop_runs):
+    """Feed the recorded commands and disturbances to a fresh in-process truth model: every
+    recorded state must be reproduced bit for bit (decoded values are the published ones)."""
+    from marsis_sim.bag.reader import decoded
+    from marsis_sim.plant_model import PlantModel
+    msgs = decoded(closed_loop_runs[0].bag_dir, topics=DATA_TOPICS)
+    cmd = {m.step: np.array(m.motor_torque_nm) for m in msgs["/marsis/wheel_cmd"]}
+    dist = {m.step: np.array([m.torque_body_nm.x, m.torque_body_nm.y, m.torque_body_nm.z])
+            for m in msgs["/marsis/disturbance"]}
+    model = PlantModel(plant_params())
+    for k, m in enumerate(msgs["/marsis/attitude"]):
+        out = model.outputs()
+        q = m.q_lvlh_to_body
+        assert [q.x, q.y, q.z, q.w] == out.q_lvlh_to_body.tolist(), k
+        w = m.omega_body_mci_rad_s
+        assert [w.x, w.y, w.z] == out.omega_body_mci_rad_s.tolist(), k
+        assert m.pitch_rad == out.euler_rad[1]
+        if k < N:
+            model.step(DT, cmd[k], dist[k])
+    whl = msgs["/marsis/wheels"][-1]
+    assert list(whl.momentum_nms) == model.outputs().wheel_momentum_nms.tolist()
+
+
+def test_two_runs_give_byte_identical_payloads(closed_loop_runs):
+    from marsis_sim.bag.reader import raw_messages
+    a, b = ({}, {})
+    for res, store in zip(closed_loop_runs, (a, b)):
+        assert res.code == 0, res.message
+        for topic, _t, data in raw_messages(res.bag_dir, topics=DATA_TOPICS):
+            store.setdefault(topic, []).append(data)
+    for topic in DATA_TOPICS:
+        sa, sb = sorted(a[topic]), sorted(b[topic])
+        assert len(sa) == N + 1 and sa == sb, topic
+
+
+def test_open_loop_runs_without_adcs(tmp_path):
+    from marsis_sim.bag.reader import decoded, metadata
+    res = launch(scenario(tmp_path, "open", adcs=False), tmp_path)
+    assert res.code == 0, res.message
+    topics = {t["topic_metadata"]["name"] for t in metadata(res.bag_dir)["topics_with_message_count"]}
+    assert "/marsis/wheel_cmd" not in topics
+    att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
+    assert len(att) == N + 1
+    # open loop: the doublet's net pitch impulse is zero but the pitch angle keeps a step
+    pitch = np.array([m.pitch_rad for m in att])
+    J = 1230.86
+    # rigid bus: after the doublet the rate returns to LVLH rate and pitch holds 0.33 T^2 / J
+    assert pitch[-1] == pytest.approx(0.33 * 0.5**2 / J, rel=0.005)
+    assert np.abs(pitch[150:] - pitch[-1]).max() < 1e-3 * pitch[-1]   # a step, held
+
+
+def test_missing_command_times_out_naming_the_topic(tmp_path):
+    from marsis_sim.bag.reader import decoded
+    res = launch(scenario(tmp_path, "hang", adcs=False, controller=["--after", "50", "--then", "hang"]), tmp_path)
+    assert res.code != 0
+    log = (res.bag_dir / "launch" / "plant.log").read_text()
+    assert "no message on /marsis/wheel_cmd for step 50" in log
+    att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
+    assert [m.step for m in att] == list(range(51))      # nothing recorded so far is lost
+
+
+def test_dead_node_stops_the_run_and_keeps_the_bag(tmp_path):
+    from marsis_sim.bag.reader import decoded
+    res = launch(scenario(tmp_path, "dies", adcs=False, controller=["--after", "30", "--then", "exit"]), tmp_path)
+    assert res.code != 0
+    assert "node 'controller' died with exit status 7" in res.message
+    att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
+    assert [m.step for m in att] == list(range(31))
+
+
+def test_nan_command_is_rejected_with_a_clear_error(tmp_path):
+    res = launch(scenario(tmp_path, "nan", adcs=False, controller=["--after", "20", "--then", "nan"]), tmp_path)
+    assert res.code != 0 and "plant" in res.message
+    log = (res.bag_dir / "launch" / "plant.log").read_text()
+    assert "/marsis/wheel_cmd step 20: motor_torque_nm is not finite" in log
