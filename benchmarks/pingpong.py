@@ -2,7 +2,9 @@
 
 ``python -m benchmarks.pingpong pong`` echoes ``std_msgs/UInt64`` from /ping to /pong;
 ``python -m benchmarks.pingpong ping N`` sends the next ping when the previous pong
-arrives and prints the round-trip rate. Same QoS and executor as the MARSIS nodes.
+arrives and prints the round-trip rate. Same QoS as the MARSIS nodes; the executor is chosen
+by ``MARSIS_EXECUTOR`` (the benchmark uses rclpy's standard one: the experimental
+EventsExecutor of this rclpy stalls in the ping role).
 """
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ import sys
 import time
 
 import rclpy
+import rclpy.signals
 import rclpy.task
 from rclpy.node import Node
 from std_msgs.msg import UInt64
@@ -18,7 +21,7 @@ from marsis_sim.nodes.common import DATA_QOS, make_executor
 
 
 def pong():
-    rclpy.init()
+    rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     node = Node("pong")
     pub = node.create_publisher(UInt64, "/pong", DATA_QOS)
     node.create_subscription(UInt64, "/ping", lambda m: pub.publish(m), DATA_QOS)
@@ -31,7 +34,7 @@ def pong():
 
 
 def ping(n: int):
-    rclpy.init()
+    rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     node = Node("ping")
     pub = node.create_publisher(UInt64, "/ping", DATA_QOS)
     state = {"k": 0, "t0": None}
@@ -49,14 +52,25 @@ def ping(n: int):
         pub.publish(UInt64(data=state["k"]))
 
     sub = node.create_subscription(UInt64, "/pong", on_pong, DATA_QOS)
+    gate = {"since": None, "started": False}
+
+    def on_timer():   # start like the plant does: from a timer, once both ends are matched
+        if gate["started"]:
+            return
+        if sub.get_publisher_count() < 1 or pub.get_subscription_count() < 1:
+            gate["since"] = None
+            return
+        gate["since"] = gate["since"] or time.monotonic()
+        if time.monotonic() - gate["since"] > 0.3:
+            gate["started"] = True
+            pub.publish(UInt64(data=0))
+
+    node.create_timer(0.02, on_timer)
     ex = make_executor()
     ex.add_node(node)
-    t_end = time.monotonic() + 30
-    while (sub.get_publisher_count() < 1 or pub.get_subscription_count() < 1) and time.monotonic() < t_end:
-        ex.spin_once(timeout_sec=0.05)
-    time.sleep(0.2)
-    pub.publish(UInt64(data=0))
-    ex.spin_until_future_complete(done, timeout_sec=30)
+    t_end = time.monotonic() + 60
+    while not done.done() and time.monotonic() < t_end:
+        ex.spin_once(timeout_sec=0.1)
     dt = time.perf_counter() - state["t0"]
     print(f"PINGPONG {n / dt:.1f} round_trips_per_s")
 

@@ -1,0 +1,104 @@
+"""``make bench``: the lock-step loop's speed beside its floor, measured in one run.
+
+1. Floor: a bare two-process rclpy ping-pong (same QoS as the nodes, rclpy's standard
+   executor).
+2. The full system (plant, ADCS, disturbance, recorder as processes) in lock-step at
+   10 Hz (step 0.1 s) and 100 Hz (step 0.01 s) control, on the paper's closed-loop scenario.
+Prints sim seconds per wall second, steps per second, and the loop's step rate as a fraction
+of the ping-pong round-trip rate. Also the pure-library costs that bound the loop.
+"""
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT / "src" / "marsis_sim"), str(ROOT / "src" / "marsis_adcs")]
+
+
+def pingpong(n: int = 5000) -> float:
+    from marsis_sim.launch import acquire_domain_id
+    dom, lock = acquire_domain_id()
+    # rclpy's standard SingleThreadedExecutor on both ends: the plain rclpy floor
+    env = dict(os.environ, ROS_DOMAIN_ID=str(dom), MARSIS_EXECUTOR="single")
+    pong = subprocess.Popen([sys.executable, "-m", "benchmarks.pingpong", "pong"], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        out = subprocess.run([sys.executable, "-m", "benchmarks.pingpong", "ping", str(n)], cwd=ROOT,
+                             env=env, capture_output=True, text=True, timeout=120).stdout
+    finally:
+        os.killpg(pong.pid, 9)
+        pong.wait()
+        lock.close()
+    return float(re.search(r"PINGPONG ([\d.]+)", out).group(1))
+
+
+def loop(step_s: float, duration_s: float) -> tuple[float, int]:
+    from marsis_sim.launch import Scenario, run_scenario
+    sc = yaml.safe_load((ROOT / "ros_ws/scenarios/paper_closed_loop.yaml").read_text())
+    sc.update(name=f"bench_{int(round(1 / step_s))}hz", step_s=step_s, duration_s=duration_s,
+              params_dir=str(ROOT / "ros_ws/config"))
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "s.yaml"
+        f.write_text(yaml.safe_dump(sc))
+        res = run_scenario(Scenario.load(f, Path(tmp) / "bags"), quiet=True)
+        if res.code:
+            raise SystemExit(f"benchmark run failed: {res.message}")
+        log = (res.bag_dir / "launch" / "plant.log").read_text()
+    m = re.search(r"run complete: (\d+) steps, ([\d.]+) s simulated in ([\d.]+) s wall", log)
+    steps, sim, wall = int(m.group(1)), float(m.group(2)), float(m.group(3))
+    return sim / wall, steps / wall
+
+
+def library_costs() -> dict:
+    from marsis_adcs.allocation import WheelConfig, allocate
+    from marsis_adcs.config import load_params_file
+    from marsis_adcs.control_law import NadirHoldLaw
+    from marsis_sim.params import deep_update, node_parameters
+    from marsis_sim.plant_model import PlantModel
+    p: dict = {}
+    for f in ("timing", "spacecraft", "orbit", "plant"):
+        deep_update(p, node_parameters(ROOT / f"ros_ws/config/{f}.yaml", "plant"))
+    model = PlantModel(p)
+    a: dict = {}
+    for f in ("spacecraft", "adcs"):
+        for k, v in load_params_file(ROOT / f"ros_ws/config/{f}.yaml").items():
+            a[k] = {**a.get(k, {}), **v} if isinstance(v, dict) else v
+    law, wheels = NadirHoldLaw.from_dict(a), WheelConfig.from_dict(a)
+    n = 2000
+    t = time.perf_counter()
+    for _ in range(n):
+        model.step(0.01, np.zeros(3), np.array([0, 0, 0.33]))
+        model.outputs()
+    t_plant = (time.perf_counter() - t) / n
+    t = time.perf_counter()
+    for _ in range(n):
+        out = law.compute(np.array([1e-4, 2e-4, 3e-4, 1.0]) / np.linalg.norm([1e-4, 2e-4, 3e-4, 1.0]),
+                          np.array([0, 0, 1.2e-3]), 1.2e-3, 0.0)
+        allocate(wheels, out.torque_body_nm, np.zeros(3), 0.01)
+    t_adcs = (time.perf_counter() - t) / n
+    return {"plant model step+outputs [us]": t_plant * 1e6, "adcs law+allocation [us]": t_adcs * 1e6}
+
+
+def main():
+    print("MARSIS benchmarks (one run, side by side; machine load affects all alike)")
+    for k, v in library_costs().items():
+        print(f"  {k:<34}: {v:8.1f}")
+    pp = pingpong()
+    print(f"  ping-pong floor                   : {pp:8.1f} round trips/s")
+    for step_s, dur in ((0.1, 200.0), (0.01, 30.0)):
+        rt, rate = loop(step_s, dur)
+        print(f"  loop {int(round(1 / step_s)):>3} Hz control, full system : {rate:8.1f} steps/s, "
+              f"{rt:7.2f} sim s per wall s, {rate / pp:5.2f} of ping-pong")
+
+
+if __name__ == "__main__":
+    main()
