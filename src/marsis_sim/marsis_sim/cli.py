@@ -2,6 +2,8 @@
 
     marsis launch SCENARIO.yaml [--out DIR] [--domain-id N]   run a scenario, print a summary
     marsis summary BAG_DIR                                     summary of a recorded bag
+    marsis modes [--json FILE] [--params FILE]                 boom modes beside Tables 1-2
+    marsis calibrate [--out FILE]                              fit the booms to Table 2
 """
 from __future__ import annotations
 
@@ -39,6 +41,14 @@ def main(argv=None) -> int:
     p = sub.add_parser("summary", help="print the summary of a recorded bag")
     p.add_argument("bag")
     p.set_defaults(fn=cmd_summary)
+    from .structure.report import cmd_calibrate, cmd_modes
+    p = sub.add_parser("modes", help="Table 1 and the calibrated booms' modes beside Table 2")
+    p.add_argument("--json", help="also write {'dipole': [...Hz], 'monopole': [...Hz]} here")
+    p.add_argument("--params", help="boom parameter file (default: ros_ws/config/booms_calibrated.yaml)")
+    p.set_defaults(fn=cmd_modes)
+    p = sub.add_parser("calibrate", help="fit the boom models to Table 2, write booms_calibrated.yaml")
+    p.add_argument("--out", help="output file (default: ros_ws/config/booms_calibrated.yaml)")
+    p.set_defaults(fn=cmd_calibrate)
     a = ap.parse_args(argv)
     try:
         return a.fn(a)

@@ -1,0 +1,1 @@
+"""Structural dynamics of the MARSIS booms (pure numpy/scipy, no ROS)."""

@@ -1,0 +1,255 @@
+"""A MARSIS boom as a serial chain of hinged Bernoulli-Euler segments (paper eqs. 9-15).
+
+Each of the ``n_segments`` segments is a uniform beam mesh with its own nodes. Segment i's
+last node and segment i+1's first node are joined by an ideal spherical joint (equal
+translations) carrying a rotational spring about each axis (torsion about x, bending about y
+and z). The first node of segment 1 is joined to the base (the bus, fixed here) by a
+spherical joint with the root springs. Boom axes: x along the boom from root to tip, y and z
+transverse; ``k_about_y`` resists rotation about y (deflection along z), ``k_about_z``
+rotation about z (deflection along y).
+
+Two independent formulations give the same model:
+
+* :func:`constrained_model` - the paper's: block-diagonal unconstrained ``M_t``, ``K_t`` of all
+  segments (springs included, eq. 12), the constraint Jacobian ``Phi`` of the joints
+  (``Phi_ri = -1``, ``Phi_rj = +1``), and the reduced ``M_r = P2^T M_t P2``, ``K_r = P2^T K_t P2``
+  with ``P2`` the null space of ``Phi`` from its SVD (eqs. 13-15).
+* :func:`direct_model` - a classical assembly in which the joint nodes share their three
+  translational degrees of freedom (sparse matrices).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Mapping
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+
+from ..params import ParameterError, require
+from .beam import NDOF, Section, element_matrices
+
+
+@dataclass(frozen=True)
+class Springs:
+    """Rotational springs [N m/rad] about the boom's x (torsion), y and z axes."""
+
+    about_x: float
+    about_y: float
+    about_z: float
+
+    def array(self) -> np.ndarray:
+        return np.array([self.about_x, self.about_y, self.about_z])
+
+
+@dataclass(frozen=True)
+class BoomParams:
+    name: str
+    length_m: float
+    n_segments: int
+    elements_per_segment: int
+    section: Section
+    root: Springs
+    hinge: Springs
+    tip_mass_kg: float = 0.0
+
+    @property
+    def mass_kg(self) -> float:
+        return self.section.mass_per_length_kg_m * self.length_m + self.tip_mass_kg
+
+    def with_(self, **kw) -> "BoomParams":
+        return replace(self, **kw)
+
+    @classmethod
+    def from_dict(cls, p: Mapping, name: str) -> "BoomParams":
+        """Read ``booms.<name>`` (see ros_ws/config/booms.yaml for the fields and sources)."""
+        b = f"booms.{name}"
+        sec = Section.tube_from_stiffness(
+            require(p, f"{b}.EI_nm2", 1e-2, 1e7), require(p, f"{b}.tube_mean_radius_m", 1e-3, 0.5),
+            require(p, f"{b}.shear_to_youngs_ratio", 0.01, 1.0),
+            require(p, f"{b}.mass_per_length_kg_m", 1e-3, 10.0),
+            require(p, f"{b}.rotary_inertia", kind=bool, default=True),
+            require(p, f"{b}.EI_z_over_EI_y", 0.1, 10.0, default=1.0))
+        ratio = require(p, f"{b}.hinge.z_over_y_ratio", 0.01, 100.0)
+        ky = require(p, f"{b}.hinge.k_about_y_nm_per_rad", 1e-3, 1e9)
+        springs = lambda pre, kyy, kzz: Springs(require(p, f"{pre}.k_about_x_nm_per_rad", 1e-3, 1e9), kyy, kzz)  # noqa: E731
+        nseg = require(p, f"{b}.n_segments", 1, 1000, kind=int)
+        return cls(name, require(p, f"{b}.length_m", 0.01, 1000.0), nseg,
+                   require(p, f"{b}.elements_per_segment", 1, 1000, kind=int), sec,
+                   springs(f"{b}.root", require(p, f"{b}.root.k_about_y_nm_per_rad", 1e-3, 1e9),
+                           require(p, f"{b}.root.k_about_z_nm_per_rad", 1e-3, 1e9)),
+                   springs(f"{b}.hinge", ky, ratio * ky),
+                   require(p, f"{b}.tip_mass_kg", 0.0, 100.0, default=0.0))
+
+
+@dataclass
+class ConstrainedModel:
+    """The paper's formulation. ``P2`` (n_t x n_r) maps reduced to segment coordinates."""
+
+    M_t: np.ndarray
+    K_t: np.ndarray
+    Phi: np.ndarray
+    P1: np.ndarray
+    P2: np.ndarray
+    M_r: np.ndarray
+    K_r: np.ndarray
+    node_x_m: np.ndarray       # position along the boom of every segment node (n_t / 6)
+
+
+def _segment_layout(p: BoomParams):
+    ne = p.elements_per_segment
+    le = p.length_m / p.n_segments / ne
+    nodes_per_seg = ne + 1
+    x = np.concatenate([i * p.length_m / p.n_segments + le * np.arange(nodes_per_seg)
+                        for i in range(p.n_segments)])
+    return ne, le, nodes_per_seg, x
+
+
+def _add_spring(K: np.ndarray, i_rot: int, j_rot: int | None, k: np.ndarray) -> None:
+    """Rotational springs between the rotation dofs starting at i_rot and j_rot (None: ground)."""
+    for a in range(3):
+        K[i_rot + a, i_rot + a] += k[a]
+        if j_rot is not None:
+            K[j_rot + a, j_rot + a] += k[a]
+            K[i_rot + a, j_rot + a] -= k[a]
+            K[j_rot + a, i_rot + a] -= k[a]
+
+
+def constrained_model(p: BoomParams, root: str = "spring") -> ConstrainedModel:
+    """Unconstrained segments + joint constraints, reduced by the SVD null space.
+
+    ``root``: ``"spring"`` (spherical joint with root springs), ``"clamped"`` (all six root
+    dofs fixed) or ``"free"`` (nothing at the root: a free-free chain).
+    """
+    ne, le, nps, x = _segment_layout(p)
+    nseg = p.n_segments
+    n_t = nseg * nps * NDOF
+    M_t = np.zeros((n_t, n_t))
+    K_t = np.zeros((n_t, n_t))
+    ke, me = element_matrices(le, p.section)
+    for s in range(nseg):
+        for e in range(ne):
+            sl = slice((s * nps + e) * NDOF, (s * nps + e) * NDOF + 12)
+            K_t[sl, sl] += ke
+            M_t[sl, sl] += me
+    rows = []
+    for s in range(nseg - 1):            # hinge between segment s (last node) and s+1 (first)
+        a = (s * nps + nps - 1) * NDOF
+        b = ((s + 1) * nps) * NDOF
+        _add_spring(K_t, a + 3, b + 3, p.hinge.array())
+        for d in range(3):
+            r = np.zeros(n_t)
+            r[a + d], r[b + d] = -1.0, 1.0
+            rows.append(r)
+    if root in ("spring", "clamped"):
+        for d in range(3 if root == "spring" else 6):
+            r = np.zeros(n_t)
+            r[d] = 1.0
+            rows.append(r)
+        if root == "spring":
+            _add_spring(K_t, 3, None, p.root.array())
+    elif root != "free":
+        raise ValueError(f"root must be 'spring', 'clamped' or 'free', got {root!r}")
+    if p.tip_mass_kg:
+        tip = (nseg * nps - 1) * NDOF
+        M_t[tip:tip + 3, tip:tip + 3] += p.tip_mass_kg * np.eye(3)
+    Phi = np.array(rows) if rows else np.zeros((0, n_t))
+    if Phi.shape[0]:
+        _, sv, Vt = np.linalg.svd(Phi)
+        rank = int(np.sum(sv > sv.max() * 1e-12))
+        P1, P2 = Vt[:rank].T, Vt[rank:].T
+    else:
+        P1, P2 = np.zeros((n_t, 0)), np.eye(n_t)
+    return ConstrainedModel(M_t, K_t, Phi, P1, P2, P2.T @ M_t @ P2, P2.T @ K_t @ P2, x)
+
+
+def direct_model(p: BoomParams, root: str = "spring") -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """Independent sparse assembly: joint nodes share their translations, each side keeps
+    its own rotations; fixed root translations (and rotations if clamped) are removed."""
+    ne, le, nps, _ = _segment_layout(p)
+    nseg = p.n_segments
+    # dof map: for every segment node, 6 global indices
+    idx = np.zeros((nseg, nps, NDOF), dtype=int)
+    nxt = 0
+    for s in range(nseg):
+        for j in range(nps):
+            if j == 0 and s > 0:
+                idx[s, 0, :3] = idx[s - 1, nps - 1, :3]          # shared translations
+                idx[s, 0, 3:] = np.arange(nxt, nxt + 3)
+                nxt += 3
+            else:
+                idx[s, j] = np.arange(nxt, nxt + NDOF)
+                nxt += NDOF
+    ke, me = element_matrices(le, p.section)
+    rows, cols, kv, mv = [], [], [], []
+    for s in range(nseg):
+        for e in range(ne):
+            g = np.concatenate([idx[s, e], idx[s, e + 1]])
+            rows.append(np.repeat(g, 12))
+            cols.append(np.tile(g, 12))
+            kv.append(ke.ravel())
+            mv.append(me.ravel())
+
+    def spring(i, j, k):
+        for a in range(3):
+            if j is None:
+                rows.append([i[a]]), cols.append([i[a]]), kv.append([k[a]]), mv.append([0.0])
+            else:
+                rows.append([i[a], j[a], i[a], j[a]]), cols.append([i[a], j[a], j[a], i[a]])
+                kv.append([k[a], k[a], -k[a], -k[a]]), mv.append([0.0] * 4)
+
+    for s in range(nseg - 1):
+        spring(idx[s, nps - 1, 3:], idx[s + 1, 0, 3:], p.hinge.array())
+    if root == "spring":
+        spring(idx[0, 0, 3:], None, p.root.array())
+    if p.tip_mass_kg:
+        t = idx[nseg - 1, nps - 1, :3]
+        rows.append(t), cols.append(t), kv.append([0.0] * 3), mv.append([p.tip_mass_kg] * 3)
+    r, c = np.concatenate(rows), np.concatenate(cols)
+    K = sp.coo_matrix((np.concatenate(kv), (r, c)), shape=(nxt, nxt)).tocsr()
+    M = sp.coo_matrix((np.concatenate(mv), (r, c)), shape=(nxt, nxt)).tocsr()
+    fixed = {"spring": idx[0, 0, :3], "clamped": idx[0, 0], "free": np.array([], int)}[root]
+    keep = np.setdiff1d(np.arange(nxt), fixed)
+    return K[keep][:, keep], M[keep][:, keep]
+
+
+#: Shift [rad^2/s^2] that makes K + SHIFT M positive definite also for free-free models;
+#: well below the lowest flexible mode of interest (1 mHz).
+SHIFT = (2 * np.pi * 1e-3) ** 2
+
+
+def low_modes(K: np.ndarray, M: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``n`` lowest eigenpairs of ``K v = lam M v`` with high *relative* accuracy.
+
+    A boom's spectrum spans ~10 decades (axial modes far above the 0.07 Hz fundamental), and a
+    backward-stable solver's error scales with the largest eigenvalue. Solving the inverse
+    problem ``M v = mu (K + s M) v`` puts the lowest modes at the top (``mu = 1/(lam + s)``),
+    where the error is relative to them.
+    """
+    n = min(n, K.shape[0])
+    mu, v = sla.eigh(M, K + SHIFT * M, subset_by_index=(K.shape[0] - n, K.shape[0] - 1))
+    lam = 1.0 / mu[::-1] - SHIFT
+    v = v[:, ::-1]
+    v /= np.sqrt(np.einsum("ij,ij->j", v, M @ v))        # mass-normalise
+    return lam, v
+
+
+def frequencies_hz(K, M, n_modes: int = 20, sparse: bool = False) -> np.ndarray:
+    """The ``n_modes`` lowest natural frequencies [Hz], ascending (rigid-body modes ~0)."""
+    if sparse:
+        from scipy.sparse.linalg import eigsh
+        lam = eigsh(K, k=n_modes, M=M, sigma=-SHIFT, which="LM", return_eigenvectors=False)
+    else:
+        K = K.toarray() if sp.issparse(K) else K
+        M = M.toarray() if sp.issparse(M) else M
+        lam = low_modes(K, M, n_modes)[0]
+    return np.sqrt(np.clip(np.sort(lam), 0.0, None)) / (2 * np.pi)
+
+
+def check_params(p: BoomParams) -> None:
+    """Physical sanity of a parameter set (raises ParameterError naming the field)."""
+    s = p.section
+    for name, v in (("EI_y_nm2", s.EI_y_nm2), ("EI_z_nm2", s.EI_z_nm2), ("GJ_nm2", s.GJ_nm2),
+                    ("EA_n", s.EA_n), ("mass_per_length_kg_m", s.mass_per_length_kg_m)):
+        if not (np.isfinite(v) and v > 0):
+            raise ParameterError(f"boom {p.name}: {name} must be finite and > 0, got {v}")

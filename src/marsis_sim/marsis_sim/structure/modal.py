@@ -1,0 +1,101 @@
+"""Modal analysis of a boom about its root: frequencies, mass-normalised shapes, effective
+modal masses and participation factors (for the hybrid-coordinate coupling to the bus).
+
+With the base (bus) moving rigidly by ``r`` (3 translations of the root point and 3 rotations
+about it, boom axes) and the boom deflecting by ``q`` relative to it, the physical motion is
+``D r + phi eta``. Then ``L = phi^T M D`` (modes x 6) are the participation factors (the
+paper's coupling term ``phi^T M_er``), ``L**2`` the effective modal masses and inertias, and
+``D^T M D`` the rigid mass properties of the boom about the root.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from .beam import NDOF
+from .boom import BoomParams, constrained_model, low_modes
+
+DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")
+KINDS = ("axial", "bending_y", "bending_z", "torsion")
+
+
+@dataclass
+class Modes:
+    frequencies_hz: np.ndarray      # ascending
+    shapes: np.ndarray              # n_t x n_modes, mass-normalised: shapes^T M_t shapes = I
+    participation: np.ndarray       # n_modes x 6 (x, y, z [sqrt(kg)], rx, ry, rz [sqrt(kg) m])
+    effective_mass: np.ndarray      # participation**2: kg for x,y,z; kg m^2 for rotations
+    rigid_mass: np.ndarray          # 6 x 6, D^T M D about the root
+    kind: list[str]                 # dominant motion of each mode (see KINDS)
+
+    @property
+    def effective_mass_fraction(self) -> np.ndarray:
+        return self.effective_mass / np.diag(self.rigid_mass)
+
+
+def rigid_body_field(node_x_m: np.ndarray) -> np.ndarray:
+    """n_t x 6: nodal displacements for unit root translations and rotations (boom axes)."""
+    n = node_x_m.size
+    D = np.zeros((n * NDOF, 6))
+    for i, x in enumerate(node_x_m):
+        r = np.array([x, 0.0, 0.0])
+        b = i * NDOF
+        D[b:b + 3, 0:3] = np.eye(3)
+        for j in range(3):
+            e = np.eye(3)[j]
+            D[b:b + 3, 3 + j] = np.cross(e, r)
+            D[b + 3 + j, 3 + j] = 1.0
+    return D
+
+
+def classify(shape: np.ndarray, M_t: np.ndarray) -> str:
+    """Dominant motion of a mode, by its share of modal mass in each kind of dof."""
+    e = shape * (M_t @ shape)
+    dof = np.arange(shape.size) % NDOF
+    share = [e[dof == 0].sum(), e[(dof == 1) | (dof == 5)].sum(), e[(dof == 2) | (dof == 4)].sum(),
+             e[dof == 3].sum()]
+    return KINDS[int(np.argmax(share))]
+
+
+def boom_modes(p: BoomParams, n_modes: int = 20, root: str = "spring") -> Modes:
+    """The ``n_modes`` lowest modes of a boom on its root joint (the bus held fixed)."""
+    cm = constrained_model(p, root)
+    n = min(n_modes, cm.K_r.shape[0])
+    lam, vr = low_modes(cm.K_r, cm.M_r, n)
+    phi = cm.P2 @ vr
+    D = rigid_body_field(cm.node_x_m)
+    L = phi.T @ cm.M_t @ D
+    f = np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi)
+    return Modes(f, phi, L, L**2, D.T @ cm.M_t @ D, [classify(phi[:, i], cm.M_t) for i in range(n)])
+
+
+def fe_mode_coefficients(n_elements: int, root: str = "clamped", n: int = 4,
+                         kappa: float = 0.0, tip_mass_ratio: float = 0.0) -> np.ndarray:
+    """``lambda_J = sqrt(omega_J)`` of the x-y bending of a uniform Bernoulli-Euler beam with
+    L = EI = m = 1, meshed with ``n_elements`` of :func:`beam.element_matrices` (the planar
+    dofs u_y, theta_z of the assembled 3-D mesh).
+
+    ``root``: ``"clamped"``, ``"free"`` (the two rigid-body modes dropped) or ``"spring"``
+    (pinned, rotational spring ``kappa = k L / EI``); ``tip_mass_ratio = M_tip / (m L)``.
+    """
+    from .beam import Section, uniform_mesh
+    sec = Section(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0)
+    K, M = uniform_mesh(1.0, n_elements, sec)
+    planar = np.sort(np.concatenate([np.arange(1, K.shape[0], NDOF), np.arange(5, K.shape[0], NDOF)]))
+    K, M = K[np.ix_(planar, planar)], M[np.ix_(planar, planar)]
+    M[-2, -2] += tip_mass_ratio
+    if root == "clamped":
+        keep = np.arange(2, K.shape[0])
+    elif root == "spring":
+        K[1, 1] += kappa
+        keep = np.arange(1, K.shape[0])
+    elif root == "free":
+        keep = np.arange(K.shape[0])
+    else:
+        raise ValueError(f"root must be clamped, spring or free, got {root!r}")
+    lam = low_modes(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], n + 2)[0]
+    if root == "free":
+        lam = lam[2:]
+    return np.sqrt(np.sqrt(np.clip(lam[:n], 0.0, None)))

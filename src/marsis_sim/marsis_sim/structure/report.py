@@ -1,0 +1,128 @@
+"""``marsis modes`` and ``marsis calibrate``: the boom models beside the paper's Table 2.
+
+``marsis calibrate`` fits the free parameters of each boom (see :mod:`.calibration`) starting
+from ``ros_ws/config/booms.yaml`` and writes ``ros_ws/config/booms_calibrated.yaml``;
+``marsis modes`` prints Table 1 (analytic and finite-element) and the calibrated booms' 20
+modes beside Table 2, and with ``--json FILE`` writes ``{"dipole": [...], "monopole": [...]}``.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..params import config_dir, load_yaml, node_parameters
+from . import analytic
+from .boom import BoomParams
+from .calibration import CalibrationResult, calibrate
+from .modal import boom_modes, fe_mode_coefficients
+
+BOOMS = ("dipole", "monopole")
+FREE = {"dipole": ("EI_nm2", "hinge_k_about_y", "hinge_k_about_z", "mass_per_length"),
+        "monopole": ("EI_nm2", "hinge_k_about_y", "hinge_k_about_z", "mass_per_length", "root_scale")}
+
+
+def reference() -> dict:
+    return load_yaml(config_dir() / "paper_reference.yaml")
+
+
+def load_booms(path: Path | None = None) -> dict[str, BoomParams]:
+    path = path or config_dir() / "booms_calibrated.yaml"
+    p = node_parameters(path, "plant")
+    return {n: BoomParams.from_dict(p, n) for n in BOOMS}
+
+
+def table1_text(n_elements: int = 40) -> str:
+    """Table 1 from the frequency equations and from the finite elements (uniform beam)."""
+    ref = reference()["table1_mode_coefficients"]
+    fe_cf = fe_mode_coefficients(n_elements, "clamped")
+    fe_ff = fe_mode_coefficients(n_elements, "free")
+    rows = ["Table 1: mode coefficients a_J (f_J = a_J^2/L^2 sqrt(EI/m))",
+            f"{'J':>2} {'paper C-F':>10} {'roots C-F':>12} {'FE C-F':>12} {'paper F-F':>10} {'roots F-F':>12} {'FE F-F':>12}"]
+    cf, ff = analytic.clamped_free(4), analytic.free_free(4)
+    for j in range(4):
+        rows.append(f"{j + 1:>2} {ref['fixed_free'][j]:>10.4f} {cf[j]:>12.8f} {fe_cf[j]:>12.8f} "
+                    f"{ref['free_free'][j]:>10.4f} {ff[j]:>12.8f} {fe_ff[j]:>12.8f}")
+    rows.append(f"(FE: {n_elements} elements, Bernoulli-Euler, consistent mass)")
+    return "\n".join(rows)
+
+
+def table2_text(booms: dict[str, BoomParams]) -> str:
+    t2 = reference()["table2_frequencies_hz"]
+    rows = ["Table 2: boom frequencies [Hz], calibrated model vs paper"]
+    res = {}
+    for name in BOOMS:
+        m = boom_modes(booms[name], 20)
+        res[name] = (m.frequencies_hz, np.array(t2[name]), m.kind)
+    rows.append(f"{'mode':>4} | {'dipole':>10} {'paper':>10} {'err':>7} {'kind':<9} | "
+                f"{'monopole':>10} {'paper':>10} {'err':>7} {'kind':<9}")
+    for i in range(20):
+        cells = []
+        for name in BOOMS:
+            f, t, k = res[name]
+            cells.append(f"{f[i]:>10.5g} {t[i]:>10.5g} {100 * (f[i] / t[i] - 1):>+6.2f}% {k[i]:<9}")
+        rows.append(f"{i + 1:>4} | " + " | ".join(cells))
+    for name in BOOMS:
+        f, t, _ = res[name]
+        e = f / t - 1
+        rows.append(f"{name}: RMS relative error over 20 modes {100 * np.sqrt(np.mean(e**2)):.2f}%, "
+                    f"first two {100 * e[0]:+.2f}% {100 * e[1]:+.2f}%")
+    return "\n".join(rows)
+
+
+def modes_json(booms: dict[str, BoomParams]) -> dict:
+    return {n: boom_modes(booms[n], 20).frequencies_hz.tolist() for n in BOOMS}
+
+
+def calibrated_yaml(results: dict[str, CalibrationResult], base: Path) -> str:
+    """The calibrated parameter file: the nominal file with the fitted values written in."""
+    data = yaml.safe_load(base.read_text())
+    booms = data["/**"]["ros__parameters"]["booms"]
+    for name, r in results.items():
+        b, p = booms[name], r.params
+        b["EI_nm2"] = float(p.section.EI_y_nm2)
+        b["mass_per_length_kg_m"] = float(p.section.mass_per_length_kg_m)
+        b["hinge"]["k_about_y_nm_per_rad"] = float(p.hinge.about_y)
+        b["hinge"]["z_over_y_ratio"] = float(p.hinge.about_z / p.hinge.about_y)
+        b["root"]["k_about_y_nm_per_rad"] = float(p.root.about_y)
+        b["root"]["k_about_z_nm_per_rad"] = float(p.root.about_z)
+    head = ("# Calibrated MARSIS boom parameters, written by `marsis calibrate` from booms.yaml.\n"
+            "# Fitted (bounded least squares to Table 2): " +
+            "; ".join(f"{n}: " + ", ".join(f"{k}={v:.6g}" for k, v in r.values.items())
+                      for n, r in results.items()) +
+            ".\n# RMS relative error over 20 modes: " +
+            ", ".join(f"{n} {100 * r.rms_relative_error:.2f}%" for n, r in results.items()) +
+            ". Every other value and its source: see booms.yaml.\n")
+    return head + yaml.safe_dump(data, sort_keys=False)
+
+
+def run_calibration(out: Path | None = None) -> dict[str, CalibrationResult]:
+    base = config_dir() / "booms.yaml"
+    p = node_parameters(base, "plant")
+    t2 = reference()["table2_frequencies_hz"]
+    results = {n: calibrate(BoomParams.from_dict(p, n), t2[n], FREE[n]) for n in BOOMS}
+    (out or config_dir() / "booms_calibrated.yaml").write_text(calibrated_yaml(results, base))
+    return results
+
+
+def cmd_modes(a) -> int:
+    booms = load_booms(Path(a.params) if a.params else None)
+    if a.json:
+        Path(a.json).write_text(json.dumps(modes_json(booms)))
+        print(f"wrote {a.json}")
+    print(table1_text())
+    print()
+    print(table2_text(booms))
+    return 0
+
+
+def cmd_calibrate(a) -> int:
+    out = Path(a.out) if a.out else None
+    results = run_calibration(out)
+    for n, r in results.items():
+        print(f"{n}: " + ", ".join(f"{k} = {v:.6g}" for k, v in r.values.items()))
+    print(table2_text({n: r.params for n, r in results.items()}))
+    print(f"wrote {out or config_dir() / 'booms_calibrated.yaml'}")
+    return 0

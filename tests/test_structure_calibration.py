@@ -1,0 +1,59 @@
+"""Calibrated booms against Table 2, the calibration itself, and `marsis modes --json`."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from marsis_sim.params import load_yaml, node_parameters
+from marsis_sim.structure.boom import BoomParams
+from marsis_sim.structure.calibration import BOUNDS, calibrate
+from marsis_sim.structure.modal import boom_modes
+from marsis_sim.structure.report import FREE, load_booms
+
+from conftest import CONFIG, ROOT
+
+TABLE2 = load_yaml(CONFIG / "paper_reference.yaml")["table2_frequencies_hz"]
+
+
+@pytest.mark.parametrize("name", ["dipole", "monopole"])
+def test_calibrated_first_pair_within_one_percent(name):
+    b = load_booms(CONFIG / "booms_calibrated.yaml")[name]
+    f = boom_modes(b, 20).frequencies_hz
+    err = f / np.array(TABLE2[name]) - 1
+    assert np.all(np.abs(err[:2]) < 0.01), err[:2]
+    # the whole column: the residual this model family leaves (see the issue note)
+    assert np.sqrt(np.mean(err**2)) < 0.20
+    assert np.all(np.diff(f) > 0)
+
+
+def test_calibration_improves_on_nominal_and_stays_in_bounds():
+    p = node_parameters(CONFIG / "booms.yaml", "plant")
+    b = BoomParams.from_dict(p, "dipole")
+    nominal = boom_modes(b, 20).frequencies_hz / np.array(TABLE2["dipole"]) - 1
+    r = calibrate(b, TABLE2["dipole"], FREE["dipole"])
+    assert r.rms_relative_error < np.sqrt(np.mean(nominal**2))
+    assert np.all(np.abs(r.relative_error[:2]) < 0.01)
+    for k, v in r.values.items():
+        lo, hi = BOUNDS[k]
+        assert lo * (1 - 1e-9) <= v <= hi * (1 + 1e-9), k
+    # the shipped calibrated file is what this fit gives
+    shipped = load_booms(CONFIG / "booms_calibrated.yaml")["dipole"]
+    np.testing.assert_allclose(boom_modes(shipped, 20).frequencies_hz, r.model_hz, rtol=1e-6)
+
+
+def test_modes_cli_writes_json(tmp_path):
+    out = tmp_path / "modes.json"
+    res = subprocess.run([sys.executable, "-m", "marsis_sim.cli", "modes", "--json", str(out)],
+                         cwd=ROOT, capture_output=True, text=True, timeout=120,
+                         env={**__import__("os").environ,
+                              "PYTHONPATH": f"{ROOT / 'src/marsis_sim'}:" + __import__("os").environ.get("PYTHONPATH", "")})
+    assert res.returncode == 0, res.stderr
+    data = json.loads(out.read_text())
+    assert set(data) == {"dipole", "monopole"}
+    for name in data:
+        f = np.array(data[name])
+        assert f.size == 20 and np.all(np.diff(f) > 0)
+        assert f[0] == pytest.approx(TABLE2[name][0], rel=0.01)
+    assert "Table 1" in res.stdout and "Table 2" in res.stdout and "RMS relative error" in res.stdout

@@ -1,0 +1,97 @@
+"""The hinged chain: SVD null-space reduction vs an independent direct assembly, the 3-D
+chain against analytic limits, and modal participation about the root."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+from marsis_sim.params import ParameterError, node_parameters
+from marsis_sim.structure import analytic
+from marsis_sim.structure.beam import Section
+from marsis_sim.structure.boom import (BoomParams, Springs, constrained_model, direct_model,
+                                       frequencies_hz)
+from marsis_sim.structure.modal import boom_modes
+
+from conftest import CONFIG
+
+
+def booms(name, **kw):
+    p = node_parameters(CONFIG / "booms_calibrated.yaml", "plant")
+    return replace(BoomParams.from_dict(p, name), **kw)
+
+
+@pytest.mark.parametrize("name", ["dipole", "monopole"])
+def test_svd_reduction_equals_direct_assembly(name):
+    b = booms(name)
+    cm = constrained_model(b)
+    f_svd = frequencies_hz(cm.K_r, cm.M_r, 30)
+    K, M = direct_model(b)
+    f_dir = frequencies_hz(K, M, 30)
+    np.testing.assert_allclose(f_svd, f_dir, rtol=1e-9)
+    # the sparse shift-invert solver gives the same spectrum
+    np.testing.assert_allclose(frequencies_hz(K, M, 20, sparse=True), f_dir[:20], rtol=1e-9)
+
+
+def test_null_space_properties():
+    cm = constrained_model(booms("dipole"))
+    n_t = cm.M_t.shape[0]
+    assert cm.Phi.shape == (3 * 12 + 3, n_t)              # 12 hinges + root, 3 rows each
+    assert np.abs(cm.Phi @ cm.P2).max() < 1e-13            # P2 spans the admissible motions
+    np.testing.assert_allclose(cm.P2.T @ cm.P2, np.eye(cm.P2.shape[1]), atol=1e-12)
+    assert np.linalg.matrix_rank(cm.Phi @ cm.P1) == cm.P1.shape[1]   # Phi P1 invertible
+    assert cm.P2.shape[1] == n_t - cm.Phi.shape[0]
+
+
+def test_chain_of_stiff_hinges_is_the_continuous_beam():
+    # a 3-D 13-segment chain with rigid hinges and a clamped root = uniform cantilever
+    sec = Section.tube_from_stiffness(300.0, 0.0125, 0.25, 0.1, rotary_inertia=False)
+    b = BoomParams("t", 20.0, 13, 4, sec, Springs(1e9, 1e9, 1e9), Springs(1e9, 1e9, 1e9))
+    m = boom_modes(b, 8, root="clamped")
+    bend = [f for f, k in zip(m.frequencies_hz, m.kind) if k == "bending_y"][:3]
+    exact = analytic.frequency_hz(analytic.clamped_free(3), 20.0, 300.0, 0.1)
+    np.testing.assert_allclose(bend, exact, rtol=1e-5)
+    # and soft root springs about z on the 3-D chain follow the spring-root equation
+    kz = 100.0
+    b2 = replace(b, root=Springs(1e9, 1e9, kz))
+    m2 = boom_modes(b2, 8)
+    bend2 = [f for f, k in zip(m2.frequencies_hz, m2.kind) if k == "bending_y"][:3]
+    exact2 = analytic.frequency_hz(analytic.spring_root_free(kz * 20.0 / 300.0, 3), 20.0, 300.0, 0.1)
+    np.testing.assert_allclose(bend2, exact2, rtol=1e-5)
+
+
+def test_modes_are_mass_normalised_and_participation_is_consistent():
+    b = booms("dipole")
+    cm = constrained_model(b)
+    m = boom_modes(b, cm.K_r.shape[0])                     # all modes
+    np.testing.assert_allclose(m.shapes[:, :20].T @ cm.M_t @ m.shapes[:, :20], np.eye(20), atol=1e-10)
+    assert m.rigid_mass[0, 0] == pytest.approx(b.mass_kg, rel=1e-12)
+    # inertia of the boom about its root, transverse: m L^3 / 3 (+ the thin tube's rotary part)
+    assert m.rigid_mass[5, 5] == pytest.approx(b.section.mass_per_length_kg_m * 20.0**3 / 3, rel=1e-6)
+    # complete set: effective masses add up to the rigid mass less what the fixed root node carries
+    total = m.effective_mass.sum(axis=0)
+    assert np.all(total <= np.diag(m.rigid_mass) * (1 + 1e-9))
+    assert total[1] / m.rigid_mass[1, 1] > 0.98 and total[5] / m.rigid_mass[5, 5] > 0.9999
+    # the first bending pair carries most of the transverse mass, in its own plane only
+    frac = m.effective_mass_fraction
+    assert frac[0, 1] > 0.5 and frac[0, 2] < 1e-12 and frac[1, 2] > 0.5
+
+
+def test_cantilever_effective_mass_fractions():
+    # uniform clamped cantilever: 61.31 %, 18.83 %, 6.47 % of the mass in its first three modes
+    sec = Section.tube_from_stiffness(300.0, 0.0125, 0.25, 0.1, rotary_inertia=False)
+    b = BoomParams("t", 20.0, 1, 80, sec, Springs(1, 1, 1), Springs(1, 1, 1))
+    m = boom_modes(b, 12, root="clamped")
+    fy = [fr for fr, k in zip(m.effective_mass_fraction[:, 1], m.kind) if k == "bending_y"]
+    np.testing.assert_allclose(fy[:3], [0.6131, 0.1883, 0.0647], atol=2e-4)
+
+
+def test_bad_boom_parameters_name_the_field():
+    p = node_parameters(CONFIG / "booms.yaml", "plant")
+    p["booms"]["dipole"]["EI_nm2"] = -5.0
+    with pytest.raises(ParameterError, match=r"booms.dipole.EI_nm2.*allowed range"):
+        BoomParams.from_dict(p, "dipole")
+    del p["booms"]["dipole"]["hinge"]["z_over_y_ratio"]
+    p["booms"]["dipole"]["EI_nm2"] = 300.0
+    with pytest.raises(ParameterError, match="booms.dipole.hinge.z_over_y_ratio"):
+        BoomParams.from_dict(p, "dipole")
