@@ -18,8 +18,8 @@
         tube_mean_radius_m: 0.0125
         shear_to_youngs_ratio: 0.25
         rotary_inertia: true
-        # [M][A][F] mass per length incl. the antenna conductor and fold hardware: 47 m of boom in a
-        # 12-17 kg instrument leaves ~0.1-0.25 kg/m once the electronics are counted.
+        # [M][A][F] mass per length of tube and antenna conductor: a 0.3 mm glass-fibre wall alone is
+        # 0.045 kg/m; 47 m of boom in a 12-17 kg instrument allows up to ~0.25 kg/m.
         mass_per_length_kg_m: 0.15
         # [F] bending stiffness of the tube between splices, both planes (round tube). For scale:
         # a 25 mm tube with a 0.5 mm wall of E = 20 GPa has EI = 61 N m^2, with 1 mm of 40 GPa 245.
@@ -33,6 +33,7 @@
           k_about_y_nm_per_rad: 3000.0 # [F] free parameter of the paper, tuned to the tests
           z_over_y_ratio: 2.6          # [P] splices 2.6 times stiffer in z than in y
           k_about_x_nm_per_rad: 1.0e+4 # [A] torsion through a splice: stiff
+          mass_kg: 0.02                # [A][F] fold hinge + latch hardware lumped at each splice
       monopole:
         length_m: 7.0                  # [P][M]
         n_segments: 13                 # [P]
@@ -51,3 +52,4 @@
           k_about_y_nm_per_rad: 3000.0 # [F]
           z_over_y_ratio: 2.6          # [P]
           k_about_x_nm_per_rad: 1.0e+4 # [A]
+          mass_kg: 0.02                # [A][F]

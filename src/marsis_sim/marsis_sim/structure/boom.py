@@ -1,6 +1,7 @@
 """A MARSIS boom as a serial chain of hinged Bernoulli-Euler segments (paper eqs. 9-15).
 
-Each of the ``n_segments`` segments is a uniform beam mesh with its own nodes. Segment i's
+Each of the ``n_segments`` segments is a uniform beam mesh with its own nodes; the fold-hinge
+hardware at each splice may carry a lumped mass. Segment i's
 last node and segment i+1's first node are joined by an ideal spherical joint (equal
 translations) carrying a rotational spring about each axis (torsion about x, bending about y
 and z). The first node of segment 1 is joined to the base (the bus, fixed here) by a
@@ -52,10 +53,12 @@ class BoomParams:
     root: Springs
     hinge: Springs
     tip_mass_kg: float = 0.0
+    hinge_mass_kg: float = 0.0     # lumped fold-hinge hardware at each of the n_segments-1 splices
 
     @property
     def mass_kg(self) -> float:
-        return self.section.mass_per_length_kg_m * self.length_m + self.tip_mass_kg
+        return (self.section.mass_per_length_kg_m * self.length_m + self.tip_mass_kg
+                + self.hinge_mass_kg * (self.n_segments - 1))
 
     def with_(self, **kw) -> "BoomParams":
         return replace(self, **kw)
@@ -79,7 +82,8 @@ class BoomParams:
                    springs(f"{b}.root", require(p, f"{b}.root.k_about_y_nm_per_rad", 1e-3, 1e9),
                            require(p, f"{b}.root.k_about_z_nm_per_rad", 1e-3, 1e9)),
                    springs(f"{b}.hinge", ky, ratio * ky),
-                   require(p, f"{b}.tip_mass_kg", 0.0, 100.0, default=0.0))
+                   require(p, f"{b}.tip_mass_kg", 0.0, 100.0, default=0.0),
+                   require(p, f"{b}.hinge.mass_kg", 0.0, 10.0, default=0.0))
 
 
 @dataclass
@@ -137,6 +141,7 @@ def constrained_model(p: BoomParams, root: str = "spring") -> ConstrainedModel:
         a = (s * nps + nps - 1) * NDOF
         b = ((s + 1) * nps) * NDOF
         _add_spring(K_t, a + 3, b + 3, p.hinge.array())
+        M_t[a:a + 3, a:a + 3] += p.hinge_mass_kg * np.eye(3)   # on one side of the joint
         for d in range(3):
             r = np.zeros(n_t)
             r[a + d], r[b + d] = -1.0, 1.0
@@ -200,6 +205,9 @@ def direct_model(p: BoomParams, root: str = "spring") -> tuple[sp.csr_matrix, sp
 
     for s in range(nseg - 1):
         spring(idx[s, nps - 1, 3:], idx[s + 1, 0, 3:], p.hinge.array())
+        if p.hinge_mass_kg:
+            t = idx[s, nps - 1, :3]
+            rows.append(t), cols.append(t), kv.append([0.0] * 3), mv.append([p.hinge_mass_kg] * 3)
     if root == "spring":
         spring(idx[0, 0, 3:], None, p.root.array())
     if p.tip_mass_kg:

@@ -7,7 +7,8 @@ Free parameters, each with bounds that keep it physical (searched in log space):
 * ``hinge_k_about_y``      splice spring about y; the z spring follows the tested 2.6 ratio
                            unless ``hinge_k_about_z`` is free too (then the fitted ratio is
                            reported beside the tested one);
-* ``mass_per_length``      within the range public mass data allow;
+* ``mass_per_length``      of the tube and conductor, within what public mass data allow;
+* ``hinge_mass``           lumped mass of the fold-hinge hardware at each splice;
 * ``root_scale``           (only where the root springs were not measured: the monopole)
                            a common factor on both root springs, keeping their tested ratio.
 
@@ -29,7 +30,8 @@ BOUNDS = {  # physical ranges (see ros_ws/config/booms.yaml for the reasoning)
     "EI_nm2": (20.0, 500.0),          # 25 mm tube: E <= 45 GPa, wall <= 1.8 mm
     "hinge_k_about_y": (10.0, 1.0e6),
     "hinge_k_about_z": (10.0, 1.0e6),
-    "mass_per_length": (0.08, 0.30),  # 47 m of boom in a 12-17 kg instrument
+    "mass_per_length": (0.04, 0.30),  # 0.3 mm glass wall (0.045 kg/m) .. 47 m in 12-17 kg
+    "hinge_mass": (1e-3, 0.3),        # fold hinge + latch hardware per splice
     "root_scale": (0.25, 4.0),        # monopole root latch vs the tested 20 m one
 }
 
@@ -64,6 +66,8 @@ def apply(p: BoomParams, v: dict) -> BoomParams:
     ky = v.get("hinge_k_about_y", p.hinge.about_y)
     kz = v.get("hinge_k_about_z", ratio * ky)
     out = replace(p, section=sec, hinge=Springs(p.hinge.about_x, ky, kz))
+    if "hinge_mass" in v:
+        out = replace(out, hinge_mass_kg=v["hinge_mass"])
     if "root_scale" in v:
         sc = v["root_scale"]
         out = replace(out, root=Springs(p.root.about_x, sc * p.root.about_y, sc * p.root.about_z))
@@ -81,7 +85,8 @@ def calibrate(p: BoomParams, target_hz, free=("EI_nm2", "hinge_k_about_y", "mass
     hi = np.log([BOUNDS[k][1] for k in free])
     start = {"EI_nm2": p.section.EI_y_nm2, "hinge_k_about_y": p.hinge.about_y,
              "hinge_k_about_z": p.hinge.about_z,
-             "mass_per_length": p.section.mass_per_length_kg_m, "root_scale": 1.0}
+             "mass_per_length": p.section.mass_per_length_kg_m, "root_scale": 1.0,
+             "hinge_mass": max(p.hinge_mass_kg, 0.02)}
     x0 = np.clip(np.log([start[k] for k in free]), lo + 1e-9, hi - 1e-9)
 
     def resid(x):

@@ -20,8 +20,9 @@ from .calibration import CalibrationResult, calibrate
 from .modal import boom_modes, fe_mode_coefficients
 
 BOOMS = ("dipole", "monopole")
-FREE = {"dipole": ("EI_nm2", "hinge_k_about_y", "hinge_k_about_z", "mass_per_length"),
-        "monopole": ("EI_nm2", "hinge_k_about_y", "hinge_k_about_z", "mass_per_length", "root_scale")}
+FREE = {"dipole": ("EI_nm2", "hinge_k_about_y", "hinge_k_about_z", "mass_per_length", "hinge_mass"),
+        "monopole": ("EI_nm2", "hinge_k_about_y", "hinge_k_about_z", "mass_per_length", "hinge_mass",
+                     "root_scale")}
 
 
 def reference() -> dict:
@@ -86,6 +87,7 @@ def calibrated_yaml(results: dict[str, CalibrationResult], base: Path) -> str:
         b["mass_per_length_kg_m"] = float(p.section.mass_per_length_kg_m)
         b["hinge"]["k_about_y_nm_per_rad"] = float(p.hinge.about_y)
         b["hinge"]["z_over_y_ratio"] = float(p.hinge.about_z / p.hinge.about_y)
+        b["hinge"]["mass_kg"] = float(p.hinge_mass_kg)
         b["root"]["k_about_y_nm_per_rad"] = float(p.root.about_y)
         b["root"]["k_about_z_nm_per_rad"] = float(p.root.about_z)
     head = ("# Calibrated MARSIS boom parameters, written by `marsis calibrate` from booms.yaml.\n"
