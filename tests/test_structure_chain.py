@@ -29,8 +29,8 @@ def test_svd_reduction_equals_direct_assembly(name):
     K, M = direct_model(b)
     f_dir = frequencies_hz(K, M, 30)
     np.testing.assert_allclose(f_svd, f_dir, rtol=1e-9)
-    # the sparse shift-invert solver gives the same spectrum
-    np.testing.assert_allclose(frequencies_hz(K, M, 20, sparse=True), f_dir[:20], rtol=1e-9)
+    # a third solver (sparse shift-invert Lanczos, its own convergence tolerance) agrees too
+    np.testing.assert_allclose(frequencies_hz(K, M, 20, sparse=True), f_dir[:20], rtol=1e-8)
 
 
 def test_null_space_properties():
@@ -66,8 +66,12 @@ def test_modes_are_mass_normalised_and_participation_is_consistent():
     m = boom_modes(b, cm.K_r.shape[0])                     # all modes
     np.testing.assert_allclose(m.shapes[:, :20].T @ cm.M_t @ m.shapes[:, :20], np.eye(20), atol=1e-10)
     assert m.rigid_mass[0, 0] == pytest.approx(b.mass_kg, rel=1e-12)
-    # inertia of the boom about its root, transverse: m L^3 / 3 (+ the thin tube's rotary part)
-    assert m.rigid_mass[5, 5] == pytest.approx(b.section.mass_per_length_kg_m * 20.0**3 / 3, rel=1e-6)
+    # inertia of the boom about its root, transverse: m L^3 / 3 + the hinge masses at i L / 13
+    # (+ the thin tube's rotary part, r^2/2 relative, ~4e-7 here)
+    x_h = np.arange(1, 13) * 20.0 / 13
+    J = b.section.mass_per_length_kg_m * 20.0**3 / 3 + b.hinge_mass_kg * np.sum(x_h**2)
+    assert b.hinge_mass_kg > 0
+    assert m.rigid_mass[5, 5] == pytest.approx(J, rel=1e-6)
     # complete set: effective masses add up to the rigid mass less what the fixed root node carries
     total = m.effective_mass.sum(axis=0)
     assert np.all(total <= np.diag(m.rigid_mass) * (1 + 1e-9))
