@@ -5,7 +5,8 @@
 2. The full system (plant, ADCS, disturbance, recorder as processes) in lock-step at
    10 Hz (step 0.1 s) and 100 Hz (step 0.01 s) control, on the paper's closed-loop scenario.
 Prints sim seconds per wall second, steps per second, and the loop's step rate as a fraction
-of the ping-pong round-trip rate. Also the pure-library costs that bound the loop.
+of the ping-pong round-trip rate. Also the pure-library costs that bound the loop, and the
+cost of a boom eigen-solution as its mesh grows (dense SVD reduction vs sparse direct).
 """
 from __future__ import annotations
 
@@ -89,7 +90,11 @@ def library_costs() -> dict:
 
 
 def main():
+    from benchmarks import structure
     print("MARSIS benchmarks (one run, side by side; machine load affects all alike)")
+    print("Boom eigen-solution cost vs mesh:")
+    structure.main(ROOT)
+    print("Lock-step loop:")
     for k, v in library_costs().items():
         print(f"  {k:<34}: {v:8.1f}")
     pp = pingpong()

@@ -246,12 +246,25 @@ def frequencies_hz(K, M, n_modes: int = 20, sparse: bool = False) -> np.ndarray:
     """The ``n_modes`` lowest natural frequencies [Hz], ascending (rigid-body modes ~0)."""
     if sparse:
         from scipy.sparse.linalg import eigsh
-        lam = eigsh(K, k=n_modes, M=M, sigma=-SHIFT, which="LM", return_eigenvectors=False)
+        # fixed start vector: ARPACK's default is random, which would make fits unrepeatable
+        lam = eigsh(K, k=n_modes, M=M, sigma=-SHIFT, which="LM", return_eigenvectors=False,
+                    v0=np.ones(K.shape[0]))
     else:
         K = K.toarray() if sp.issparse(K) else K
         M = M.toarray() if sp.issparse(M) else M
         lam = low_modes(K, M, n_modes)[0]
     return np.sqrt(np.clip(np.sort(lam), 0.0, None)) / (2 * np.pi)
+
+
+#: Above this many degrees of freedom the sparse direct solution is faster (make bench).
+SPARSE_ABOVE_DOFS = 250
+
+
+def boom_frequencies_hz(p: BoomParams, n_modes: int = 20, root: str = "spring") -> np.ndarray:
+    """Lowest frequencies [Hz] of a boom, by the fastest exact route for its mesh size: the
+    sparse direct assembly with shift-invert Lanczos for large meshes, dense otherwise."""
+    K, M = direct_model(p, root)
+    return frequencies_hz(K, M, n_modes, sparse=K.shape[0] > SPARSE_ABOVE_DOFS and root != "free")
 
 
 def check_params(p: BoomParams) -> None:

@@ -23,7 +23,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from .beam import Section
-from .boom import BoomParams, Springs
+from .boom import BoomParams, Springs, boom_frequencies_hz
 from .modal import boom_modes
 
 BOUNDS = {  # physical ranges (see ros_ws/config/booms.yaml for the reasoning)
@@ -90,7 +90,7 @@ def calibrate(p: BoomParams, target_hz, free=("EI_nm2", "hinge_k_about_y", "mass
     x0 = np.clip(np.log([start[k] for k in free]), lo + 1e-9, hi - 1e-9)
 
     def resid(x):
-        f = boom_modes(apply(p, dict(zip(free, np.exp(x)))), n).frequencies_hz
+        f = boom_frequencies_hz(apply(p, dict(zip(free, np.exp(x)))), n)
         return w * (f / target - 1.0)
 
     sol = least_squares(resid, x0, bounds=(lo, hi), x_scale=1.0, diff_step=1e-3, xtol=1e-10,
