@@ -176,3 +176,79 @@ def test_nan_command_is_rejected_with_a_clear_error(tmp_path):
     assert res.code != 0 and "plant" in res.message
     log = (res.bag_dir / "launch" / "plant.log").read_text()
     assert "/marsis/wheel_cmd step 20: motor_torque_nm is not finite" in log
+
+
+def test_bag_opens_in_an_independent_rosbag2_reader(closed_loop_runs):
+    """rosbags (a separate implementation of rosbag2 and its MCAP storage) reads the bag,
+    its metadata and QoS, and decodes the CDR with types parsed from the stored schema."""
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+    from marsis_sim.bag.reader import decoded
+    bag = closed_loop_runs[0].bag_dir
+    ours = decoded(bag, topics=["/marsis/attitude", "/marsis/wheels"])
+    store = get_typestore(Stores.EMPTY)
+    with Reader(bag) as reader:
+        conns = {c.topic: c for c in reader.connections}
+        assert conns["/marsis/attitude"].msgcount == N + 1
+        assert conns["/marsis/attitude"].ext.offered_qos_profiles[0].reliability.name == "RELIABLE"
+        for topic in ("/marsis/attitude", "/marsis/wheels"):
+            store.register(get_types_from_msg(conns[topic].msgdef.data, conns[topic].msgtype))
+        got = {"/marsis/attitude": [], "/marsis/wheels": []}
+        for conn, _t, raw in reader.messages(connections=[conns[t] for t in got]):
+            got[conn.topic].append(store.deserialize_cdr(raw, conn.msgtype))
+    for a, b in zip(got["/marsis/attitude"], ours["/marsis/attitude"]):
+        assert (a.step, a.pitch_rad, a.q_lvlh_to_body.w) == (b.step, b.pitch_rad, b.q_lvlh_to_body.w)
+    for a, b in zip(got["/marsis/wheels"], ours["/marsis/wheels"]):
+        assert list(a.momentum_nms) == list(b.momentum_nms) and list(a.wheel_names) == list(b.wheel_names)
+
+
+def test_plant_alone_with_standard_ros_args_and_a_user_controller(tmp_path):
+    """A user runs the installed plant executable by hand with --ros-args --params-file and
+    their own controller process; no launcher, no recorder."""
+    import os
+    import subprocess
+    from marsis_sim.launch import acquire_domain_id
+    dom, lock = acquire_domain_id()
+    env = dict(os.environ, ROS_DOMAIN_ID=str(dom))
+    plant_exe = ROOT / "ros_ws/install/marsis_sim/lib/marsis_sim/plant"
+    args = [str(plant_exe), "--ros-args"]
+    for f in ("timing", "spacecraft", "orbit", "plant"):
+        args += ["--params-file", str(CONFIG / f"{f}.yaml")]
+    # a user's own overrides: node-specific entries win over the shared files loaded before
+    mine = tmp_path / "my_plant.yaml"
+    mine.write_text(yaml.safe_dump({"plant": {"ros__parameters": {
+        "duration_s": 0.5, "loop": {"required_inputs": ["command"]}}}}))
+    args += ["--params-file", str(mine)]
+    ctrl = subprocess.Popen([sys.executable, str(ROOT / "tests/helpers/quitting_controller.py"),
+                             "--after", "1000"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        res = subprocess.run(args, env=env, capture_output=True, text=True, timeout=60)
+    finally:
+        ctrl.terminate()
+        ctrl.wait(timeout=10)
+        lock.close()
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "run complete: 50 steps" in res.stdout + res.stderr
+
+
+def test_realtime_mode_paces_to_the_wall_clock(tmp_path):
+    from marsis_sim.bag.reader import decoded
+    res = launch(scenario(tmp_path, "rt", mode="realtime"), tmp_path)
+    assert res.code == 0, res.message
+    log = (res.bag_dir / "launch" / "plant.log").read_text()
+    import re
+    m = re.search(r"run complete: (\d+) steps, ([\d.]+) s simulated in ([\d.]+) s wall.*late=(\d+) missing=(\d+)", log)
+    steps, sim, wall, late, missing = int(m[1]), float(m[2]), float(m[3]), int(m[4]), int(m[5])
+    assert steps == N and abs(wall - sim) < 0.25 * sim            # paced, not as fast as possible
+    assert late + missing < N                                     # counted, and mostly on time
+    att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
+    assert [a.step for a in att] == list(range(N + 1))
+
+
+def test_recorder_picks_up_a_topic_that_appears_mid_run(tmp_path):
+    from marsis_sim.bag.reader import decoded
+    res = launch(scenario(tmp_path, "late", adcs=False,
+                          controller=["--after", "50", "--then", "continue", "--late-topic"]), tmp_path)
+    assert res.code == 0, res.message
+    late = decoded(res.bag_dir, topics=["/late_topic"]).get("/late_topic", [])
+    assert len(late) > 100 and late[-1].data == N                 # joined after step 50, kept to the end

@@ -15,17 +15,24 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--after", type=int, default=50)
-ap.add_argument("--then", choices=["hang", "exit", "nan"], default="hang")
+ap.add_argument("--then", choices=["hang", "exit", "nan", "continue"], default="hang")
+ap.add_argument("--late-topic", action="store_true", help="publish /late_topic from step --after on")
 args, ros_args = ap.parse_known_args()
 
 rclpy.init(args=ros_args)
 node = Node("controller")
 qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 pub = node.create_publisher(WheelTorqueCommand, "/marsis/wheel_cmd", qos)
+late = {}
 
 
 def on_state(m: AttitudeState):
-    if m.step >= args.after:
+    if args.late_topic and m.step >= args.after:
+        if "pub" not in late:
+            from std_msgs.msg import UInt64
+            late["pub"], late["type"] = node.create_publisher(UInt64, "/late_topic", qos), UInt64
+        late["pub"].publish(late["type"](data=m.step))
+    if m.step >= args.after and args.then != "continue":
         if args.then == "exit":
             sys.exit(7)
         if args.then == "hang":
