@@ -32,7 +32,8 @@ def scenario(tmp_path: Path, name: str, adcs=True, controller=None, overrides=No
     for n, o in (overrides or {}).items():
         nodes[n].setdefault("overrides", {}).update(o)
     d = {"name": name, "duration_s": DURATION, "step_s": DT, "mode": "lockstep",
-         "params_dir": str(CONFIG), "nodes": nodes, "wall_timeout_s": 120.0, **top}
+         "params_dir": str(CONFIG), "nodes": nodes, "wall_timeout_s": 120.0}
+    d.update(top)
     f = tmp_path / f"{name}.yaml"
     f.write_text(yaml.safe_dump(d))
     return f
@@ -252,3 +253,43 @@ def test_recorder_picks_up_a_topic_that_appears_mid_run(tmp_path):
     assert res.code == 0, res.message
     late = decoded(res.bag_dir, topics=["/late_topic"]).get("/late_topic", [])
     assert len(late) > 100 and late[-1].data == N                 # joined after step 50, kept to the end
+
+
+def test_killed_recorder_loses_only_its_last_chunk(tmp_path):
+    """SIGKILL the recorder mid-run: the launcher stops the run, names the recorder, and
+    recovers every complete record into a valid bag."""
+    import os
+    import signal
+    import threading
+    import time
+    from marsis_sim.bag.reader import decoded, metadata
+    from marsis_sim.launch import Scenario, run_scenario
+    f = scenario(tmp_path, "killrec", duration_s=60.0)
+    bag_root = tmp_path / "bags"
+
+    def killer():
+        t_end = time.monotonic() + 60
+        log = bag_root / "killrec" / "launch" / "plant.log"
+        while time.monotonic() < t_end:
+            if log.exists() and "start gate open" in log.read_text():
+                break
+            time.sleep(0.05)
+        time.sleep(3.0)
+        for pid in os.listdir("/proc"):
+            try:
+                cmd = open(f"/proc/{pid}/cmdline").read()
+            except OSError:
+                continue
+            if "recorder_node" in cmd and str(bag_root) in cmd:
+                os.kill(int(pid), signal.SIGKILL)
+
+    th = threading.Thread(target=killer)
+    th.start()
+    res = run_scenario(Scenario.load(f, bag_root), quiet=True)
+    th.join()
+    assert res.code != 0 and "node 'recorder' died with exit status -9" in res.message
+    meta = metadata(res.bag_dir)
+    assert (res.bag_dir / "killrec_0.mcap.damaged").is_file()
+    att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
+    assert len(att) > 100 and [a.step for a in att] == list(range(len(att)))
+    assert meta["message_count"] > 500

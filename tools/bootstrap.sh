@@ -21,7 +21,10 @@ if [[ ! -x "$VENV/bin/python" ]]; then
 fi
 if [[ "$(cat "$VENV/.requirements.sha256" 2>/dev/null || true)" != "$req_sha" ]]; then
   log "installing pinned requirements (first run takes a few minutes)"
-  "$VENV/bin/python" -m pip install --disable-pip-version-check -q -r "$ROOT/requirements.txt"
+  # (this machine's pip config names local mirrors that may be absent: drop those warnings)
+  "$VENV/bin/python" -m pip install --disable-pip-version-check -q -r "$ROOT/requirements.txt" 2>&1 \
+    | { grep -v "^WARNING: Location 'file://" || true; }
+  [[ ${PIPESTATUS[0]} -eq 0 ]] || { log "pip install FAILED"; exit 1; }
   echo "$req_sha" > "$VENV/.requirements.sha256"
   rm -f "$VENV/.cmake-exports-fixed"
 fi

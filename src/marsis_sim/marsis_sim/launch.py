@@ -202,6 +202,12 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         for fh in logs.values():
             fh.close()
         lock.close()
+    from .bag.repair import needs_repair, repair
+    if needs_repair(bag_dir):
+        n_kept = repair(bag_dir)
+        code = code or 1
+        message = message or "the recorder did not close the bag"
+        say(f"recorder did not close the bag: recovered {n_kept} messages into {bag_dir}")
     if code:
         for n, p in procs.items():
             if (p.returncode not in (0, None, -signal.SIGINT)) or n in message:

@@ -4,7 +4,8 @@ Layout as ``ros2 bag record -s mcap`` makes it: ``<dir>/metadata.yaml`` (rosbag2
 version 9) and ``<dir>/<name>_0.mcap`` with profile ``ros2``, schemas of encoding ``ros2msg``
 (full dependency text), channels of message encoding ``cdr`` whose metadata holds
 ``offered_qos_profiles`` (YAML) and ``topic_type_hash``. Messages are the serialized CDR
-bytes exactly as received; log and publish times are ROS time [ns].
+bytes exactly as received; log and publish times are ROS time [ns]. Chunks of 256 KiB
+(zstd) bound what a killed recorder can lose (see :mod:`.repair`).
 """
 from __future__ import annotations
 
@@ -41,7 +42,7 @@ class _Topic:
 class BagWriter:
     """Write serialized messages into ``bag_dir``; call :meth:`close` to finish the bag."""
 
-    def __init__(self, bag_dir: str | Path, chunk_size: int = 1 << 20):
+    def __init__(self, bag_dir: str | Path, chunk_size: int = 1 << 18):
         self.dir = Path(bag_dir)
         self.file_name = f"{self.dir.name}_0.mcap"
         if (self.dir / "metadata.yaml").exists() or (self.dir / self.file_name).exists():

@@ -71,7 +71,7 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
 
     signal.signal(signal.SIGINT, handler)
     signal.signal(signal.SIGTERM, handler)
-    node = None
+    node = executor = None
     code = 0
     try:
         node = node_factory()
@@ -80,14 +80,14 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
         while stop["sig"] is None and getattr(node, "exit_code", None) is None:
             executor.spin_once(timeout_sec=0.1)
         code = getattr(node, "exit_code", None) or 0
-        if hasattr(node, "on_shutdown"):
-            node.on_shutdown(executor)
     except Exception as exc:  # a clear one-line error, non-zero exit
         import traceback
         traceback.print_exc()
         print(f"[FATAL] {type(exc).__name__}: {exc}", flush=True)
         code = 2
     finally:
+        if node is not None and executor is not None and hasattr(node, "on_shutdown"):
+            node.on_shutdown(executor)      # e.g. the recorder closes its bag, even after an error
         if node is not None:
             node.destroy_node()
         if rclpy.ok():
