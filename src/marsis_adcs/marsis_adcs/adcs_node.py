@@ -20,7 +20,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .allocation import WheelConfig, allocate
-from .config import ConfigError, number
+from .config import ConfigError, from_ros_parameters, number
 from .control_law import NadirHoldLaw
 
 QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
@@ -39,14 +39,8 @@ class AdcsNode(Node):
     def __init__(self):
         super().__init__("adcs", automatically_declare_parameters_from_overrides=True)
         self.exit_code = None
-        flat = {n: self.get_parameter(n).value for n in self.list_parameters([], 0).names}
-        p: dict = {}
-        for name, value in flat.items():
-            node = p
-            *parents, leaf = name.split(".")
-            for part in parents:
-                node = node.setdefault(part, {})
-            node[leaf] = value
+        p = from_ros_parameters({n: self.get_parameter(n).value
+                                 for n in self.list_parameters([], 0).names})
         self.law = NadirHoldLaw.from_dict(p)
         self.wheels = WheelConfig.from_dict(p)
         self.dt = number(p, "step_s", 1e-4, 10.0)

@@ -34,6 +34,19 @@ def load_params_file(path: str | Path, node_name: str = "adcs") -> dict:
     return out
 
 
+def from_ros_parameters(flat: Mapping[str, object]) -> dict:
+    """ROS parameters (dotted names, as a node declares them from a params file) as the
+    nested dict the params file spells, which the ``from_dict`` readers take."""
+    out: dict = {}
+    for name, value in flat.items():
+        *parents, leaf = name.split(".")
+        node = out
+        for part in parents:
+            node = node.setdefault(part, {})
+        node[leaf] = value
+    return out
+
+
 def _get(p: Mapping, field: str):
     node = p
     for part in field.split("."):
