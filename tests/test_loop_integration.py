@@ -293,3 +293,38 @@ def test_killed_recorder_loses_only_its_last_chunk(tmp_path):
     att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
     assert len(att) > 100 and [a.step for a in att] == list(range(len(att)))
     assert meta["message_count"] > 500
+
+
+def test_four_skewed_wheels_in_the_closed_loop(tmp_path):
+    """Any N >= 3: a four-wheel pyramid configured once in the shared spacecraft parameters
+    drives both the plant and the ADCS allocation."""
+    from marsis_sim.bag.reader import decoded
+    c = float(np.cos(np.deg2rad(54.7356)))
+    s = float(np.sin(np.deg2rad(54.7356)) / np.sqrt(2))
+    wheels = {"wheels": {"names": ["a", "b", "c", "d"],
+                         "axes_body": [s, s, c, -s, s, c, -s, -s, c, s, -s, c]}}
+    res = launch(scenario(tmp_path, "four", overrides={
+        "plant": {**wheels, "plant": {"initial": {"wheel_speed_rad_s": [0.0, 0.0, 0.0, 0.0]}}},
+        "adcs": wheels}), tmp_path)
+    assert res.code == 0, res.message
+    msgs = decoded(res.bag_dir, topics=["/marsis/wheels", "/marsis/adcs/status", "/marsis/attitude"])
+    assert all(len(w.momentum_nms) == 4 for w in msgs["/marsis/wheels"])
+    assert all(st.mode == 1 and len(st.motor_torque_nm) == 4 for st in msgs["/marsis/adcs/status"])
+    # the request is delivered exactly (no limit reached) and the attitude is held
+    st = msgs["/marsis/adcs/status"][120]
+    req, got = st.torque_request_body_nm, st.torque_allocated_body_nm
+    np.testing.assert_allclose([got.x, got.y, got.z], [req.x, req.y, req.z], atol=1e-12)
+    assert max(abs(a.pitch_rad) for a in msgs["/marsis/attitude"]) < np.deg2rad(0.2)
+
+
+def test_marsis_command_works_without_sourcing_anything(closed_loop_runs):
+    import os
+    import subprocess
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONPATH", "AMENT_PREFIX_PATH", "LD_LIBRARY_PATH", "CMAKE_PREFIX_PATH",
+                        "_ROS_WHEELS_BOOTSTRAP_COMPLETE", "MARSIS_ROOT")}
+    env["PATH"] = "/usr/bin:/bin"
+    res = subprocess.run([str(ROOT / ".venv/bin/marsis"), "summary", str(closed_loop_runs[0].bag_dir)],
+                         env=env, capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stderr
+    assert "MARSIS run summary" in res.stdout and f"{N} steps" in res.stdout
