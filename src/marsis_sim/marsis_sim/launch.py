@@ -1,7 +1,9 @@
 """``marsis launch``: run a scenario with each node as its own OS process.
 
 A scenario YAML names the nodes, their parameter files, the duration, step and mode, and
-the output directory. The launcher
+the output directory (and optionally ``required_inputs``, the plant inputs lock-step waits
+for; by default ``command`` when an ``adcs`` or ``controller`` node runs, ``disturbance``
+when a disturbance node does). The launcher
 
 * gives the run its own ``ROS_DOMAIN_ID`` (a free one, held by a lock file in the system
   temp directory for the whole run) unless told one, and keeps discovery on this machine
@@ -57,6 +59,7 @@ class Scenario:
     nodes: dict[str, NodeSpec]
     wall_timeout_s: float
     domain_id: int | None
+    required_inputs: list[str] | None = None   # None: command if an adcs/controller node runs
 
     @classmethod
     def load(cls, path: str | Path, out_dir: str | Path | None = None) -> "Scenario":
@@ -91,10 +94,15 @@ class Scenario:
         root = Path(os.environ.get("MARSIS_ROOT") or Path.cwd())
         out = Path(out_dir) if out_dir else root / d.get("out_dir", "bags")
         dom = d.get("domain_id")
+        req = d.get("required_inputs")
+        if req is not None and (not isinstance(req, list) or
+                                any(r not in ("command", "disturbance") for r in req)):
+            raise ParameterError(f"{path}: 'required_inputs' must be a list of 'command', "
+                                 f"'disturbance'; got {req!r}")
         return cls(require(d, "name", kind=str), require(d, "duration_s", 0.0, 1e7),
                    require(d, "step_s", 1e-4, 10.0), mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
-                   None if dom is None else int(require(d, "domain_id", 0, 101, kind=int)))
+                   None if dom is None else int(require(d, "domain_id", 0, 101, kind=int)), req)
 
 
 def acquire_domain_id(preferred: int | None = None):
@@ -145,8 +153,9 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     launch_dir.mkdir(parents=True)
     dom, lock = acquire_domain_id(domain_id if domain_id is not None else sc.domain_id)
     recorder = "recorder" in sc.nodes
-    required = [n for n, present in (("command", "adcs" in sc.nodes or "controller" in sc.nodes),
-                                     ("disturbance", "disturbance" in sc.nodes)) if present]
+    required = sc.required_inputs if sc.required_inputs is not None else [
+        n for n, present in (("command", "adcs" in sc.nodes or "controller" in sc.nodes),
+                             ("disturbance", "disturbance" in sc.nodes)) if present]
     run_params = {"/**": {"ros__parameters": {"step_s": sc.step_s}}}
     node_run = {
         "plant": {"duration_s": sc.duration_s, "use_sim_time": False,
