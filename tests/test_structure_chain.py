@@ -4,7 +4,6 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-import scipy.linalg as sla
 
 from marsis_sim.params import ParameterError, node_parameters
 from marsis_sim.structure import analytic

@@ -6,7 +6,6 @@
 """
 import argparse
 import sys
-import time
 
 import rclpy
 from marsis_msgs.msg import AttitudeState, WheelTorqueCommand

@@ -40,17 +40,6 @@ class Section:
         return cls(2 * EI_nm2 / r2, 2 * shear_to_youngs * EI_nm2, EI_nm2, EI_z_over_EI_y * EI_nm2,
                    m, m * r2, m * r2 / 2 if rotary_inertia else 0.0)
 
-    @classmethod
-    def thin_tube(cls, E_pa: float, G_pa: float, radius_m: float, wall_m: float,
-                  mass_per_length_kg_m: float, rotary_inertia: bool = True) -> "Section":
-        """A round tube of mean radius ``radius_m``; the mass per length may include harness."""
-        A = 2 * np.pi * radius_m * wall_m
-        I = np.pi * radius_m**3 * wall_m
-        r2 = radius_m**2
-        m = mass_per_length_kg_m
-        return cls(E_pa * A, G_pa * 2 * I, E_pa * I, E_pa * I, m, m * r2,
-                   m * r2 / 2 if rotary_inertia else 0.0)
-
 
 def _bending(L: float, EI: float, m: float, rhoI: float):
     """4x4 stiffness and mass of bending in the x-y plane on (v1, th1, v2, th2)."""

@@ -20,14 +20,14 @@ Two independent formulations give the same model:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Mapping
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from ..params import ParameterError, require
+from ..params import require
 from .beam import NDOF, Section, element_matrices
 
 
@@ -59,9 +59,6 @@ class BoomParams:
     def mass_kg(self) -> float:
         return (self.section.mass_per_length_kg_m * self.length_m + self.tip_mass_kg
                 + self.hinge_mass_kg * (self.n_segments - 1))
-
-    def with_(self, **kw) -> "BoomParams":
-        return replace(self, **kw)
 
     @classmethod
     def from_dict(cls, p: Mapping, name: str) -> "BoomParams":
@@ -265,12 +262,3 @@ def boom_frequencies_hz(p: BoomParams, n_modes: int = 20, root: str = "spring") 
     sparse direct assembly with shift-invert Lanczos for large meshes, dense otherwise."""
     K, M = direct_model(p, root)
     return frequencies_hz(K, M, n_modes, sparse=K.shape[0] > SPARSE_ABOVE_DOFS and root != "free")
-
-
-def check_params(p: BoomParams) -> None:
-    """Physical sanity of a parameter set (raises ParameterError naming the field)."""
-    s = p.section
-    for name, v in (("EI_y_nm2", s.EI_y_nm2), ("EI_z_nm2", s.EI_z_nm2), ("GJ_nm2", s.GJ_nm2),
-                    ("EA_n", s.EA_n), ("mass_per_length_kg_m", s.mass_per_length_kg_m)):
-        if not (np.isfinite(v) and v > 0):
-            raise ParameterError(f"boom {p.name}: {name} must be finite and > 0, got {v}")

@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 
 from .beam import NDOF
 from .boom import BoomParams, constrained_model, low_modes
