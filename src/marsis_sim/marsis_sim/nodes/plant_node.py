@@ -155,15 +155,22 @@ class PlantNode(Node):
             try:
                 u, dw, de = self.inputs_for(k)
             except ValueError as exc:
-                self.get_logger().error(f"rejected input, stopping the run: {exc}")
-                self.finish(4)
+                self.reject(exc)
                 return
-            if k >= self.n_steps:       # answers to the final state have all arrived
-                self.end_of_run()
-                return
-            self.model.step(self.dt, u, dw, de)
-            self.k = k + 1
-            self.publish_state()
+            self.advance(u, dw, de)     # at the final step: the answers to it have all arrived
+
+    def advance(self, u: np.ndarray, d_wheels, d_external) -> None:
+        """Integrate step k -> k+1 with these inputs and publish, or end the run after the last."""
+        if self.k >= self.n_steps:
+            self.end_of_run()
+            return
+        self.model.step(self.dt, u, d_wheels, d_external)
+        self.k += 1
+        self.publish_state()
+
+    def reject(self, exc: Exception) -> None:
+        self.get_logger().error(f"rejected input, stopping the run: {exc}")
+        self.finish(4)
 
     def end_of_run(self) -> None:
         wall = time.monotonic() - self.wall_start
@@ -277,6 +284,8 @@ class PlantNode(Node):
             self.rt_timer = self.create_timer(self.dt, self.on_realtime_tick)
 
     def on_realtime_tick(self) -> None:
+        if self.state != "running":
+            return
         k = self.k
         u = np.zeros(self.model.n_wheels)
         dw = de = None
@@ -293,15 +302,9 @@ class PlantNode(Node):
             if "disturbance" in self.required and dist is not None:
                 dw, de = self.check_disturbance(dist)
         except ValueError as exc:
-            self.get_logger().error(f"rejected input, stopping the run: {exc}")
-            self.finish(4)
+            self.reject(exc)
             return
-        if k >= self.n_steps:
-            self.end_of_run()
-            return
-        self.model.step(self.dt, u, dw, de)
-        self.k = k + 1
-        self.publish_state()
+        self.advance(u, dw, de)
 
 
 def main(args=None):
