@@ -57,3 +57,4 @@ def test_modes_cli_writes_json(tmp_path):
         assert f.size == 20 and np.all(np.diff(f) > 0)
         assert f[0] == pytest.approx(TABLE2[name][0], rel=0.01)
     assert "Table 1" in res.stdout and "Table 2" in res.stdout and "RMS relative error" in res.stdout
+    assert "Effective modal mass about the root" in res.stdout

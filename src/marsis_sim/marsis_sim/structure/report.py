@@ -73,6 +73,23 @@ def table2_text(booms: dict[str, BoomParams]) -> str:
     return "\n".join(rows)
 
 
+def participation_text(booms: dict[str, BoomParams], n: int = 6) -> str:
+    """Effective mass fractions about the root of the first ``n`` modes of each boom."""
+    rows = ["Effective modal mass about the root, fraction of the boom's rigid value "
+            "(translations y, z; rotations about y, z)"]
+    for name in BOOMS:
+        m = boom_modes(booms[name], 20)
+        fr = m.effective_mass_fraction
+        rows.append(f"  {name} ({booms[name].mass_kg:.3f} kg, "
+                    f"J_root {m.rigid_mass[5, 5]:.2f} kg m^2):")
+        for i in range(n):
+            rows.append(f"    mode {i + 1:>2} {m.frequencies_hz[i]:>9.5f} Hz {m.kind[i]:<9}  y {fr[i, 1]:.4f}  "
+                        f"z {fr[i, 2]:.4f}  ry {fr[i, 4]:.4f}  rz {fr[i, 5]:.4f}")
+        rows.append(f"    all 20 modes: y {fr[:, 1].sum():.4f}  z {fr[:, 2].sum():.4f}  "
+                    f"ry {fr[:, 4].sum():.4f}  rz {fr[:, 5].sum():.4f}")
+    return "\n".join(rows)
+
+
 def modes_json(booms: dict[str, BoomParams]) -> dict:
     return {n: boom_modes(booms[n], 20).frequencies_hz.tolist() for n in BOOMS}
 
@@ -117,6 +134,8 @@ def cmd_modes(a) -> int:
     print(table1_text())
     print()
     print(table2_text(booms))
+    print()
+    print(participation_text(booms))
     return 0
 
 
