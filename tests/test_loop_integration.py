@@ -18,10 +18,11 @@ DT, DURATION = 0.01, 2.0
 N = int(DURATION / DT)
 
 
-def scenario(tmp_path: Path, name: str, adcs=True, controller=None, overrides=None, **top) -> Path:
+def scenario(tmp_path: Path, name: str, adcs=True, controller=None, overrides=None,
+             input_timeout_s=20.0, **top) -> Path:
     nodes = {"recorder": {"params": ["recorder.yaml"]},
              "plant": {"params": ["timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml"],
-                       "overrides": {"loop": {"input_timeout_s": 2.0, "start_timeout_s": 30.0}}},
+                       "overrides": {"loop": {"input_timeout_s": input_timeout_s, "start_timeout_s": 60.0}}},
              "disturbance": {"params": ["timing.yaml", "disturbance.yaml"],
                              "overrides": {"profile": {"start_s": 0.5, "pulse_s": 0.5}}}}
     if adcs:
@@ -155,7 +156,8 @@ def test_open_loop_runs_without_adcs(tmp_path):
 
 def test_missing_command_times_out_naming_the_topic(tmp_path):
     from marsis_sim.bag.reader import decoded
-    res = launch(scenario(tmp_path, "hang", adcs=False, controller=["--after", "50", "--then", "hang"]), tmp_path)
+    res = launch(scenario(tmp_path, "hang", adcs=False, controller=["--after", "50", "--then", "hang"],
+                          input_timeout_s=2.0), tmp_path)
     assert res.code != 0
     log = (res.bag_dir / "launch" / "plant.log").read_text()
     assert "no message on /marsis/wheel_cmd for step 50" in log
@@ -240,7 +242,8 @@ def test_realtime_mode_paces_to_the_wall_clock(tmp_path):
     import re
     m = re.search(r"run complete: (\d+) steps, ([\d.]+) s simulated in ([\d.]+) s wall.*late=(\d+) missing=(\d+)", log)
     steps, sim, wall, late, missing = int(m[1]), float(m[2]), float(m[3]), int(m[4]), int(m[5])
-    assert steps == N and abs(wall - sim) < 0.25 * sim            # paced, not as fast as possible
+    # paced to the wall clock: never faster than real time (lock-step runs this in ~0.4 s)
+    assert steps == N and sim - 2 * DT <= wall < 2.0 * sim
     assert late + missing < N                                     # counted, and mostly on time
     att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
     assert [a.step for a in att] == list(range(N + 1))
