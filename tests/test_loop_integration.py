@@ -251,11 +251,12 @@ def test_realtime_mode_paces_to_the_wall_clock(tmp_path):
 
 def test_recorder_picks_up_a_topic_that_appears_mid_run(tmp_path):
     from marsis_sim.bag.reader import decoded
-    res = launch(scenario(tmp_path, "late", adcs=False,
+    res = launch(scenario(tmp_path, "late", adcs=False, duration_s=6.0,
                           controller=["--after", "50", "--then", "continue", "--late-topic"]), tmp_path)
     assert res.code == 0, res.message
     late = decoded(res.bag_dir, topics=["/late_topic"]).get("/late_topic", [])
-    assert len(late) > 100 and late[-1].data == N                 # joined after step 50, kept to the end
+    # appeared at step 50 of 600: picked up within the discovery period, kept to the end
+    assert len(late) > 300 and late[-1].data == 600
 
 
 def test_killed_recorder_loses_only_its_last_chunk(tmp_path):
