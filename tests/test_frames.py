@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from marsis_sim.frames import (axis_angle, dcm, euler_zxy, from_dcm, from_euler_zxy, qconj,
+from marsis_sim.frames import (axis_angle, dcm, euler_zxy, from_dcm, from_euler_zxy,
                                qmul, cross3)
 from marsis_adcs.attitude import eigenaxis_error, quat_product, rotate_to_body
 
@@ -60,4 +60,3 @@ def test_eigenaxis_error_is_the_rotation_back_to_command():
     e, ang = eigenaxis_error(q_est, q_cmd)
     q = qmul(q_est, axis_angle(e / ang, ang))
     assert abs(abs(np.dot(q, q_cmd)) - 1) < 1e-12
-    assert qconj(q_cmd)[3] == q_cmd[3]

@@ -35,7 +35,7 @@ def load_booms(path: Path | None = None) -> dict[str, BoomParams]:
     return {n: BoomParams.from_dict(p, n) for n in BOOMS}
 
 
-def table1_text(n_elements: int = 40) -> str:
+def table1_text(n_elements: int = 80) -> str:
     """Table 1 from the frequency equations and from the finite elements (uniform beam)."""
     ref = reference()["table1_mode_coefficients"]
     fe_cf = fe_mode_coefficients(n_elements, "clamped")
