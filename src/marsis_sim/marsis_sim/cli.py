@@ -55,6 +55,9 @@ def main(argv=None) -> int:
     except (ParameterError, FileNotFoundError, FileExistsError) as exc:
         print(f"marsis: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:      # output piped into head & co.
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":
