@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Bootstrap the MARSIS workspace, idempotently, entirely inside this repository:
-#   1. ./.venv with the pinned requirements (skipped when requirements.txt is unchanged);
+#   1. ./.venv with the pinned requirements, every transitive version fixed by constraints.txt
+#      (skipped when both files are unchanged);
 #   2. rewrite the CMake export files of the ros-jazzy wheels, which name the Python and numpy
 #      include directories of the manylinux build machine (/opt/python/cp311-cp311/...), to this
 #      venv's own (only files inside .venv are touched);
@@ -14,7 +15,7 @@ PY="${PYTHON:-python3}"
 log() { printf '[bootstrap] %s\n' "$*" >&2; }
 
 # 1. virtual environment ---------------------------------------------------------------------
-req_sha="$(sha256sum "$ROOT/requirements.txt" | cut -d' ' -f1)"
+req_sha="$(cat "$ROOT/requirements.txt" "$ROOT/constraints.txt" | sha256sum | cut -d' ' -f1)"
 if [[ ! -x "$VENV/bin/python" ]]; then
   log "creating $VENV"
   "$PY" -m venv "$VENV"
@@ -22,7 +23,8 @@ fi
 if [[ "$(cat "$VENV/.requirements.sha256" 2>/dev/null || true)" != "$req_sha" ]]; then
   log "installing pinned requirements (first run takes a few minutes)"
   # (this machine's pip config names local mirrors that may be absent: drop those warnings)
-  "$VENV/bin/python" -m pip install --disable-pip-version-check -q -r "$ROOT/requirements.txt" 2>&1 \
+  "$VENV/bin/python" -m pip install --disable-pip-version-check -q -r "$ROOT/requirements.txt" \
+      -c "$ROOT/constraints.txt" 2>&1 \
     | { grep -v "^WARNING: Location 'file://" || true; }
   [[ ${PIPESTATUS[0]} -eq 0 ]] || { log "pip install FAILED"; exit 1; }
   echo "$req_sha" > "$VENV/.requirements.sha256"
