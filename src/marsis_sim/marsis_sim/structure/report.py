@@ -17,7 +17,7 @@ from ..params import config_dir, load_yaml, node_parameters
 from . import analytic
 from .boom import BoomParams
 from .calibration import CalibrationResult, calibrate
-from .modal import boom_modes, fe_mode_coefficients
+from .modal import Modes, boom_modes, fe_mode_coefficients
 
 BOOMS = ("dipole", "monopole")
 FREE = {"dipole": ("EI_nm2", "hinge_k_about_y", "hinge_k_about_z", "mass_per_length", "hinge_mass"),
@@ -50,13 +50,15 @@ def table1_text(n_elements: int = 80) -> str:
     return "\n".join(rows)
 
 
-def table2_text(booms: dict[str, BoomParams]) -> str:
+def solve(booms: dict[str, BoomParams]) -> dict[str, Modes]:
+    """The 20 lowest modes of each boom, solved once for all the reports below."""
+    return {n: boom_modes(booms[n], 20) for n in BOOMS}
+
+
+def table2_text(modes: dict[str, Modes]) -> str:
     t2 = reference()["table2_frequencies_hz"]
     rows = ["Table 2: boom frequencies [Hz], calibrated model vs paper"]
-    res = {}
-    for name in BOOMS:
-        m = boom_modes(booms[name], 20)
-        res[name] = (m.frequencies_hz, np.array(t2[name]), m.kind)
+    res = {n: (modes[n].frequencies_hz, np.array(t2[n]), modes[n].kind) for n in BOOMS}
     rows.append(f"{'mode':>4} | {'dipole':>10} {'paper':>10} {'err':>7} {'kind':<9} | "
                 f"{'monopole':>10} {'paper':>10} {'err':>7} {'kind':<9}")
     for i in range(20):
@@ -73,14 +75,14 @@ def table2_text(booms: dict[str, BoomParams]) -> str:
     return "\n".join(rows)
 
 
-def participation_text(booms: dict[str, BoomParams], n: int = 6) -> str:
+def participation_text(modes: dict[str, Modes], n: int = 6) -> str:
     """Effective mass fractions about the root of the first ``n`` modes of each boom."""
     rows = ["Effective modal mass about the root, fraction of the boom's rigid value "
             "(translations y, z; rotations about y, z)"]
     for name in BOOMS:
-        m = boom_modes(booms[name], 20)
+        m = modes[name]
         fr = m.effective_mass_fraction
-        rows.append(f"  {name} ({booms[name].mass_kg:.3f} kg, "
+        rows.append(f"  {name} ({m.rigid_mass[0, 0]:.3f} kg, "
                     f"J_root {m.rigid_mass[5, 5]:.2f} kg m^2):")
         for i in range(n):
             rows.append(f"    mode {i + 1:>2} {m.frequencies_hz[i]:>9.5f} Hz {m.kind[i]:<9}  y {fr[i, 1]:.4f}  "
@@ -90,8 +92,8 @@ def participation_text(booms: dict[str, BoomParams], n: int = 6) -> str:
     return "\n".join(rows)
 
 
-def modes_json(booms: dict[str, BoomParams]) -> dict:
-    return {n: boom_modes(booms[n], 20).frequencies_hz.tolist() for n in BOOMS}
+def modes_json(modes: dict[str, Modes]) -> dict:
+    return {n: modes[n].frequencies_hz.tolist() for n in BOOMS}
 
 
 def calibrated_yaml(results: dict[str, CalibrationResult], base: Path) -> str:
@@ -127,15 +129,15 @@ def run_calibration(out: Path | None = None) -> dict[str, CalibrationResult]:
 
 
 def cmd_modes(a) -> int:
-    booms = load_booms(Path(a.params) if a.params else None)
+    modes = solve(load_booms(Path(a.params) if a.params else None))
     if a.json:
-        Path(a.json).write_text(json.dumps(modes_json(booms)))
+        Path(a.json).write_text(json.dumps(modes_json(modes)))
         print(f"wrote {a.json}")
     print(table1_text())
     print()
-    print(table2_text(booms))
+    print(table2_text(modes))
     print()
-    print(participation_text(booms))
+    print(participation_text(modes))
     return 0
 
 
@@ -144,6 +146,6 @@ def cmd_calibrate(a) -> int:
     results = run_calibration(out)
     for n, r in results.items():
         print(f"{n}: " + ", ".join(f"{k} = {v:.6g}" for k, v in r.values.items()))
-    print(table2_text({n: r.params for n, r in results.items()}))
+    print(table2_text(solve({n: r.params for n, r in results.items()})))
     print(f"wrote {out or config_dir() / 'booms_calibrated.yaml'}")
     return 0
