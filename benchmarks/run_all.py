@@ -64,7 +64,7 @@ def library_costs() -> dict:
     from marsis_adcs.config import load_params_file
     from marsis_adcs.control_law import NadirHoldLaw
     from marsis_sim.params import deep_update, node_parameters
-    from marsis_sim.plant_model import PlantModel
+    from marsis_sim.physics.plant_model import PlantModel
     p: dict = {}
     for f in ("timing", "spacecraft", "orbit", "plant"):
         deep_update(p, node_parameters(ROOT / f"ros_ws/config/{f}.yaml", "plant"))

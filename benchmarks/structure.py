@@ -21,8 +21,8 @@ def _time(fn, repeat=3):
 
 def main(root: Path):
     from marsis_sim.params import node_parameters
-    from marsis_sim.structure.boom import BoomParams, constrained_model, direct_model, frequencies_hz
-    from marsis_sim.structure.modal import boom_modes
+    from marsis_sim.physics.structure.boom import BoomParams, constrained_model, direct_model, frequencies_hz
+    from marsis_sim.physics.structure.modal import boom_modes
     p = node_parameters(root / "ros_ws/config/booms_calibrated.yaml", "plant")
     base = BoomParams.from_dict(p, "dipole")
     t_default, _ = _time(lambda: boom_modes(base, 20))

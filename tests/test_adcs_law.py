@@ -5,7 +5,7 @@ import pytest
 from marsis_adcs.allocation import WheelConfig, allocate
 from marsis_adcs.config import ConfigError
 from marsis_adcs.control_law import Gains, NadirHoldLaw
-from marsis_sim.frames import dcm, from_euler_zxy
+from marsis_sim.physics.frames import dcm, from_euler_zxy
 
 
 def test_gains_are_table3(adcs_p):

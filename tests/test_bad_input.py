@@ -2,7 +2,7 @@
 import pytest
 
 from marsis_sim.params import ParameterError, load_yaml, node_parameters
-from marsis_sim.plant_model import PlantModel
+from marsis_sim.physics.plant_model import PlantModel
 
 from conftest import CONFIG, plant_params
 

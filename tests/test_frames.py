@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from marsis_sim.frames import (axis_angle, dcm, euler_zxy, from_dcm, from_euler_zxy,
+from marsis_sim.physics.frames import (axis_angle, dcm, euler_zxy, from_dcm, from_euler_zxy,
                                qmul, cross3)
 from marsis_adcs.attitude import eigenaxis_error, quat_product, rotate_to_body
 

@@ -107,7 +107,7 @@ def test_bag_replays_exactly_through_an_independent_plant(closed_loop_runs):
     """Feed the recorded commands and disturbances to a fresh in-process truth model: every
     recorded state must be reproduced bit for bit (decoded values are the published ones)."""
     from marsis_sim.bag.reader import decoded
-    from marsis_sim.plant_model import PlantModel
+    from marsis_sim.physics.plant_model import PlantModel
     msgs = decoded(closed_loop_runs[0].bag_dir, topics=DATA_TOPICS)
     cmd = {m.step: np.array(m.motor_torque_nm) for m in msgs["/marsis/wheel_cmd"]}
     dist = {m.step: np.array([m.torque_body_nm.x, m.torque_body_nm.y, m.torque_body_nm.z])

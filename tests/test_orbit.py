@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from marsis_sim.orbit import KeplerOrbit, OrbitParams
+from marsis_sim.physics.orbit import KeplerOrbit, OrbitParams
 
 from conftest import plant_params
 

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from marsis_sim.frames import axis_angle, dcm
-from marsis_sim.spacecraft import RigidSpacecraft, SpacecraftParams
+from marsis_sim.physics.frames import axis_angle, dcm
+from marsis_sim.physics.spacecraft import RigidSpacecraft, SpacecraftParams
 
 from conftest import plant_params
 

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from marsis_sim.params import load_yaml
-from marsis_sim.structure import analytic
-from marsis_sim.structure.modal import fe_mode_coefficients
+from marsis_sim.physics.structure import analytic
+from marsis_sim.physics.structure.modal import fe_mode_coefficients
 
 from conftest import CONFIG
 

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from marsis_sim.params import load_yaml, node_parameters
-from marsis_sim.structure.boom import BoomParams
-from marsis_sim.structure.calibration import BOUNDS, calibrate
-from marsis_sim.structure.modal import boom_modes
-from marsis_sim.structure.report import FREE, load_booms
+from marsis_sim.physics.structure.boom import BoomParams
+from marsis_sim.physics.structure.calibration import BOUNDS, calibrate
+from marsis_sim.physics.structure.modal import boom_modes
+from marsis_sim.physics.structure.report import FREE, load_booms
 
 from conftest import CONFIG, ROOT
 
@@ -22,7 +22,8 @@ def test_calibrated_first_pair_within_one_percent(name):
     b = load_booms(CONFIG / "booms_calibrated.yaml")[name]
     f = boom_modes(b, 20).frequencies_hz
     err = f / np.array(TABLE2[name]) - 1
-    assert np.all(np.abs(err[:2]) < 0.01), err[:2]
+    # README: -0.17/-0.15 % (dipole), -0.10/-0.13 % (monopole); 0.3 % leaves a margin for a refit
+    assert np.all(np.abs(err[:2]) < 0.003), err[:2]
     # the whole column: the residual this model family leaves (see the issue note)
     assert np.sqrt(np.mean(err**2)) < 0.20
     assert np.all(np.diff(f) > 0)
@@ -38,9 +39,11 @@ def test_calibration_improves_on_nominal_and_stays_in_bounds():
     for k, v in r.values.items():
         lo, hi = BOUNDS[k]
         assert lo * (1 - 1e-9) <= v <= hi * (1 + 1e-9), k
-    # the shipped calibrated file is what this fit gives
+    # the shipped calibrated file is what this fit gives. Two runs of the bounded optimiser on
+    # different machines differ by up to 4e-6 in the upper modes (round-off in a fit that sits on
+    # its bounds); a real change of the model (3 % of mass per length) moves them by 1.5e-2.
     shipped = load_booms(CONFIG / "booms_calibrated.yaml")["dipole"]
-    np.testing.assert_allclose(boom_modes(shipped, 20).frequencies_hz, r.model_hz, rtol=1e-6)
+    np.testing.assert_allclose(boom_modes(shipped, 20).frequencies_hz, r.model_hz, rtol=1e-4)
 
 
 def test_modes_cli_writes_json(tmp_path):

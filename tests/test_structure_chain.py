@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from marsis_sim.params import ParameterError, node_parameters
-from marsis_sim.structure import analytic
-from marsis_sim.structure.beam import Section
-from marsis_sim.structure.boom import (BoomParams, Springs, constrained_model, direct_model,
+from marsis_sim.physics.structure import analytic
+from marsis_sim.physics.structure.beam import Section
+from marsis_sim.physics.structure.boom import (BoomParams, Springs, constrained_model, direct_model,
                                        frequencies_hz)
-from marsis_sim.structure.modal import boom_modes
+from marsis_sim.physics.structure.modal import boom_modes
 
 from conftest import CONFIG
 

@@ -41,7 +41,7 @@ def main(argv=None) -> int:
     p = sub.add_parser("summary", help="print the summary of a recorded bag")
     p.add_argument("bag")
     p.set_defaults(fn=cmd_summary)
-    from .structure.report import cmd_calibrate, cmd_modes
+    from .physics.structure.report import cmd_calibrate, cmd_modes
     p = sub.add_parser("modes", help="Table 1 and the calibrated booms' modes beside Table 2")
     p.add_argument("--json", help="also write {'dipole': [...Hz], 'monopole': [...Hz]} here")
     p.add_argument("--params", help="boom parameter file (default: ros_ws/config/booms_calibrated.yaml)")

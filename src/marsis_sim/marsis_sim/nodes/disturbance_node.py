@@ -9,7 +9,7 @@ from __future__ import annotations
 from marsis_msgs.msg import AttitudeState, DisturbanceTorque
 from rclpy.node import Node
 
-from ..disturbance import TorqueProfile
+from ..physics.disturbance import TorqueProfile
 from ..params import require
 from .common import DATA_QOS, node_params, run, vec3
 

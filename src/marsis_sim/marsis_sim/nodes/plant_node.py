@@ -23,7 +23,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from ..params import ParameterError, require
-from ..plant_model import PlantModel, PlantOutputs
+from ..physics.plant_model import PlantModel, PlantOutputs
 from .common import DATA_QOS, LATCHED_QOS, node_params, quat, run, stamp, to_array, vec3
 
 INPUT_NAMES = ("command", "disturbance")

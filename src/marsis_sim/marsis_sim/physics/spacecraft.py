@@ -22,7 +22,7 @@ from typing import Callable, Mapping
 import numpy as np
 
 from .frames import cross3, dcm, qmul, qnormalize
-from .params import ParameterError, require, require_vector
+from ..params import ParameterError, require, require_vector
 
 
 @dataclass(frozen=True)

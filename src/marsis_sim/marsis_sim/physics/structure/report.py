@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..params import config_dir, load_yaml, node_parameters
+from ...params import config_dir, load_yaml, node_parameters
 from . import analytic
 from .boom import BoomParams
 from .calibration import CalibrationResult, calibrate

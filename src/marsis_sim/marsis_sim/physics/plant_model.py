@@ -14,7 +14,7 @@ import numpy as np
 
 from .frames import dcm, euler_zxy, from_euler_zxy, qconj, qmul
 from .orbit import KeplerOrbit, OrbitParams, OrbitSample, gravity_gradient_torque
-from .params import ParameterError, require, require_vector
+from ..params import ParameterError, require, require_vector
 from .spacecraft import RigidSpacecraft, SpacecraftParams, WheelLimitReport
 
 

@@ -17,7 +17,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .params import ParameterError, require, require_vector
+from ..params import ParameterError, require, require_vector
 
 KINDS = ("doublet", "pulse", "sine", "none")
 ROUTES = ("wheels", "external")

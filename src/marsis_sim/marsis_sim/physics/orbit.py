@@ -13,7 +13,7 @@ from typing import Mapping
 import numpy as np
 
 from .frames import cross3, from_dcm
-from .params import require
+from ..params import require
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from ..params import require
+from ...params import require
 from .beam import NDOF, Section, element_matrices
 
 
