@@ -21,9 +21,21 @@ for pkg in ("marsis_sim", "marsis_adcs"):
 def plant_params(**overrides):
     from marsis_sim.params import deep_update, node_parameters
     p: dict = {}
-    for f in ("timing", "spacecraft", "orbit", "plant"):
+    for f in ("timing", "spacecraft", "orbit", "plant", "booms_calibrated", "vehicle"):
         deep_update(p, node_parameters(CONFIG / f"{f}.yaml", "plant"))
     return deep_update(p, overrides)
+
+
+def vehicle(set_file: str = "vehicle.yaml", **changes):
+    """The integrated vehicle of a parameter set, with optional ``VehicleParams`` changes."""
+    from dataclasses import replace
+    from marsis_sim.params import deep_update, node_parameters
+    from marsis_sim.physics.vehicle.model import Vehicle, VehicleParams
+    p: dict = {}
+    for f in ("spacecraft.yaml", "booms_calibrated.yaml", set_file):
+        deep_update(p, node_parameters(CONFIG / f, "plant"))
+    v = VehicleParams.from_dict(p)
+    return Vehicle(replace(v, **changes) if changes else v)
 
 
 def adcs_params():

@@ -3,6 +3,10 @@ plant:
   ros__parameters:
     duration_s: 100.0                # simulated span [s] (paper: 100 s around periapsis)
     plant:
+      # flexible: bus + wheels + three booms (needs vehicle.yaml and booms_calibrated.yaml);
+      # rigid: the rigid bus of spacecraft.yaml
+      model: flexible
+      substeps: 1                    # integration steps per control period (README: convergence table)
       gravity_gradient: true
       t_start_s: 0.0                 # simulation time of step 0
       initial:

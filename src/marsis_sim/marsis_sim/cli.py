@@ -47,7 +47,10 @@ def main(argv=None) -> int:
     p.add_argument("--params", help="boom parameter file (default: ros_ws/config/booms_calibrated.yaml)")
     p.set_defaults(fn=cmd_modes)
     p = sub.add_parser("calibrate", help="fit the boom models to Table 2, write booms_calibrated.yaml")
-    p.add_argument("--out", help="output file (default: ros_ws/config/booms_calibrated.yaml)")
+    p.add_argument("--out", help="output file (default: the set's file in ros_ws/config)")
+    p.add_argument("--set", default="physical", choices=("physical", "paper_replica"),
+                   help="physical: converged chain -> booms_calibrated.yaml; paper_replica: one "
+                        "lumped-mass element per segment -> booms_paper_replica.yaml")
     p.set_defaults(fn=cmd_calibrate)
     a = ap.parse_args(argv)
     try:

@@ -130,7 +130,7 @@ class PlantNode(Node):
         if not np.all(np.isfinite(u)):
             raise ValueError(f"{self.topic['command']} step {cmd.step}: motor_torque_nm is not "
                              f"finite: {list(u)} (allowed: finite values; the plant clips to "
-                             f"+/-{self.model.sc_params.wheels.max_torque_nm} N m)")
+                             f"+/-{self.model.wheels.max_torque_nm} N m)")
         return u
 
     def check_disturbance(self, d: DisturbanceTorque):
@@ -200,7 +200,7 @@ class PlantNode(Node):
                           roll_rad=out.euler_rad[0], pitch_rad=out.euler_rad[1], yaw_rad=out.euler_rad[2])
         a.header.stamp, a.header.frame_id = st, "body"
         self.pub_att.publish(a)
-        axes = self.model.sc_params.wheels.axes_body
+        axes = self.model.wheels.axes_body
         w = WheelState(step=k, wheel_names=self.wheel_names,
                        axis_body=[vec3(axes[:, i]) for i in range(axes.shape[1])],
                        speed_rad_s=out.wheel_speed_rad_s.tolist(),

@@ -1,9 +1,15 @@
-"""The simulated spacecraft as one object: orbit + rigid bus + wheels + gravity gradient.
+"""The simulated spacecraft as one object: orbit + vehicle + wheels + gravity gradient.
 
 This is the truth model behind the plant node, free of ROS. ``PlantModel.step`` advances by
-one lock-step period with the inputs held; ``PlantModel.outputs`` gives what the node
-publishes. A flexible spacecraft (a later model) offers the same two methods and fills
-``boom_*`` in its outputs; nothing in the node or the topics changes.
+one control period with the inputs held; ``PlantModel.outputs`` gives what the node
+publishes. ``plant.model`` chooses the vehicle:
+
+* ``flexible`` (default): the bus, wheels and three booms of :mod:`.vehicle` (parameters
+  ``vehicle.*`` from ``vehicle.yaml`` and ``booms.*`` from ``booms_calibrated.yaml``);
+* ``rigid``: the rigid bus with wheels of :mod:`.spacecraft` (``spacecraft.inertia_kgm2``).
+
+``plant.substeps`` integration steps are taken per control period (the flexible model's
+linear part is exact for any step; see the README's step-size convergence table).
 """
 from __future__ import annotations
 
@@ -12,10 +18,12 @@ from typing import Mapping
 
 import numpy as np
 
+from ..params import ParameterError, require, require_vector
 from .frames import dcm, euler_zxy, from_euler_zxy, qconj, qmul
 from .orbit import KeplerOrbit, OrbitParams, OrbitSample, gravity_gradient_torque
-from ..params import ParameterError, require, require_vector
 from .spacecraft import RigidSpacecraft, SpacecraftParams, WheelLimitReport
+
+MODELS = ("flexible", "rigid")
 
 
 @dataclass
@@ -41,17 +49,32 @@ class PlantOutputs:
     modal_rates: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
+def build_dynamics(params: Mapping):
+    """The vehicle's equations of motion chosen by ``plant.model``."""
+    model = require(params, "plant.model", kind=str, default="flexible")
+    if model not in MODELS:
+        raise ParameterError(f"parameter 'plant.model' = {model!r}: allowed {MODELS}")
+    if model == "rigid":
+        sc = RigidSpacecraft(SpacecraftParams.from_dict(params))
+        return sc, sc.params.inertia_kgm2, sc.params.wheels
+    from .vehicle.dynamics import FlexibleSpacecraft
+    from .vehicle.model import Vehicle, VehicleParams
+    v = Vehicle(VehicleParams.from_dict(params))
+    return FlexibleSpacecraft(v), v.inertia_kgm2, v.params.wheels
+
+
 class PlantModel:
-    """Rigid spacecraft in a Keplerian Mars orbit with gravity-gradient torque."""
+    """The spacecraft in a Keplerian Mars orbit with gravity-gradient torque."""
 
     def __init__(self, params: Mapping):
-        self.sc_params = SpacecraftParams.from_dict(params)
+        self.sc, self.inertia_kgm2, self.wheels = build_dynamics(params)
+        self.flexible = not isinstance(self.sc, RigidSpacecraft)
         self.orbit = KeplerOrbit(OrbitParams.from_dict(params))
-        self.sc = RigidSpacecraft(self.sc_params)
         self.mu = self.orbit.p.mu_m3_s2
         self.gravity_gradient = require(params, "plant.gravity_gradient", kind=bool, default=True)
+        self.substeps = require(params, "plant.substeps", 1, 10000, kind=int, default=1)
         self.t0 = require(params, "plant.t_start_s", -1e7, 1e7, default=0.0)
-        self.A_pinv = np.linalg.pinv(self.sc_params.wheels.axes_body)
+        self.A_pinv = np.linalg.pinv(self.wheels.axes_body)
         euler0 = np.deg2rad(require_vector(params, "plant.initial.euler_lvlh_to_body_deg", 3,
                                            -180.0, 180.0, default=[0.0, 0.0, 0.0]))
         rate0 = require_vector(params, "plant.initial.omega_body_lvlh_rad_s", 3, -1.0, 1.0,
@@ -69,6 +92,7 @@ class PlantModel:
         self.x = self.sc.initial_state(q_mb, w_lvlh_b + rate0, spd0)
         n = self.sc.n_wheels
         self.last_limits = WheelLimitReport(np.zeros(n), np.zeros(n, bool), np.zeros(n, bool))
+        self._tau_dist = np.zeros(3)
 
     @property
     def n_wheels(self) -> int:
@@ -76,14 +100,14 @@ class PlantModel:
 
     @property
     def wheel_names(self) -> tuple[str, ...]:
-        return self.sc_params.wheels.names
+        return self.wheels.names
 
-    def external_torque(self, t: float, x: np.ndarray) -> np.ndarray:
+    def external_torque(self, t: float, q_mci_to_body: np.ndarray) -> np.ndarray:
+        """Gravity gradient (if enabled) plus the external disturbance held over the step."""
         if not self.gravity_gradient:
-            return np.zeros(3)
-        orb = self.orbit.sample(t)
-        r_body = dcm(x[0:4]).T @ orb.r_mci_m
-        return gravity_gradient_torque(self.mu, r_body, self.sc_params.inertia_kgm2)
+            return self._tau_dist
+        r_body = dcm(q_mci_to_body).T @ self.orbit.sample(t).r_mci_m
+        return gravity_gradient_torque(self.mu, r_body, self.inertia_kgm2) + self._tau_dist
 
     def step(self, dt: float, motor_torque_nm: np.ndarray, disturbance_wheels_body_nm=None,
              disturbance_external_body_nm=None) -> None:
@@ -98,26 +122,35 @@ class PlantModel:
         if disturbance_wheels_body_nm is not None:
             u += -self.A_pinv @ np.asarray(disturbance_wheels_body_nm, dtype=float)
         self.last_limits = self.sc.apply_wheel_limits(self.x, u, dt)
-        tau_dist = np.zeros(3) if disturbance_external_body_nm is None else \
+        self._tau_dist = np.zeros(3) if disturbance_external_body_nm is None else \
             np.asarray(disturbance_external_body_nm, dtype=float)
-        ext = (lambda t, x: self.external_torque(t, x) + tau_dist)
-        self.x = self.sc.rk4_step(self.x, self.t, dt, self.last_limits.applied_nm, ext)
+        h = dt / self.substeps
+        for i in range(self.substeps):
+            self.x = self.sc.step(self.x, self.t + i * h, h, self.last_limits.applied_nm,
+                                  self.external_torque)
         self.t += dt
 
     def outputs(self) -> PlantOutputs:
         orb = self.orbit.sample(self.t)
-        q_mb, om, _ = self.sc.split(self.x)
+        q_mb, om = self.x[0:4], self.x[4:7]
         q_lb = qmul(qconj(orb.q_mci_to_lvlh), q_mb)
         if q_lb[3] < 0:
             q_lb = -q_lb
         w_lvlh_b = dcm(q_lb).T @ np.array([0.0, 0.0, orb.lvlh_rate_rad_s])
         h_rel = self.sc.wheel_momentum_rel_nms(self.x)
         lim = self.last_limits
-        return PlantOutputs(
+        out = PlantOutputs(
             t_s=self.t, orbit=orb, q_mci_to_body=q_mb.copy(), q_lvlh_to_body=q_lb,
             omega_body_mci_rad_s=om.copy(), omega_body_lvlh_rad_s=om - w_lvlh_b,
             euler_rad=euler_zxy(q_lb), wheel_speed_rad_s=self.sc.wheel_speed_rad_s(self.x),
             wheel_momentum_nms=h_rel, wheel_applied_torque_nm=lim.applied_nm.copy(),
             wheel_torque_saturated=lim.torque_saturated.copy(),
             wheel_momentum_saturated=lim.momentum_saturated.copy(),
-            wheel_momentum_body_nms=self.sc_params.wheels.axes_body @ h_rel)
+            wheel_momentum_body_nms=self.wheels.axes_body @ h_rel)
+        if self.flexible:
+            _, _, _, eta, eta_dot = self.sc.split(self.x)
+            out.boom_names = self.sc.vehicle.boom_names
+            out.boom_tip_deflection_body_m = self.sc.vehicle.tip_deflection_body_m(eta)
+            out.modal_coordinates = eta.copy()
+            out.modal_rates = eta_dot.copy()
+        return out

@@ -168,14 +168,22 @@ class RigidSpacecraft:
         return float(0.5 * om @ self.J_eff @ om + 0.5 * np.sum(h**2) / Js)
 
     def apply_wheel_limits(self, x: np.ndarray, u_request_nm: np.ndarray, dt: float) -> WheelLimitReport:
-        """Clip a motor torque request to the torque limit, and to what keeps every wheel's
-        relative momentum within the momentum limit over the next step."""
-        w = self.params.wheels
-        u = np.clip(u_request_nm, -w.max_torque_nm, w.max_torque_nm)
-        torque_sat = np.abs(u_request_nm) > w.max_torque_nm
-        h_rel = self.wheel_momentum_rel_nms(x)
-        lo = (-w.max_momentum_nms - h_rel) / dt
-        hi = (w.max_momentum_nms - h_rel) / dt
-        u_m = np.clip(u, np.minimum(lo, 0.0), np.maximum(hi, 0.0))
-        mom_sat = (u_m != u) | (np.abs(h_rel) >= w.max_momentum_nms * (1 - 1e-9))
-        return WheelLimitReport(u_m, torque_sat, mom_sat)
+        return limit_wheel_torque(self.params.wheels, self.wheel_momentum_rel_nms(x), u_request_nm, dt)
+
+    def step(self, x: np.ndarray, t: float, dt: float, u_motor_nm: np.ndarray,
+             tau_ext: Callable[[float, np.ndarray], np.ndarray]) -> np.ndarray:
+        """One RK4 step; ``tau_ext(t, q_mci_to_body)`` as for the flexible model."""
+        return self.rk4_step(x, t, dt, u_motor_nm, lambda ts, xs: tau_ext(ts, xs[0:4]))
+
+
+def limit_wheel_torque(w: WheelParams, h_rel_nms: np.ndarray, u_request_nm: np.ndarray,
+                       dt: float) -> WheelLimitReport:
+    """Clip a motor torque request to the torque limit, and to what keeps every wheel's
+    relative momentum ``h_rel_nms`` within the momentum limit over the next step ``dt``."""
+    u = np.clip(u_request_nm, -w.max_torque_nm, w.max_torque_nm)
+    torque_sat = np.abs(u_request_nm) > w.max_torque_nm
+    lo = (-w.max_momentum_nms - h_rel_nms) / dt
+    hi = (w.max_momentum_nms - h_rel_nms) / dt
+    u_m = np.clip(u, np.minimum(lo, 0.0), np.maximum(hi, 0.0))
+    mom_sat = (u_m != u) | (np.abs(h_rel_nms) >= w.max_momentum_nms * (1 - 1e-9))
+    return WheelLimitReport(u_m, torque_sat, mom_sat)

@@ -27,18 +27,19 @@ class Section:
     mass_per_length_kg_m: float
     rho_Ip_kgm: float          # polar mass moment per length (torsion) [kg m]
     rho_I_kgm: float           # transverse rotary inertia per length [kg m]; 0: Bernoulli-Euler
+    lumped: bool = False       # lumped (diagonal) mass instead of consistent
 
     @classmethod
     def tube_from_stiffness(cls, EI_nm2: float, radius_m: float, shear_to_youngs: float,
                             mass_per_length_kg_m: float, rotary_inertia: bool = True,
-                            EI_z_over_EI_y: float = 1.0) -> "Section":
+                            EI_z_over_EI_y: float = 1.0, lumped: bool = False) -> "Section":
         """A thin round tube of mean radius ``radius_m`` given its bending stiffness ``EI``
         (about y): the tube relations ``A/I = 2/r^2`` and ``J = 2 I`` give
         ``EA = 2 EI / r^2`` and ``GJ = 2 (G/E) EI``. Mass per length may include harness."""
         r2 = radius_m**2
         m = mass_per_length_kg_m
         return cls(2 * EI_nm2 / r2, 2 * shear_to_youngs * EI_nm2, EI_nm2, EI_z_over_EI_y * EI_nm2,
-                   m, m * r2, m * r2 / 2 if rotary_inertia else 0.0)
+                   m, m * r2, m * r2 / 2 if rotary_inertia else 0.0, lumped)
 
 
 def _bending(L: float, EI: float, m: float, rhoI: float):
@@ -58,8 +59,16 @@ def _bending(L: float, EI: float, m: float, rhoI: float):
     return k, mt + mr
 
 
+def lumped_mass(L: float, s: Section) -> np.ndarray:
+    """Diagonal (lumped) mass of one element: half its mass, half its polar and transverse
+    rotary inertia at each node (the rotary terms keep the mass matrix definite)."""
+    m, Ip, Ir = s.mass_per_length_kg_m * L / 2, s.rho_Ip_kgm * L / 2, s.rho_I_kgm * L / 2
+    return np.diag([m, m, m, Ip, Ir, Ir] * 2)
+
+
 def element_matrices(L: float, s: Section) -> tuple[np.ndarray, np.ndarray]:
-    """Stiffness and consistent mass (12 x 12) of one element of length ``L`` [m]."""
+    """Stiffness and mass (12 x 12) of one element of length ``L`` [m]: consistent mass, or
+    lumped when ``s.lumped``."""
     K = np.zeros((12, 12))
     M = np.zeros((12, 12))
     ax = [0, 6]
@@ -77,7 +86,7 @@ def element_matrices(L: float, s: Section) -> tuple[np.ndarray, np.ndarray]:
     xz = [2, 4, 8, 10]
     K[np.ix_(xz, xz)] += T @ kb @ T
     M[np.ix_(xz, xz)] += T @ mb @ T
-    return K, M
+    return K, (lumped_mass(L, s) if s.lumped else M)
 
 
 def uniform_mesh(length_m: float, n_elements: int, s: Section) -> tuple[np.ndarray, np.ndarray]:

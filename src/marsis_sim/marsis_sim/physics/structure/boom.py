@@ -27,7 +27,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from ...params import require
+from ...params import ParameterError, require
 from .beam import NDOF, Section, element_matrices
 
 
@@ -41,6 +41,16 @@ class Springs:
 
     def array(self) -> np.ndarray:
         return np.array([self.about_x, self.about_y, self.about_z])
+
+
+MASS_MODELS = ("consistent", "lumped")
+
+
+def _mass_model(p: Mapping, field: str) -> str:
+    v = require(p, field, kind=str, default="consistent")
+    if v not in MASS_MODELS:
+        raise ParameterError(f"parameter '{field}' = {v!r}: allowed {MASS_MODELS}")
+    return v
 
 
 @dataclass(frozen=True)
@@ -69,7 +79,8 @@ class BoomParams:
             require(p, f"{b}.shear_to_youngs_ratio", 0.01, 1.0),
             require(p, f"{b}.mass_per_length_kg_m", 1e-3, 10.0),
             require(p, f"{b}.rotary_inertia", kind=bool, default=True),
-            require(p, f"{b}.EI_z_over_EI_y", 0.1, 10.0, default=1.0))
+            require(p, f"{b}.EI_z_over_EI_y", 0.1, 10.0, default=1.0),
+            _mass_model(p, f"{b}.mass_model") == "lumped")
         ratio = require(p, f"{b}.hinge.z_over_y_ratio", 0.01, 100.0)
         ky = require(p, f"{b}.hinge.k_about_y_nm_per_rad", 1e-3, 1e9)
         springs = lambda pre, kyy, kzz: Springs(require(p, f"{pre}.k_about_x_nm_per_rad", 1e-3, 1e9), kyy, kzz)  # noqa: E731

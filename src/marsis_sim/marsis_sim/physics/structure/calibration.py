@@ -61,7 +61,7 @@ def apply(p: BoomParams, v: dict) -> BoomParams:
     m = v.get("mass_per_length", s.mass_per_length_kg_m)
     EI = v.get("EI_nm2", s.EI_y_nm2)
     sec = Section.tube_from_stiffness(EI, np.sqrt(r2), g_over_e, m, s.rho_I_kgm > 0,
-                                      s.EI_z_nm2 / s.EI_y_nm2)
+                                      s.EI_z_nm2 / s.EI_y_nm2, s.lumped)
     ratio = p.hinge.about_z / p.hinge.about_y
     ky = v.get("hinge_k_about_y", p.hinge.about_y)
     kz = v.get("hinge_k_about_z", ratio * ky)

@@ -96,12 +96,23 @@ def modes_json(modes: dict[str, Modes]) -> dict:
     return {n: modes[n].frequencies_hz.tolist() for n in BOOMS}
 
 
-def calibrated_yaml(results: dict[str, CalibrationResult], base: Path) -> str:
+#: The boom models each parameter set is calibrated as: ``physical`` is the converged chain
+#: (4 elements per segment, consistent mass); ``paper_replica`` the coarse chain that tests
+#: the hypothesis that Table 2 comes from one lumped-mass element per segment.
+BOOM_SETS = {"physical": {"file": "booms_calibrated.yaml", "elements_per_segment": None, "mass_model": None},
+             "paper_replica": {"file": "booms_paper_replica.yaml", "elements_per_segment": 1,
+                               "mass_model": "lumped"}}
+
+
+def calibrated_yaml(results: dict[str, CalibrationResult], base: Path, set_name: str = "physical") -> str:
     """The calibrated parameter file: the nominal file with the fitted values written in."""
     data = yaml.safe_load(base.read_text())
     booms = data["/**"]["ros__parameters"]["booms"]
     for name, r in results.items():
         b, p = booms[name], r.params
+        b["elements_per_segment"] = int(p.elements_per_segment)
+        if p.section.lumped:
+            b["mass_model"] = "lumped"
         b["EI_nm2"] = float(p.section.EI_y_nm2)
         b["mass_per_length_kg_m"] = float(p.section.mass_per_length_kg_m)
         b["hinge"]["k_about_y_nm_per_rad"] = float(p.hinge.about_y)
@@ -109,7 +120,11 @@ def calibrated_yaml(results: dict[str, CalibrationResult], base: Path) -> str:
         b["hinge"]["mass_kg"] = float(p.hinge_mass_kg)
         b["root"]["k_about_y_nm_per_rad"] = float(p.root.about_y)
         b["root"]["k_about_z_nm_per_rad"] = float(p.root.about_z)
-    head = ("# Calibrated MARSIS boom parameters, written by `marsis calibrate` from booms.yaml.\n"
+    label = "" if set_name == "physical" else (
+        f" Parameter set `{set_name}`: NOT the physical model. One lumped-mass element per segment,\n"
+        "# the coarse chain that reproduces the paper's Table 2 (the hypothesis that its columns come\n"
+        "# from such a discretisation); the physical set is booms_calibrated.yaml.")
+    head = (f"# Calibrated MARSIS boom parameters, written by `marsis calibrate --set {set_name}` from booms.yaml.{label}\n"
             "# Fitted (bounded least squares to Table 2): " +
             "; ".join(f"{n}: " + ", ".join(f"{k}={v:.6g}" for k, v in r.values.items())
                       for n, r in results.items()) +
@@ -119,12 +134,27 @@ def calibrated_yaml(results: dict[str, CalibrationResult], base: Path) -> str:
     return head + yaml.safe_dump(data, sort_keys=False)
 
 
-def run_calibration(out: Path | None = None) -> dict[str, CalibrationResult]:
-    base = config_dir() / "booms.yaml"
-    p = node_parameters(base, "plant")
+def nominal_booms(set_name: str = "physical") -> dict[str, BoomParams]:
+    """booms.yaml's booms, discretised as the parameter set calibrates them."""
+    from dataclasses import replace
+    s = BOOM_SETS[set_name]
+    p = node_parameters(config_dir() / "booms.yaml", "plant")
+    out = {}
+    for n in BOOMS:
+        b = BoomParams.from_dict(p, n)
+        if s["elements_per_segment"]:
+            b = replace(b, elements_per_segment=s["elements_per_segment"])
+        if s["mass_model"] == "lumped":
+            b = replace(b, section=replace(b.section, lumped=True))
+        out[n] = b
+    return out
+
+
+def run_calibration(out: Path | None = None, set_name: str = "physical") -> dict[str, CalibrationResult]:
     t2 = reference()["table2_frequencies_hz"]
-    results = {n: calibrate(BoomParams.from_dict(p, n), t2[n], FREE[n]) for n in BOOMS}
-    (out or config_dir() / "booms_calibrated.yaml").write_text(calibrated_yaml(results, base))
+    results = {n: calibrate(b, t2[n], FREE[n]) for n, b in nominal_booms(set_name).items()}
+    dest = out or config_dir() / BOOM_SETS[set_name]["file"]
+    dest.write_text(calibrated_yaml(results, config_dir() / "booms.yaml", set_name))
     return results
 
 
@@ -143,9 +173,9 @@ def cmd_modes(a) -> int:
 
 def cmd_calibrate(a) -> int:
     out = Path(a.out) if a.out else None
-    results = run_calibration(out)
+    results = run_calibration(out, a.set)
     for n, r in results.items():
         print(f"{n}: " + ", ".join(f"{k} = {v:.6g}" for k, v in r.values.items()))
     print(table2_text(solve({n: r.params for n, r in results.items()})))
-    print(f"wrote {out or config_dir() / 'booms_calibrated.yaml'}")
+    print(f"wrote {out or config_dir() / BOOM_SETS[a.set]['file']}")
     return 0

@@ -1,0 +1,130 @@
+"""The integrated vehicle: hybrid coordinates against an independent full assembly, its
+free-free spectrum and labels, the derived bus values, and the state-space model."""
+import numpy as np
+import pytest
+
+from marsis_sim.params import node_parameters
+from marsis_sim.physics.vehicle.assembly import full_assembly_frequencies_hz
+from marsis_sim.physics.vehicle.derive import (bus_inertia_for_mode, bus_inertia_for_rigid_inertia,
+                                               closed_loop_inertia)
+from marsis_sim.physics.vehicle.modes import free_free_eigen, vehicle_modes
+from marsis_sim.physics.vehicle.statespace import closed_loop, export_npz, pd_gain, poles, state_space
+
+from conftest import CONFIG, vehicle
+
+REF = __import__("yaml").safe_load((CONFIG / "paper_reference.yaml").read_text())
+GAINS = REF["table3_control_gains"]
+KP = np.array([GAINS[a]["kp_nm_per_rad"] for a in ("roll", "yaw", "pitch")])
+KD = np.array([GAINS[a]["kd_nms_per_rad"] for a in ("roll", "yaw", "pitch")])
+
+
+@pytest.fixture(scope="module")
+def veh():
+    return vehicle()
+
+
+def test_hybrid_model_equals_the_full_assembly_for_the_modes_kept(veh):
+    """Measured: 2.3e-8 over the 31 lowest flexible modes with 20 modes per boom (the
+    truncated boom modes lie above 14 Hz); the issue asks for 1e-5."""
+    f_full = full_assembly_frequencies_hz(veh.params, 40)
+    f_hyb, _ = free_free_eigen(veh, 40)
+    assert np.all(f_full[:9] < 1e-5) and np.all(f_hyb[:9] < 1e-5)
+    np.testing.assert_allclose(f_hyb[9:40], f_full[9:40], rtol=1e-6)
+    assert f_full[9] > 0.07                              # the first flexible mode is there
+
+
+def test_full_assembly_is_independent_of_the_reference_point():
+    """Moving the bus and every root by the same offset changes nothing physical (measured
+    1.1e-8: the sparse shift-invert solution's own accuracy)."""
+    from dataclasses import replace
+    v = vehicle()
+    p = v.params
+    shift = np.array([0.3, -0.2, 0.1])
+    moved = replace(p, bus_com_bus_m=p.bus_com_bus_m + shift,
+                    mounts=tuple(replace(m, root_bus_m=m.root_bus_m + shift) for m in p.mounts))
+    np.testing.assert_allclose(full_assembly_frequencies_hz(moved, 20)[9:],
+                               full_assembly_frequencies_hz(p, 20)[9:], rtol=1e-7)
+
+
+def test_nine_zero_modes_then_labelled_flexible_modes(veh):
+    modes = vehicle_modes(veh, 12)
+    kinds = [m.kind for m in modes[:9]]
+    assert kinds.count("rigid") == 6 and kinds.count("wheel") == 3
+    flex = modes[9:]
+    assert all(m.kind == "flexible" and m.frequency_hz > 0.07 for m in flex)
+    # the dipole pair in the pitch (XY) plane: symmetric couples translation, antisymmetric pitch
+    xy = [m for m in flex[:4] if m.plane == "XY"]
+    assert {(m.symmetry, m.bus_axis) for m in xy} == {("symmetric", "translation"),
+                                                       ("antisymmetric", "pitch")}
+    xz = [m for m in flex[:4] if m.plane == "XZ"]
+    assert {(m.symmetry, m.bus_axis) for m in xz} == {("symmetric", "translation"),
+                                                       ("antisymmetric", "yaw")}
+    # the symmetric modes stay at the fixed-interface (Table 2 cantilever-like) values:
+    # a 1000 kg bus barely recoils under 2 x 1.3 kg of boom
+    sym = min(m.frequency_hz for m in xy if m.symmetry == "symmetric")
+    f_boom = veh.blocks[0].modes.frequencies_hz[0]
+    assert sym == pytest.approx(f_boom, rel=2e-3) and sym > f_boom
+
+
+def test_physical_set_first_pitch_mode_is_the_measured_bus_oscillation(veh):
+    pitch = next(m for m in vehicle_modes(veh, 12) if m.bus_axis == "pitch")
+    assert pitch.frequency_hz == pytest.approx(0.0835, rel=0.02)
+    assert pitch.frequency_hz == pytest.approx(0.0835, rel=1e-4)     # derived, not just close
+
+
+def test_vehicle_yaml_holds_the_derived_bus_inertias(veh):
+    J = veh.params.bus_inertia_kgm2
+    assert bus_inertia_for_mode(veh, "pitch", 0.0835) == pytest.approx(J[2, 2], abs=0.01)
+    j_roll = closed_loop_inertia(KP[0], REF["table4_closed_loop_pole_hz"])
+    assert bus_inertia_for_rigid_inertia(veh, "roll", j_roll) == pytest.approx(J[0, 0], abs=0.01)
+    # the paper's yaw gains with the same pole would need a negative bus inertia: the booms
+    # alone carry more than 341.9 kg m^2 about yaw
+    j_yaw = closed_loop_inertia(KP[1], REF["table4_closed_loop_pole_hz"])
+    assert j_yaw == pytest.approx(341.90, abs=0.01)
+    assert bus_inertia_for_rigid_inertia(veh, "yaw", j_yaw) < 0
+
+
+def test_rigid_inertia_adds_the_booms_by_the_parallel_axis_theorem(veh):
+    """Closed form for a uniform boom is close; the model carries hinge masses too."""
+    m_d = veh.params.booms["dipole"].mass_kg
+    L, r = 20.0, 0.75
+    booms_about_z = veh.inertia_kgm2[2, 2] - veh.params.bus_inertia_kgm2[2, 2]
+    uniform = 2 * m_d * (L**2 / 3 + r * L + r**2)
+    assert booms_about_z == pytest.approx(uniform + 10.4, rel=0.05)   # + the monopole
+    assert veh.mass_kg == pytest.approx(1000.0 + 2 * m_d + veh.params.booms["monopole"].mass_kg, rel=1e-12)
+
+
+def test_state_space_poles_equal_the_free_free_modes(veh, tmp_path):
+    lin = state_space(veh)
+    f_ff, _ = free_free_eigen(veh, 30)
+    f_ss = np.array([p.frequency_hz for p in poles(state_space(veh, damping_ratio=0.0).sys)])
+    np.testing.assert_allclose(f_ss[:21], f_ff[9:30], rtol=1e-8)
+    assert lin.sys.nstates == 2 * (3 + veh.n_modes) + 3
+    export_npz(lin, tmp_path / "ss.npz")
+    d = np.load(tmp_path / "ss.npz")
+    np.testing.assert_array_equal(d["A"], lin.sys.A)
+    assert list(d["outputs"][:3]) == ["theta_x", "theta_y", "theta_z"]
+
+
+def test_closed_loop_roll_pole_is_table4_rigid_pole(veh):
+    """J_xx was derived from this pole, so the closed roll loop must give it back (the roll
+    axis couples only weakly to the monopole)."""
+    lin = state_space(veh)
+    cl = closed_loop(lin, pd_gain(lin, KP, KD, veh.wheel_axes))
+    wn = np.sqrt(KP[0] / veh.inertia_kgm2[0, 0]) / (2 * np.pi)
+    assert wn == pytest.approx(REF["table4_closed_loop_pole_hz"], rel=1e-6)
+    assert any(abs(p.frequency_hz / wn - 1) < 5e-3 for p in poles(cl))
+    assert all(p.damping > 0 for p in poles(cl))                     # stable
+
+
+def test_sampled_loop_is_close_to_the_continuous_loop_at_10_hz(veh):
+    lin = state_space(veh)
+    K = pd_gain(lin, KP, KD, veh.wheel_axes)
+    pc = [p.frequency_hz for p in poles(closed_loop(lin, K)) if p.frequency_hz < 0.2]
+
+    def nearest(dt):     # modes above Nyquist alias in the sampled loop: match each pole
+        pd = np.array([p.frequency_hz for p in poles(closed_loop(lin, K, dt))])
+        return np.array([pd[np.argmin(abs(pd - f))] for f in pc])
+    np.testing.assert_allclose(nearest(0.1), pc, rtol=0.01)
+    # and a sampled loop at 2 s is visibly different (the test can tell)
+    assert np.max(np.abs(nearest(2.0) / pc - 1)) > 0.05
