@@ -3,7 +3,8 @@
     marsis launch SCENARIO.yaml [--out DIR] [--domain-id N]   run a scenario, print a summary
     marsis summary BAG_DIR                                     summary of a recorded bag
     marsis modes [--json FILE] [--params FILE]                 boom modes beside Tables 1-2
-    marsis calibrate [--out FILE]                              fit the booms to Table 2
+    marsis calibrate [--set S] [--out FILE]                    fit the booms to Table 2
+    marsis audit [--json FILE]                                 the paper-consistency audit
 """
 from __future__ import annotations
 
@@ -46,6 +47,10 @@ def main(argv=None) -> int:
     p.add_argument("--json", help="also write {'dipole': [...Hz], 'monopole': [...Hz]} here")
     p.add_argument("--params", help="boom parameter file (default: ros_ws/config/booms_calibrated.yaml)")
     p.set_defaults(fn=cmd_modes)
+    from .analysis.audit import cmd_audit
+    p = sub.add_parser("audit", help="every number of Tables 2-4 and the text beside the project's, per parameter set")
+    p.add_argument("--json", help="also write the audit (rows, spectra, runs, bounds) here")
+    p.set_defaults(fn=cmd_audit)
     p = sub.add_parser("calibrate", help="fit the boom models to Table 2, write booms_calibrated.yaml")
     p.add_argument("--out", help="output file (default: the set's file in ros_ws/config)")
     p.add_argument("--set", default="physical", choices=("physical", "paper_replica"),

@@ -51,6 +51,24 @@ def node_parameters(path: str | Path, node_name: str) -> dict:
     return merged
 
 
+def merged_parameters(files, node_name: str, config: Path | None = None, overrides: Mapping | None = None) -> dict:
+    """The parameters ``node_name`` gets from several params files (later files win), as
+    ``--params-file`` given in that order does, plus optional nested ``overrides``."""
+    out: dict = {}
+    for f in files:
+        deep_update(out, node_parameters((config or config_dir()) / f, node_name))
+    return deep_update(out, overrides or {})
+
+
+#: The plant's parameter files of each vehicle parameter set (see README, "Parameter sets").
+PARAMETER_SETS = {
+    "physical": ("timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml",
+                 "booms_calibrated.yaml", "vehicle.yaml"),
+    "paper_replica": ("timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml",
+                      "booms_paper_replica.yaml", "vehicle_paper_replica.yaml"),
+}
+
+
 def deep_update(base: dict, extra: Mapping) -> dict:
     """Recursively merge ``extra`` into ``base`` (in place) and return ``base``."""
     for k, v in extra.items():

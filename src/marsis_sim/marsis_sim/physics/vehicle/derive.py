@@ -49,18 +49,24 @@ def closed_loop_inertia(kp: float, pole_hz: float) -> float:
 
 
 def fit_bus_to_spectrum(v: Vehicle, target_hz, x0=None, bounds=((0.1, 1e5), (0.01, 1e6))):
-    """Bus mass and principal inertias (no physical constraint: for the ``paper_replica`` set)
-    that bring the vehicle's lowest flexible free-free frequencies closest to ``target_hz``
-    (relative least squares, log-space search). Returns ``(mass_kg, diag inertia, fitted Hz)``."""
+    """Bus mass and principal inertias (free of the public figures: for the ``paper_replica``
+    set) that bring the vehicle's lowest flexible free-free frequencies closest to
+    ``target_hz`` (relative least squares, log-space search). The inertias are searched as
+    ``diag(b + c, a + c, a + b)`` from second moments ``a, b, c > 0`` of the bus's mass, so
+    that every candidate is a possible rigid body (triangle inequality).
+    Returns ``(mass_kg, diag inertia, fitted Hz)``; ``x0``: mass and diagonal inertia."""
     from scipy.optimize import least_squares
 
     from .modes import free_free_eigen
     target = np.asarray(target_hz, dtype=float)
     n_zero = 6 + v.params.wheels.count
 
+    def inertia(x):
+        a, b, c = np.exp(x[1:])
+        return np.array([b + c, a + c, a + b])
+
     def build(x):
-        m, jx, jy, jz = np.exp(x)
-        return with_bus(v, bus_mass_kg=float(m), bus_inertia_kgm2=np.diag([jx, jy, jz]))
+        return with_bus(v, bus_mass_kg=float(np.exp(x[0])), bus_inertia_kgm2=np.diag(inertia(x)))
 
     def resid(x):
         f, _ = free_free_eigen(build(x), n_zero + target.size)
@@ -68,10 +74,12 @@ def fit_bus_to_spectrum(v: Vehicle, target_hz, x0=None, bounds=((0.1, 1e5), (0.0
 
     if x0 is None:
         x0 = [v.params.bus_mass_kg, *np.diag(v.params.bus_inertia_kgm2)]
+    jx, jy, jz = x0[1:]
+    moments = np.maximum(0.5 * np.array([jy + jz - jx, jx + jz - jy, jx + jy - jz]), 1e-3 * max(x0[1:]))
     (mlo, mhi), (jlo, jhi) = bounds
     lo = np.log([mlo, jlo, jlo, jlo])
     hi = np.log([mhi, jhi, jhi, jhi])
-    sol = least_squares(resid, np.clip(np.log(x0), lo + 1e-9, hi - 1e-9), bounds=(lo, hi),
+    start = np.log(np.concatenate([[x0[0]], moments]))
+    sol = least_squares(resid, np.clip(start, lo + 1e-9, hi - 1e-9), bounds=(lo, hi),
                         diff_step=1e-4, xtol=1e-12, ftol=1e-12, max_nfev=500)
-    m, jx, jy, jz = np.exp(sol.x)
-    return float(m), np.array([jx, jy, jz]), target * (1.0 + resid(sol.x))
+    return float(np.exp(sol.x[0])), inertia(sol.x), target * (1.0 + resid(sol.x))

@@ -1,0 +1,1 @@
+"""Analysis of simulated and recorded runs (pure numpy/scipy, no ROS)."""
