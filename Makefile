@@ -2,7 +2,7 @@
 SHELL := /bin/bash
 ROOT := $(abspath .)
 ENV := source $(ROOT)/tools/env.sh
-SCENARIO ?= ros_ws/scenarios/paper_closed_loop.yaml
+SCENARIO ?= ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml
 
 .PHONY: bootstrap run test bench clean
 

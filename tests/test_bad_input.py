@@ -28,9 +28,26 @@ def test_missing_and_out_of_range_plant_parameters():
     p["wheels"]["spin_inertia_kgm2"] = -0.2
     with pytest.raises(ParameterError, match=r"'wheels.spin_inertia_kgm2' = -0.2 is outside the allowed range"):
         PlantModel(p)
-    p = plant_params()
+    p = plant_params(plant={"model": "rigid"})
     p["spacecraft"]["inertia_kgm2"] = [1, 0, 0, 0, 1, 0, 0, 0, 5.0]
     with pytest.raises(ParameterError, match="triangle inequality"):
+        PlantModel(p)
+    p = plant_params()
+    p["vehicle"]["bus"]["inertia_kgm2"] = [1, 0, 0, 0, 1, 0, 0, 0, 5.0]
+    with pytest.raises(ParameterError, match="'vehicle.bus.inertia_kgm2' must be positive definite"):
+        PlantModel(p)
+    p = plant_params()
+    p["plant"]["model"] = "flexibel"
+    with pytest.raises(ParameterError, match=r"'plant.model' = 'flexibel': allowed \('flexible', 'rigid'\)"):
+        PlantModel(p)
+    p = plant_params()
+    p["vehicle"]["booms"]["monopole"]["z_axis_body"] = [0.0, 1.0, 0.0]
+    with pytest.raises(ParameterError, match="'vehicle.booms.monopole.axis_body' and "
+                                             "'vehicle.booms.monopole.z_axis_body' must be orthogonal"):
+        PlantModel(p)
+    p = plant_params()
+    p["vehicle"]["damping_ratio"] = 1.5
+    with pytest.raises(ParameterError, match=r"'vehicle.damping_ratio' = 1.5 is outside the allowed range"):
         PlantModel(p)
     p = plant_params()
     p["wheels"]["axes_body"] = [1, 0, 0, 0, 1, 0, 0.6, 0.8, 0.0]
@@ -53,7 +70,8 @@ def test_a_plant_missing_a_parameter_fails_the_launch_with_its_name(tmp_path):
         (cfg / f.name).write_text(f.read_text())
     (cfg / "orbit.yaml").write_text(yaml.safe_dump(bad))
     sc = {"name": "bad", "duration_s": 1.0, "step_s": 0.01, "params_dir": str(cfg),
-          "nodes": {"plant": {"params": ["timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml"]}}}
+          "nodes": {"plant": {"params": ["timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml",
+                                         "booms_calibrated.yaml", "vehicle.yaml"]}}}
     f = tmp_path / "bad.yaml"
     f.write_text(yaml.safe_dump(sc))
     res = run_scenario(Scenario.load(f, tmp_path / "bags"), quiet=True)

@@ -21,7 +21,8 @@ N = int(DURATION / DT)
 def scenario(tmp_path: Path, name: str, adcs=True, controller=None, overrides=None,
              input_timeout_s=20.0, **top) -> Path:
     nodes = {"recorder": {"params": ["recorder.yaml"]},
-             "plant": {"params": ["timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml"],
+             "plant": {"params": ["timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml",
+                                  "booms_calibrated.yaml", "vehicle.yaml"],
                        "overrides": {"loop": {"input_timeout_s": input_timeout_s, "start_timeout_s": 60.0}}},
              "disturbance": {"params": ["timing.yaml", "disturbance.yaml"],
                              "overrides": {"profile": {"start_s": 0.5, "pulse_s": 0.5}}}}
@@ -140,7 +141,8 @@ def test_two_runs_give_byte_identical_payloads(closed_loop_runs):
 
 def test_open_loop_runs_without_adcs(tmp_path):
     from marsis_sim.bag.reader import decoded, metadata
-    res = launch(scenario(tmp_path, "open", adcs=False), tmp_path)
+    res = launch(scenario(tmp_path, "open", adcs=False,
+                          overrides={"plant": {"plant": {"model": "rigid"}}}), tmp_path)
     assert res.code == 0, res.message
     topics = {t["topic_metadata"]["name"] for t in metadata(res.bag_dir)["topics_with_message_count"]}
     assert "/marsis/wheel_cmd" not in topics
@@ -215,7 +217,7 @@ def test_plant_alone_with_standard_ros_args_and_a_user_controller(tmp_path):
     env = dict(os.environ, ROS_DOMAIN_ID=str(dom))
     plant_exe = ROOT / "ros_ws/install/marsis_sim/lib/marsis_sim/plant"
     args = [str(plant_exe), "--ros-args"]
-    for f in ("timing", "spacecraft", "orbit", "plant"):
+    for f in ("timing", "spacecraft", "orbit", "plant", "booms_calibrated", "vehicle"):
         args += ["--params-file", str(CONFIG / f"{f}.yaml")]
     # a user's own overrides: node-specific entries win over the shared files loaded before
     mine = tmp_path / "my_plant.yaml"

@@ -1,0 +1,18 @@
+# The paper's pitch torque-doublet scenario, closed loop (PD + feedforward, Table 3 gains), with
+# the flexible vehicle (`physical` parameter set) and 5 % structural damping of the booms.
+# 100 s around periapsis; +0.33 N m for 6 s then -0.33 N m for 6 s on the pitch wheel from t = 10 s.
+# Control period 0.1 s (10 Hz): the paper gives none; 10 Hz is a common attitude-control rate,
+# 170 times the loop's 0.06 Hz bandwidth (the sampled and continuous loops agree to 1 %).
+name: paper_closed_loop_flex_5pct
+duration_s: 100.0
+step_s: 0.1
+mode: lockstep
+out_dir: bags                 # relative to the repository root
+params_dir: ../config         # relative to this file
+nodes:
+  recorder: {params: [recorder.yaml]}
+  plant:
+    params: [timing.yaml, spacecraft.yaml, orbit.yaml, plant.yaml, booms_calibrated.yaml, vehicle.yaml]
+    overrides: {vehicle: {damping_ratio: 0.05}}
+  disturbance: {params: [timing.yaml, disturbance.yaml]}
+  adcs: {params: [timing.yaml, spacecraft.yaml, adcs.yaml]}

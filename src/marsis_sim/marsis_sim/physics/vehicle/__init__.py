@@ -1,0 +1,1 @@
+"""The integrated vehicle: hybrid-coordinate model, full assembly, modes, state space, dynamics."""
