@@ -46,6 +46,24 @@ def test_calibration_improves_on_nominal_and_stays_in_bounds():
     np.testing.assert_allclose(boom_modes(shipped, 20).frequencies_hz, r.model_hz, rtol=1e-4)
 
 
+@pytest.mark.parametrize("name, rms_max", [("dipole", 0.003), ("monopole", 0.035)])
+def test_coarse_lumped_chain_hypothesis(name, rms_max):
+    """paper_replica booms: one lumped-mass element per segment reproduces Table 2's dipole
+    column to 0.23 % RMS (the hypothesis holds: within 1 %) and the monopole's to 2.94 % (it
+    does not, though the coarse chain still beats the converged one's 6.3 %)."""
+    from marsis_sim.physics.structure.report import nominal_booms
+    shipped = load_booms(CONFIG / "booms_paper_replica.yaml")[name]
+    assert shipped.elements_per_segment == 1 and shipped.section.lumped
+    f = boom_modes(shipped, 20).frequencies_hz
+    err = f / np.array(TABLE2[name]) - 1
+    assert np.sqrt(np.mean(err**2)) < rms_max
+    converged = boom_modes(load_booms(CONFIG / "booms_calibrated.yaml")[name], 20).frequencies_hz
+    assert np.sqrt(np.mean(err**2)) < np.sqrt(np.mean((converged / np.array(TABLE2[name]) - 1) ** 2))
+    if name == "dipole":      # the shipped file is the fit's result
+        r = calibrate(nominal_booms("paper_replica")[name], TABLE2[name], FREE[name])
+        np.testing.assert_allclose(f, r.model_hz, rtol=1e-4)
+
+
 def test_modes_cli_writes_json(tmp_path):
     out = tmp_path / "modes.json"
     res = subprocess.run([sys.executable, "-m", "marsis_sim.cli", "modes", "--json", str(out)],
@@ -54,8 +72,12 @@ def test_modes_cli_writes_json(tmp_path):
                               "PYTHONPATH": f"{ROOT / 'src/marsis_sim'}:" + __import__("os").environ.get("PYTHONPATH", "")})
     assert res.returncode == 0, res.stderr
     data = json.loads(out.read_text())
-    assert set(data) == {"dipole", "monopole"}
-    for name in data:
+    assert set(data) == {"dipole", "monopole", "integrated", "closed_loop"}
+    integ = np.array(data["integrated"])
+    assert integ.size == 29 and np.all(integ[:9] < 1e-6) and np.all(np.diff(integ[9:]) >= 0)
+    assert integ[11] == pytest.approx(0.0835, rel=1e-3)      # the pitch-coupled mode (physical set)
+    assert min(data["closed_loop"]) > 0.02 and data["closed_loop"] == sorted(data["closed_loop"])
+    for name in ("dipole", "monopole"):
         f = np.array(data[name])
         assert f.size == 20 and np.all(np.diff(f) > 0)
         assert f[0] == pytest.approx(TABLE2[name][0], rel=0.01)

@@ -128,3 +128,27 @@ def test_sampled_loop_is_close_to_the_continuous_loop_at_10_hz(veh):
     np.testing.assert_allclose(nearest(0.1), pc, rtol=0.01)
     # and a sampled loop at 2 s is visibly different (the test can tell)
     assert np.max(np.abs(nearest(2.0) / pc - 1)) > 0.05
+
+
+def test_paper_replica_set_is_the_fit_and_is_labelled():
+    """The non-physical set: its bus is what the free fit gives (refit here), it brings the
+    first four integrated modes within 2 % of Table 2 where the physical set misses by 11 %,
+    and its RMS over the column (19.8 %) is the best any bus gives these booms."""
+    from marsis_sim.params import merged_parameters
+    from marsis_sim.physics.vehicle.derive import fit_bus_to_spectrum
+    from marsis_sim.physics.vehicle.model import Vehicle, VehicleParams
+    rep = vehicle("vehicle_paper_replica.yaml")
+    assert rep.params.set_name == "paper_replica"
+    p = merged_parameters(("spacecraft.yaml", "booms_paper_replica.yaml", "vehicle_paper_replica.yaml"), "plant")
+    rep = Vehicle(VehicleParams.from_dict(p))
+    target = np.array(REF["table2_frequencies_hz"]["integrated_spacecraft"][9:])
+    m, J, f_fit = fit_bus_to_spectrum(rep, target, [1000.0, 1200.0, 1000.0, 1400.0])
+    assert m == pytest.approx(rep.params.bus_mass_kg, rel=1e-3)
+    np.testing.assert_allclose(J, np.diag(rep.params.bus_inertia_kgm2), rtol=1e-3)
+    f, _ = free_free_eigen(rep, 29)
+    err = f[9:] / target - 1
+    assert np.all(np.abs(err[:4]) < 0.02)
+    assert np.sqrt(np.mean(err**2)) == pytest.approx(0.198, abs=0.002)
+    phys, _ = free_free_eigen(vehicle(), 29)
+    assert np.abs(phys[9] / target[0] - 1) > 0.10
+    assert rep.params.bus_mass_kg < 10.0                     # what it takes: a 4 kg bus

@@ -74,6 +74,10 @@ def allocate(cfg: WheelConfig, tau_body_nm: np.ndarray, wheel_momentum_nms: np.n
     m_lo = np.minimum((-cfg.max_momentum_nms - h) / dt_s, 0.0)
     m_hi = np.maximum((cfg.max_momentum_nms - h) / dt_s, 0.0)
     lo, hi = np.maximum(t_lo, m_lo), np.minimum(t_hi, m_hi)
+    u = -(cfg.pinv @ tau)
+    if np.all((u >= lo) & (u <= hi)):          # the usual case: no limit is touched
+        none = np.zeros(n, dtype=bool)
+        return Allocation(u, -A @ u, none, none.copy())
     u = np.zeros(n)
     free = np.ones(n, dtype=bool)
     for _ in range(n):

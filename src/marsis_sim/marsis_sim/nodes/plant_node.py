@@ -37,6 +37,7 @@ class PlantNode(Node):
         p = node_params(self)
         self.model = PlantModel(p)
         self.dt = require(p, "step_s", 1e-4, 10.0)
+        self.model.prepare(self.dt)
         self.n_steps = int(round(require(p, "duration_s", 0.0, 1e7) / self.dt))
         self.mode = require(p, "loop.mode", kind=str, default="lockstep")
         if self.mode not in ("lockstep", "realtime"):

@@ -8,7 +8,10 @@ with them: body Y (monopole) to nadir, body Z (pitch axis) along the orbit norma
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Mapping
+
+import math
 
 import numpy as np
 
@@ -56,7 +59,7 @@ class OrbitSample:
     lvlh_accel_rad_s2: float     # d2(nu)/dt2
     C_mci_lvlh: np.ndarray       # columns = LVLH axes in MCI; v_mci = C @ v_lvlh
 
-    @property
+    @cached_property
     def q_mci_to_lvlh(self) -> np.ndarray:
         return from_dcm(self.C_mci_lvlh)
 
@@ -74,6 +77,7 @@ class KeplerOrbit:
         self.n = np.sqrt(p.mu_m3_s2 / self.a**3)                 # mean motion [rad/s]
         self.period_s = 2.0 * np.pi / self.n
         self._cache: dict[float, OrbitSample] = {}
+        self._pos_cache: dict[float, tuple] = {}
         self.h = np.sqrt(p.mu_m3_s2 * self.a * (1.0 - self.e**2))  # specific ang. momentum
         ci, si = np.cos(p.inclination_rad), np.sin(p.inclination_rad)
         cO, sO = np.cos(p.raan_rad), np.sin(p.raan_rad)
@@ -84,14 +88,15 @@ class KeplerOrbit:
             [sO * cw + cO * sw * ci, -sO * sw + cO * cw * ci, -cO * si],
             [sw * si, cw * si, ci],
         ])
+        self._C_rows = self.C_mci_pqw.tolist()
 
     def eccentric_anomaly(self, t: float) -> float:
         M = self.n * (t - self.p.t_periapsis_s)
         M = np.mod(M + np.pi, 2.0 * np.pi) - np.pi
         E = M if self.e < 0.8 else np.pi * np.sign(M) if M != 0 else 0.0
         for _ in range(50):
-            f = E - self.e * np.sin(E) - M
-            dE = -f / (1.0 - self.e * np.cos(E))
+            f = E - self.e * math.sin(E) - M
+            dE = -f / (1.0 - self.e * math.cos(E))
             E += dE
             if abs(dE) < 1e-15:
                 break
@@ -105,6 +110,24 @@ class KeplerOrbit:
             if len(self._cache) > 8:
                 self._cache.clear()
             self._cache[t] = hit
+        return hit
+
+    def position_mci(self, t: float) -> tuple[float, float, float]:
+        """Position [m, MCI] at ``t`` alone, in scalar arithmetic: the gravity-gradient torque
+        needs it at every integration stage. Same equations as :meth:`sample`."""
+        hit = self._pos_cache.get(t)
+        if hit is not None:
+            return hit
+        E = self.eccentric_anomaly(t)
+        e = self.e
+        c, s = math.cos(E), math.sin(E)
+        # perifocal position from E directly: a (cos E - e), b sin E
+        x, y = self.a * (c - e), self.a * math.sqrt(1.0 - e * e) * s
+        C = self._C_rows
+        hit = (C[0][0] * x + C[0][1] * y, C[1][0] * x + C[1][1] * y, C[2][0] * x + C[2][1] * y)
+        if len(self._pos_cache) > 8:
+            self._pos_cache.clear()
+        self._pos_cache[t] = hit
         return hit
 
     def _sample(self, t: float) -> OrbitSample:
@@ -126,6 +149,27 @@ class KeplerOrbit:
         x = cross3(y, z)
         return OrbitSample(r_mci, v_mci, float(nu), float(r), float(nu_dot), float(nu_ddot),
                            np.column_stack([x, y, z]))
+
+
+def gravity_gradient_torque_q(mu: float, r_mci_m, q_mci_to_body, J_rows) -> np.ndarray:
+    """:func:`gravity_gradient_torque` for a position in MCI and an attitude quaternion
+    (scalar last), in scalar arithmetic; ``J_rows`` the inertia as nested lists."""
+    x, y, z, w = q_mci_to_body
+    rx, ry, rz = r_mci_m
+    # r_body = R^T r with R = dcm(q): rotate by the conjugate quaternion
+    tx, ty, tz = 2.0 * (y * rz - z * ry), 2.0 * (z * rx - x * rz), 2.0 * (x * ry - y * rx)
+    bx = rx - w * tx + (y * tz - z * ty)
+    by = ry - w * ty + (z * tx - x * tz)
+    bz = rz - w * tz + (x * ty - y * tx)
+    r2 = bx * bx + by * by + bz * bz
+    r = math.sqrt(r2)
+    ux, uy, uz = bx / r, by / r, bz / r
+    J0, J1, J2 = J_rows
+    jx = J0[0] * ux + J0[1] * uy + J0[2] * uz
+    jy = J1[0] * ux + J1[1] * uy + J1[2] * uz
+    jz = J2[0] * ux + J2[1] * uy + J2[2] * uz
+    k = 3.0 * mu / (r2 * r)
+    return np.array((k * (uy * jz - uz * jy), k * (uz * jx - ux * jz), k * (ux * jy - uy * jx)))
 
 
 def gravity_gradient_torque(mu: float, r_body_m: np.ndarray, J_kgm2: np.ndarray) -> np.ndarray:

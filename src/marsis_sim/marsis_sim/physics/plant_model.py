@@ -20,7 +20,7 @@ import numpy as np
 
 from ..params import ParameterError, require, require_vector
 from .frames import dcm, euler_zxy, from_euler_zxy, qconj, qmul
-from .orbit import KeplerOrbit, OrbitParams, OrbitSample, gravity_gradient_torque
+from .orbit import KeplerOrbit, OrbitParams, OrbitSample, gravity_gradient_torque_q
 from .spacecraft import RigidSpacecraft, SpacecraftParams, WheelLimitReport
 
 MODELS = ("flexible", "rigid")
@@ -68,6 +68,7 @@ class PlantModel:
 
     def __init__(self, params: Mapping):
         self.sc, self.inertia_kgm2, self.wheels = build_dynamics(params)
+        self._J_rows = self.inertia_kgm2.tolist()
         self.flexible = not isinstance(self.sc, RigidSpacecraft)
         self.orbit = KeplerOrbit(OrbitParams.from_dict(params))
         self.mu = self.orbit.p.mu_m3_s2
@@ -98,6 +99,12 @@ class PlantModel:
     def n_wheels(self) -> int:
         return self.sc.n_wheels
 
+    def prepare(self, dt: float) -> None:
+        """Precompute what stepping by ``dt`` needs (the flexible model's matrix exponentials,
+        ~0.3 s), so that the first step costs no more than the others."""
+        if self.flexible:
+            self.sc.etd(dt / self.substeps)
+
     @property
     def wheel_names(self) -> tuple[str, ...]:
         return self.wheels.names
@@ -106,8 +113,8 @@ class PlantModel:
         """Gravity gradient (if enabled) plus the external disturbance held over the step."""
         if not self.gravity_gradient:
             return self._tau_dist
-        r_body = dcm(q_mci_to_body).T @ self.orbit.sample(t).r_mci_m
-        return gravity_gradient_torque(self.mu, r_body, self.inertia_kgm2) + self._tau_dist
+        return gravity_gradient_torque_q(self.mu, self.orbit.position_mci(t), q_mci_to_body,
+                                         self._J_rows) + self._tau_dist
 
     def step(self, dt: float, motor_torque_nm: np.ndarray, disturbance_wheels_body_nm=None,
              disturbance_external_body_nm=None) -> None:

@@ -37,6 +37,7 @@ class Trajectory:
 def simulate(model: PlantModel, dt: float, n_steps: int, controller: Controller | None = None,
              disturbance: TorqueProfile | None = None) -> Trajectory:
     """Run ``n_steps`` control periods of ``dt`` [s] and return the sampled trajectory."""
+    model.prepare(dt)
     outs = [model.outputs()]
     dist = np.zeros((n_steps, 3))
     zero = np.zeros(model.n_wheels)

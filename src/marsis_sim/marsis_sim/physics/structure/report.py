@@ -158,10 +158,24 @@ def run_calibration(out: Path | None = None, set_name: str = "physical") -> dict
     return results
 
 
+def vehicle_json(set_name: str = "physical") -> dict:
+    """``integrated``: the free-free spectrum of the vehicle, zeros included [Hz];
+    ``closed_loop``: the closed-loop pole frequencies with Table 3's gains [Hz]."""
+    from ..vehicle.statespace import closed_loop, pd_gain, poles, state_space
+    from ...analysis.audit import gains, load_vehicle
+    from ..vehicle.modes import free_free_eigen
+    v = load_vehicle(set_name)
+    f, _ = free_free_eigen(v, 29)
+    lin = state_space(v)
+    kp, kd = gains()
+    cl = poles(closed_loop(lin, pd_gain(lin, kp, kd, v.wheel_axes)))
+    return {"integrated": f.tolist(), "closed_loop": [p.frequency_hz for p in cl[:29]]}
+
+
 def cmd_modes(a) -> int:
     modes = solve(load_booms(Path(a.params) if a.params else None))
     if a.json:
-        Path(a.json).write_text(json.dumps(modes_json(modes)))
+        Path(a.json).write_text(json.dumps({**modes_json(modes), **vehicle_json()}))
         print(f"wrote {a.json}")
     print(table1_text())
     print()
