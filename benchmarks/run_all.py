@@ -3,7 +3,9 @@
 1. Floor: a bare two-process rclpy ping-pong (same QoS as the nodes, rclpy's standard
    executor).
 2. The full system (plant, ADCS, disturbance, recorder as processes) in lock-step at
-   10 Hz (step 0.1 s) and 100 Hz (step 0.01 s) control, on the paper's closed-loop scenario.
+   10 Hz (step 0.1 s) with the flexible and the rigid plant, and at 100 Hz (flexible), on the
+   paper's closed-loop scenario.
+3. The flexible vehicle in process (no ROS) beside the rigid one, and one eigen-solution.
 Prints sim seconds per wall second, steps per second, and the loop's step rate as a fraction
 of the ping-pong round-trip rate. Also the pure-library costs that bound the loop, and the
 cost of a boom eigen-solution as its mesh grows (dense SVD reduction vs sparse direct).
@@ -42,9 +44,9 @@ def pingpong(n: int = 5000) -> float:
     return float(re.search(r"PINGPONG ([\d.]+)", out).group(1))
 
 
-def loop(step_s: float, duration_s: float) -> tuple[float, int]:
+def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_flex_2pct") -> tuple[float, int]:
     from marsis_sim.launch import Scenario, run_scenario
-    sc = yaml.safe_load((ROOT / "ros_ws/scenarios/paper_closed_loop.yaml").read_text())
+    sc = yaml.safe_load((ROOT / f"ros_ws/scenarios/{scenario}.yaml").read_text())
     sc.update(name=f"bench_{int(round(1 / step_s))}hz", step_s=step_s, duration_s=duration_s,
               params_dir=str(ROOT / "ros_ws/config"))
     with tempfile.TemporaryDirectory() as tmp:
@@ -66,9 +68,10 @@ def library_costs() -> dict:
     from marsis_sim.params import deep_update, node_parameters
     from marsis_sim.physics.plant_model import PlantModel
     p: dict = {}
-    for f in ("timing", "spacecraft", "orbit", "plant"):
+    for f in ("timing", "spacecraft", "orbit", "plant", "booms_calibrated", "vehicle"):
         deep_update(p, node_parameters(ROOT / f"ros_ws/config/{f}.yaml", "plant"))
     model = PlantModel(p)
+    model.prepare(0.1)
     a: dict = {}
     for f in ("spacecraft", "adcs"):
         for k, v in load_params_file(ROOT / f"ros_ws/config/{f}.yaml").items():
@@ -77,32 +80,36 @@ def library_costs() -> dict:
     n = 2000
     t = time.perf_counter()
     for _ in range(n):
-        model.step(0.01, np.zeros(3), np.array([0, 0, 0.33]))
+        model.step(0.1, np.zeros(3), np.array([0, 0, 0.33]))
         model.outputs()
     t_plant = (time.perf_counter() - t) / n
     t = time.perf_counter()
     for _ in range(n):
         out = law.compute(np.array([1e-4, 2e-4, 3e-4, 1.0]) / np.linalg.norm([1e-4, 2e-4, 3e-4, 1.0]),
                           np.array([0, 0, 1.2e-3]), 1.2e-3, 0.0)
-        allocate(wheels, out.torque_body_nm, np.zeros(3), 0.01)
+        allocate(wheels, out.torque_body_nm, np.zeros(3), 0.1)
     t_adcs = (time.perf_counter() - t) / n
-    return {"plant model step+outputs [us]": t_plant * 1e6, "adcs law+allocation [us]": t_adcs * 1e6}
+    return {"flexible plant step+outputs [us]": t_plant * 1e6, "adcs law+allocation [us]": t_adcs * 1e6}
 
 
 def main():
-    from benchmarks import structure
+    from benchmarks import structure, vehicle
     print("MARSIS benchmarks (one run, side by side; machine load affects all alike)")
     print("Boom eigen-solution cost vs mesh:")
     structure.main(ROOT)
+    vehicle.main(ROOT)
     print("Lock-step loop:")
     for k, v in library_costs().items():
         print(f"  {k:<34}: {v:8.1f}")
     pp = pingpong()
     print(f"  ping-pong floor                   : {pp:8.1f} round trips/s")
-    for step_s, dur in ((0.1, 200.0), (0.01, 30.0)):
-        rt, rate = loop(step_s, dur)
-        print(f"  loop {int(round(1 / step_s)):>3} Hz control, full system : {rate:8.1f} steps/s, "
-              f"{rt:7.2f} sim s per wall s, {rate / pp:5.2f} of ping-pong")
+    for scen, step_s, dur in (("paper_closed_loop_flex_2pct", 0.1, 200.0),
+                              ("paper_closed_loop_rigid", 0.1, 200.0),
+                              ("paper_closed_loop_flex_2pct", 0.01, 30.0)):
+        rt, rate = loop(step_s, dur, scen)
+        kind = "flexible" if "flex" in scen else "rigid"
+        print(f"  loop {int(round(1 / step_s)):>3} Hz, {kind:<8}, full system: {rate:8.1f} steps/s, "
+              f"{rt:7.2f} x real time, {rate / pp:5.2f} of ping-pong")
 
 
 if __name__ == "__main__":

@@ -133,19 +133,20 @@ class KeplerOrbit:
     def _sample(self, t: float) -> OrbitSample:
         E = self.eccentric_anomaly(t)
         e = self.e
-        nu = 2.0 * np.arctan2(np.sqrt(1 + e) * np.sin(E / 2), np.sqrt(1 - e) * np.cos(E / 2))
-        r = self.a * (1.0 - e * np.cos(E))
+        nu = 2.0 * math.atan2(math.sqrt(1 + e) * math.sin(E / 2), math.sqrt(1 - e) * math.cos(E / 2))
+        r = self.a * (1.0 - e * math.cos(E))
         mu = self.p.mu_m3_s2
-        r_pqw = r * np.array([np.cos(nu), np.sin(nu), 0.0])
-        v_pqw = np.sqrt(mu / (self.a * (1 - e**2))) * np.array([-np.sin(nu), e + np.cos(nu), 0.0])
-        r_mci = self.C_mci_pqw @ r_pqw
-        v_mci = self.C_mci_pqw @ v_pqw
-        nu_dot = self.h / r**2
-        r_dot = mu / self.h * e * np.sin(nu)
+        cn, sn = math.cos(nu), math.sin(nu)
+        vs = math.sqrt(mu / (self.a * (1 - e * e)))
+        C = self.C_mci_pqw
+        r_mci = r * (cn * C[:, 0] + sn * C[:, 1])
+        v_mci = vs * (-sn * C[:, 0] + (e + cn) * C[:, 1])
+        nu_dot = self.h / (r * r)
+        r_dot = mu / self.h * e * sn
         nu_ddot = -2.0 * self.h * r_dot / r**3
-        z = cross3(r_mci, v_mci)
-        z /= np.linalg.norm(z)
-        y = -r_mci / r
+        # LVLH: y to nadir, z the orbit normal (the perifocal W axis), x = y cross z
+        y = -(cn * C[:, 0] + sn * C[:, 1])
+        z = C[:, 2].copy()
         x = cross3(y, z)
         return OrbitSample(r_mci, v_mci, float(nu), float(r), float(nu_dot), float(nu_ddot),
                            np.column_stack([x, y, z]))

@@ -1,0 +1,46 @@
+"""Flexible-vehicle costs for ``make bench``: the 100 s paper scenario in process (no ROS)
+with the flexible and the rigid plant side by side, and one vehicle eigen-solution."""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+
+def in_process(root: Path, model: str, closed: bool, dt: float = 0.1) -> tuple[float, float]:
+    """(sim seconds per wall second while stepping, one-off set-up seconds)."""
+    sys.path.insert(0, str(root / "tests" / "helpers"))
+    from inprocess import adcs_controller
+    from marsis_sim.analysis.audit import doublet, plant_parameters
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.physics.simulate import simulate
+    t0 = time.perf_counter()
+    p = plant_parameters("physical", plant={"model": model})
+    m = PlantModel(p)
+    m.prepare(dt)
+    ctrl = adcs_controller(root / "ros_ws" / "config", dt) if closed else None
+    t1 = time.perf_counter()
+    simulate(m, dt, int(round(100.0 / dt)), ctrl, doublet())
+    t2 = time.perf_counter()
+    return 100.0 / (t2 - t1), t1 - t0
+
+
+def eigen_solution_s() -> float:
+    from marsis_sim.analysis.audit import load_vehicle
+    from marsis_sim.physics.vehicle.modes import vehicle_modes
+    t = time.perf_counter()
+    vehicle_modes(load_vehicle("physical"))      # boom modes, hybrid assembly, every mode labelled
+    return time.perf_counter() - t
+
+
+def main(root: Path) -> None:
+    print("Flexible vehicle:")
+    print(f"  one vehicle eigen-solution (boom modes + hybrid model, all 69 modes labelled): "
+          f"{eigen_solution_s():.3f} s")
+    for closed in (False, True):
+        cells = []
+        for model in ("flexible", "rigid"):
+            rate, setup = in_process(root, model, closed)
+            cells.append(f"{model} {rate:7.1f}x (set-up {setup:.2f} s)")
+        print(f"  100 s scenario in process, 10 Hz, {'closed' if closed else 'open  '} loop: "
+              + " | ".join(cells) + "  [x real time]")
