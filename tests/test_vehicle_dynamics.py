@@ -36,7 +36,7 @@ def vibrating(sc, modes_per_boom=4):
 
 def test_tumbling_vehicle_with_vibrating_booms_conserves_momentum_and_energy():
     """No damping, control or external torque; 100 s at 0.02 s steps (measured: momentum
-    3e-12, energy 3e-14; the issue asks for 1e-10 and 1e-8)."""
+    2.4e-12, energy 1.4e-13; the issue asks for 1e-10 and 1e-8)."""
     sc = FlexibleSpacecraft(vehicle(damping_ratio=0.0))
     x0 = vibrating(sc)
     H0, E0 = sc.angular_momentum_mci(x0), sc.energy(x0)

@@ -41,5 +41,5 @@
         dipole_minus_x: {model: dipole, root_m: [-0.75, 0.0, 0.0], axis_body: [-1.0, 0.0, 0.0], z_axis_body: [0.0, 0.0, 1.0]}
         dipole_plus_x:  {model: dipole, root_m: [0.75, 0.0, 0.0],  axis_body: [1.0, 0.0, 0.0],  z_axis_body: [0.0, 0.0, 1.0]}
         monopole:       {model: monopole, root_m: [0.0, 0.7, 0.0], axis_body: [0.0, 1.0, 0.0], z_axis_body: [0.0, 0.0, 1.0]}
-      modes_per_boom: 20             # [A] fixed-interface modes kept per boom (up to 14.7 Hz dipole, 91 Hz monopole)
+      modes_per_boom: 20             # [A] fixed-interface modes kept per boom (up to 16.4 Hz dipole, 98 Hz monopole)
       damping_ratio: 0.02            # [P] modal structural damping of the booms (the paper: 2 % and 5 %)

@@ -172,6 +172,26 @@ def vehicle_json(set_name: str = "physical") -> dict:
     return {"integrated": f.tolist(), "closed_loop": [p.frequency_hz for p in cl[:29]]}
 
 
+def vehicle_text(set_name: str = "physical", n_flexible: int = 20) -> str:
+    """The vehicle's free-free modes, labelled, beside Table 2's integrated column, and the
+    closed-loop poles with Table 3's gains beside Table 4."""
+    from ..vehicle.modes import vehicle_modes
+    from ...analysis.audit import load_vehicle
+    v = load_vehicle(set_name)
+    ref = reference()
+    ti = ref["table2_frequencies_hz"]["integrated_spacecraft"]
+    rows = [f"Integrated vehicle ({set_name} set), free-free modes beside Table 2's integrated column",
+            f"{'mode':>4} {'Hz':>10} {'paper':>10}  what moves"]
+    for i, m in enumerate(vehicle_modes(v, n_flexible)):
+        paper = ti[i] if i < len(ti) else float("nan")
+        rows.append(f"{i + 1:>4} {m.frequency_hz:>10.5g} {paper:>10.5g}  {m.label()}")
+    cl = vehicle_json(set_name)["closed_loop"]
+    t4 = ref["table4"]["closed_loop"]
+    rows.append("Closed-loop poles (Table 3 gains, continuous PD), lowest 7, beside Table 4's closed-loop column:")
+    rows.append("  " + ", ".join(f"{f:.5g}" for f in cl[:7]) + "  | paper: " + ", ".join(f"{f:.5g}" for f in t4))
+    return "\n".join(rows)
+
+
 def cmd_modes(a) -> int:
     modes = solve(load_booms(Path(a.params) if a.params else None))
     if a.json:
@@ -182,6 +202,8 @@ def cmd_modes(a) -> int:
     print(table2_text(modes))
     print()
     print(participation_text(modes))
+    print()
+    print(vehicle_text())
     return 0
 
 

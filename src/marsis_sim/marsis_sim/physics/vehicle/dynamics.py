@@ -19,7 +19,7 @@ control and external torque it conserves ``H`` in inertial axes and the energy
 1/2 eta^T Lambda^2 eta`` exactly. Neglected: centrifugal stiffening (order
 ``omega^2 / Lambda^2``, 1e-5 at orbit rate) and gravity-gradient forces on the modes.
 
-Integration: the boom modes reach 91 Hz, far above any control period, so the linear part
+Integration: the boom modes reach 98 Hz, far above any control period, so the linear part
 (``omega``, ``eta``, ``eta'`` under a torque) is propagated exactly by its matrix exponential
 and the rest (gyroscopic torque, gravity gradient, quaternion, wheels) by the fourth-order
 exponential Runge-Kutta method of Cox and Matthews (ETDRK4, J. Comput. Phys. 176, 2002). With
