@@ -61,6 +61,19 @@ class WheelParams:
                    require(p, "wheels.max_torque_nm", 1e-4, 100.0))
 
 
+def require_inertia(p: Mapping, field: str) -> np.ndarray:
+    """Read a 3 x 3 inertia [kg m^2] (row-major, 9 values) that a rigid body can have:
+    symmetric, positive definite, principal moments satisfying the triangle inequality."""
+    J = require_vector(p, field, length=9, lo=-1e6, hi=1e6).reshape(3, 3)
+    if not np.allclose(J, J.T, rtol=0, atol=1e-9 * np.abs(J).max()):
+        raise ParameterError(f"parameter '{field}' must be symmetric")
+    ev = np.linalg.eigvalsh(J)
+    if ev.min() <= 0 or ev.sum() - 2 * ev.max() < -1e-9 * ev.max():
+        raise ParameterError(f"parameter '{field}' must be positive definite "
+                             f"and satisfy the triangle inequality; eigenvalues {ev}")
+    return J
+
+
 @dataclass(frozen=True)
 class SpacecraftParams:
     """Bus inertia ``inertia_kgm2`` (3x3, about the centre of mass, wheels included)."""
@@ -71,13 +84,7 @@ class SpacecraftParams:
 
     @classmethod
     def from_dict(cls, p: Mapping) -> "SpacecraftParams":
-        J = require_vector(p, "spacecraft.inertia_kgm2", length=9).reshape(3, 3)
-        if not np.allclose(J, J.T, rtol=0, atol=1e-9 * np.abs(J).max()):
-            raise ParameterError("parameter 'spacecraft.inertia_kgm2' must be symmetric")
-        ev = np.linalg.eigvalsh(J)
-        if ev.min() <= 0 or ev.sum() - 2 * ev.max() < -1e-9 * ev.max():
-            raise ParameterError("parameter 'spacecraft.inertia_kgm2' must be positive definite "
-                                 f"and satisfy the triangle inequality; eigenvalues {ev}")
+        J = require_inertia(p, "spacecraft.inertia_kgm2")
         return cls(J, require(p, "spacecraft.mass_kg", 1.0, 1e5), WheelParams.from_dict(p))
 
 

@@ -36,7 +36,7 @@ from typing import Mapping
 import numpy as np
 
 from ...params import ParameterError, require, require_vector
-from ..spacecraft import WheelParams
+from ..spacecraft import WheelParams, require_inertia
 from ..structure.boom import BoomParams
 from ..structure.modal import Modes, boom_modes as solve_boom_modes
 
@@ -103,13 +103,7 @@ class VehicleParams:
 
     @classmethod
     def from_dict(cls, p: Mapping) -> "VehicleParams":
-        J = require_vector(p, "vehicle.bus.inertia_kgm2", 9, -1e6, 1e6).reshape(3, 3)
-        if not np.allclose(J, J.T, rtol=0, atol=1e-9 * np.abs(J).max()):
-            raise ParameterError("parameter 'vehicle.bus.inertia_kgm2' must be symmetric")
-        ev = np.linalg.eigvalsh(J)
-        if ev.min() <= 0 or ev.sum() - 2 * ev.max() < -1e-9 * ev.max():
-            raise ParameterError("parameter 'vehicle.bus.inertia_kgm2' must be positive definite "
-                                 f"and satisfy the triangle inequality; eigenvalues {ev}")
+        J = require_inertia(p, "vehicle.bus.inertia_kgm2")
         names = require(p, "vehicle.booms.names", kind=list)
         if not names or not all(isinstance(n, str) for n in names):
             raise ParameterError(f"parameter 'vehicle.booms.names' must list boom names, got {names!r}")
