@@ -8,7 +8,7 @@ import pytest
 from marsis_sim.analysis.audit import doublet, linear_closed_loop_run, load_vehicle
 from marsis_sim.analysis.metrics import fit_damped_sine
 from marsis_sim.physics.vehicle.modes import vehicle_modes
-from marsis_sim.physics.vehicle.statespace import closed_loop, pd_gain, poles, state_space
+from marsis_sim.physics.vehicle.statespace import poles, state_space
 
 from conftest import ROOT
 

@@ -3,7 +3,6 @@ free-free spectrum and labels, the derived bus values, and the state-space model
 import numpy as np
 import pytest
 
-from marsis_sim.params import node_parameters
 from marsis_sim.physics.vehicle.assembly import full_assembly_frequencies_hz
 from marsis_sim.physics.vehicle.derive import (bus_inertia_for_mode, bus_inertia_for_rigid_inertia,
                                                closed_loop_inertia)

@@ -2,7 +2,6 @@
 (tests and benchmarks only: the simulator package itself never imports marsis_adcs)."""
 from __future__ import annotations
 
-import numpy as np
 from marsis_adcs.allocation import WheelConfig, allocate
 from marsis_adcs.config import load_params_file
 from marsis_adcs.control_law import NadirHoldLaw

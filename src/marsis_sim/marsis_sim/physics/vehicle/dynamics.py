@@ -185,7 +185,7 @@ class FlexibleSpacecraft:
         Written for speed (small vectors as Python floats, stacked products): the plant runs
         it once per control period."""
         s = self.etd(h)
-        N, n = self.N, self.n
+        N = self.N
         q = x[0:4]
         hw = x[7:7 + N]
         z = np.concatenate((x[4:7], x[7 + N:]))
