@@ -50,3 +50,30 @@ def test_orbit_satisfies_two_body_equation_and_energy():
         assert (nu[1] - nu[0]) / (2 * h) == pytest.approx(s.lvlh_rate_rad_s, rel=1e-7)
         rate = [o.sample(t + k * h).lvlh_rate_rad_s for k in (-1, 1)]
         assert (rate[1] - rate[0]) / (2 * h) == pytest.approx(s.lvlh_accel_rad_s2, rel=1e-6, abs=1e-16)
+
+
+@pytest.mark.parametrize("theta_deg", [-20.0, 5.0, 30.0])
+def test_gravity_gradient_pitch_torque_closed_form(theta_deg):
+    """Body pitched by theta from LVLH (y nadir): tau_z = 3 mu / r^3 (J_y - J_x) sin(theta)
+    cos(theta) in size, and restoring when the nadir axis has the least inertia (the classical
+    pitch libration); the plant's scalar form equals the vector form to round-off."""
+    from marsis_sim.physics.frames import axis_angle, dcm, qmul
+    from marsis_sim.physics.orbit import gravity_gradient_torque, gravity_gradient_torque_q
+    o = orbit()
+    s = o.sample(50.0)
+    J = np.diag([1200.0, 300.0, 1400.0])
+    th = np.deg2rad(theta_deg)
+    q = qmul(s.q_mci_to_lvlh, axis_angle([0, 0, 1], th))
+    tau = gravity_gradient_torque_q(o.p.mu_m3_s2, s.r_mci_m, q, J.tolist())
+    ref = 3 * o.p.mu_m3_s2 / s.radius_m**3 * (J[1, 1] - J[0, 0]) * np.sin(th) * np.cos(th)
+    assert abs(tau[0]) + abs(tau[1]) < 1e-12 * abs(ref)
+    assert abs(tau[2]) == pytest.approx(abs(ref), rel=1e-12)
+    assert np.sign(tau[2]) == -np.sign(th)                      # restoring: J_y < J_x
+    vec = gravity_gradient_torque(o.p.mu_m3_s2, dcm(q).T @ s.r_mci_m, J)
+    np.testing.assert_allclose(tau, vec, rtol=1e-12, atol=1e-12 * abs(ref))
+
+
+def test_scalar_orbit_position_equals_the_full_sample():
+    o = orbit()
+    for t in (0.0, 13.3, 50.0, 2000.0, 20000.0):
+        np.testing.assert_allclose(o.position_mci(t), o.sample(t).r_mci_m, rtol=1e-14, atol=1e-6)
