@@ -77,3 +77,17 @@ def test_scalar_orbit_position_equals_the_full_sample():
     o = orbit()
     for t in (0.0, 13.3, 50.0, 2000.0, 20000.0):
         np.testing.assert_allclose(o.position_mci(t), o.sample(t).r_mci_m, rtol=1e-14, atol=1e-6)
+
+
+def test_solar_pressure_torque_is_off_by_default_and_matches_its_closed_form():
+    from marsis_sim.physics.frames import axis_angle
+    from marsis_sim.physics.plant_model import PlantModel
+    m = PlantModel(plant_params(plant={"gravity_gradient": False}))
+    assert m.solar is None and np.all(m.external_torque(0.0, m.x[0:4]) == 0.0)
+    sp = {"enabled": True, "area_m2": 10.0, "reflectivity": 0.5, "cp_offset_body_m": [0.0, 0.0, 0.3],
+          "sun_direction_mci": [1.0, 0.0, 0.0], "sun_distance_au": 1.5}
+    m = PlantModel(plant_params(plant={"gravity_gradient": False, "solar_pressure": sp}))
+    q = axis_angle([0, 0, 1], 0.0)                       # body = MCI: the sun along body x
+    tau = m.external_torque(0.0, q)
+    F = 4.56e-6 / 1.5**2 * 1.5 * 10.0                    # pushes along -x
+    np.testing.assert_allclose(tau, [0.0, -0.3 * F, 0.0], rtol=1e-12, atol=1e-18)

@@ -8,6 +8,13 @@ plant:
       model: flexible
       substeps: 1                    # integration steps per control period (README: convergence table)
       gravity_gradient: true
+      solar_pressure:                # optional, off as in the paper's runs (physics/solar.py)
+        enabled: false
+        area_m2: 14.0                # [A] solar arrays (11.4 m^2) and the bus face
+        reflectivity: 0.3            # [A]
+        cp_offset_body_m: [0.0, 0.0, 0.2]   # [A] centre of pressure from the centre of mass
+        sun_direction_mci: [1.0, 0.0, 0.0]  # [A] unit vector to the sun, MCI
+        sun_distance_au: 1.52        # Mars' mean distance
       t_start_s: 0.0                 # simulation time of step 0
       initial:
         euler_lvlh_to_body_deg: [0.0, 0.0, 0.0]   # (roll, pitch, yaw), Z-X-Y sequence

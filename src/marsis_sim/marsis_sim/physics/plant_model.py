@@ -21,6 +21,7 @@ import numpy as np
 from ..params import ParameterError, require, require_vector
 from .frames import dcm, euler_zxy, from_euler_zxy, qconj, qmul
 from .orbit import KeplerOrbit, OrbitParams, OrbitSample, gravity_gradient_torque_q
+from .solar import SolarPressure
 from .spacecraft import RigidSpacecraft, SpacecraftParams, WheelLimitReport
 
 MODELS = ("flexible", "rigid")
@@ -73,6 +74,7 @@ class PlantModel:
         self.orbit = KeplerOrbit(OrbitParams.from_dict(params))
         self.mu = self.orbit.p.mu_m3_s2
         self.gravity_gradient = require(params, "plant.gravity_gradient", kind=bool, default=True)
+        self.solar = SolarPressure.from_dict(params)
         self.substeps = require(params, "plant.substeps", 1, 10000, kind=int, default=1)
         self.t0 = require(params, "plant.t_start_s", -1e7, 1e7, default=0.0)
         self.A_pinv = np.linalg.pinv(self.wheels.axes_body)
@@ -110,11 +112,15 @@ class PlantModel:
         return self.wheels.names
 
     def external_torque(self, t: float, q_mci_to_body: np.ndarray) -> np.ndarray:
-        """Gravity gradient (if enabled) plus the external disturbance held over the step."""
-        if not self.gravity_gradient:
-            return self._tau_dist
-        return gravity_gradient_torque_q(self.mu, self.orbit.position_mci(t), q_mci_to_body,
-                                         self._J_rows) + self._tau_dist
+        """Gravity gradient and solar pressure (each if enabled) plus the external disturbance
+        held over the step."""
+        tau = self._tau_dist
+        if self.gravity_gradient:
+            tau = tau + gravity_gradient_torque_q(self.mu, self.orbit.position_mci(t), q_mci_to_body,
+                                                  self._J_rows)
+        if self.solar is not None:
+            tau = tau + self.solar.torque_body_nm(q_mci_to_body)
+        return tau
 
     def step(self, dt: float, motor_torque_nm: np.ndarray, disturbance_wheels_body_nm=None,
              disturbance_external_body_nm=None) -> None:
