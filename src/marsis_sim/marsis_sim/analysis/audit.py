@@ -218,6 +218,12 @@ def audit(dt: float = 0.1, duration_s: float = 100.0) -> dict:
         rows.append(Row(f"Table 4 closed-loop pole, mode {m}", t4["closed_loop"][i], "Hz",
                         {s: closed[s][i] if i < len(closed[s]) else None for s in SETS},
                         "k-th lowest closed-loop natural frequency"))
+    ol = [i for i, f in enumerate(t4["open_loop"]) if f]
+    rms = lambda pairs: 100 * float(np.sqrt(np.mean([(a / b - 1) ** 2 for a, b in pairs])))  # noqa: E731
+    rows.append(Row("Table 4 open-loop poles, RMS error", 0.0, "%",
+                    {s: rms([(integrated[s][t4["mode"][i] - 1], t4["open_loop"][i]) for i in ol]) for s in SETS}))
+    rows.append(Row("Table 4 closed-loop poles, RMS error", 0.0, "%",
+                    {s: rms(list(zip(closed[s][:7], t4["closed_loop"]))) for s in SETS}))
     for i, m in enumerate(t4["mode"]):
         if t4["experimental"][i]:
             rows.append(Row(f"Table 4 experimental, mode {m}", t4["experimental"][i], "Hz",
