@@ -122,7 +122,8 @@ class Pole:
 def poles(sys: control.StateSpace, min_hz: float = 1e-6) -> list[Pole]:
     """Distinct poles (one per complex pair) above ``min_hz``, ascending; a sampled system's
     poles are mapped to continuous time by ``s = ln(z) / dt``."""
-    wn, zeta, _ = control.damp(sys, doprint=False)
+    with np.errstate(invalid="ignore", divide="ignore"):     # zero poles: zeta is 0/0
+        wn, zeta, _ = control.damp(sys, doprint=False)
     out = {}
     for w, z in zip(np.atleast_1d(wn), np.atleast_1d(zeta)):
         f = float(w) / (2 * np.pi)
