@@ -58,7 +58,7 @@ def test_gravity_gradient_pitch_torque_closed_form(theta_deg):
     cos(theta) in size, and restoring when the nadir axis has the least inertia (the classical
     pitch libration); the plant's scalar form equals the vector form to round-off."""
     from marsis_sim.physics.frames import axis_angle, dcm, qmul
-    from marsis_sim.physics.orbit import gravity_gradient_torque, gravity_gradient_torque_q
+    from marsis_sim.physics.orbit import gravity_gradient_torque_q
     o = orbit()
     s = o.sample(50.0)
     J = np.diag([1200.0, 300.0, 1400.0])
@@ -69,14 +69,23 @@ def test_gravity_gradient_pitch_torque_closed_form(theta_deg):
     assert abs(tau[0]) + abs(tau[1]) < 1e-12 * abs(ref)
     assert abs(tau[2]) == pytest.approx(abs(ref), rel=1e-12)
     assert np.sign(tau[2]) == -np.sign(th)                      # restoring: J_y < J_x
-    vec = gravity_gradient_torque(o.p.mu_m3_s2, dcm(q).T @ s.r_mci_m, J)
+    r_b = dcm(q).T @ s.r_mci_m                                   # the vector form, written again
+    u = r_b / np.linalg.norm(r_b)
+    vec = 3 * o.p.mu_m3_s2 / np.linalg.norm(r_b) ** 3 * np.cross(u, J @ u)
     np.testing.assert_allclose(tau, vec, rtol=1e-12, atol=1e-12 * abs(ref))
 
 
-def test_scalar_orbit_position_equals_the_full_sample():
+def test_orbit_position_on_the_conic_of_its_true_anomaly():
+    """The position (from the eccentric anomaly) against the polar conic equation
+    r = a (1 - e^2) / (1 + e cos nu) along (cos nu, sin nu) of the perifocal frame."""
     o = orbit()
     for t in (0.0, 13.3, 50.0, 2000.0, 20000.0):
-        np.testing.assert_allclose(o.position_mci(t), o.sample(t).r_mci_m, rtol=1e-14, atol=1e-6)
+        s = o.sample(t)
+        nu = s.true_anomaly_rad
+        r = o.a * (1 - o.e**2) / (1 + o.e * np.cos(nu))
+        ref = o.C_mci_pqw @ (r * np.array([np.cos(nu), np.sin(nu), 0.0]))
+        np.testing.assert_allclose(o.position_mci(t), ref, rtol=1e-13, atol=1e-6)
+        assert s.radius_m == pytest.approx(r, rel=1e-13)
 
 
 def test_solar_pressure_torque_is_off_by_default_and_matches_its_closed_form():

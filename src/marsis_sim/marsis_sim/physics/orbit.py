@@ -114,7 +114,7 @@ class KeplerOrbit:
 
     def position_mci(self, t: float) -> tuple[float, float, float]:
         """Position [m, MCI] at ``t`` alone, in scalar arithmetic: the gravity-gradient torque
-        needs it at every integration stage. Same equations as :meth:`sample`."""
+        needs it at every integration stage, and :meth:`sample` takes it from here."""
         hit = self._pos_cache.get(t)
         if hit is not None:
             return hit
@@ -139,13 +139,13 @@ class KeplerOrbit:
         cn, sn = math.cos(nu), math.sin(nu)
         vs = math.sqrt(mu / (self.a * (1 - e * e)))
         C = self.C_mci_pqw
-        r_mci = r * (cn * C[:, 0] + sn * C[:, 1])
+        r_mci = np.array(self.position_mci(t))
         v_mci = vs * (-sn * C[:, 0] + (e + cn) * C[:, 1])
         nu_dot = self.h / (r * r)
         r_dot = mu / self.h * e * sn
         nu_ddot = -2.0 * self.h * r_dot / r**3
         # LVLH: y to nadir, z the orbit normal (the perifocal W axis), x = y cross z
-        y = -(cn * C[:, 0] + sn * C[:, 1])
+        y = -r_mci / r
         z = C[:, 2].copy()
         x = cross3(y, z)
         return OrbitSample(r_mci, v_mci, float(nu), float(r), float(nu_dot), float(nu_ddot),
@@ -153,8 +153,9 @@ class KeplerOrbit:
 
 
 def gravity_gradient_torque_q(mu: float, r_mci_m, q_mci_to_body, J_rows) -> np.ndarray:
-    """:func:`gravity_gradient_torque` for a position in MCI and an attitude quaternion
-    (scalar last), in scalar arithmetic; ``J_rows`` the inertia as nested lists."""
+    """Gravity-gradient torque [N m, body axes] ``3 mu / r^3 u x (J u)`` (``u`` the unit
+    position vector in body axes) on a body of inertia ``J`` (nested lists, body axes) at
+    ``r_mci_m`` with attitude ``q_mci_to_body`` (scalar last), in scalar arithmetic."""
     x, y, z, w = q_mci_to_body
     rx, ry, rz = r_mci_m
     # r_body = R^T r with R = dcm(q): rotate by the conjugate quaternion
@@ -171,10 +172,3 @@ def gravity_gradient_torque_q(mu: float, r_mci_m, q_mci_to_body, J_rows) -> np.n
     jz = J2[0] * ux + J2[1] * uy + J2[2] * uz
     k = 3.0 * mu / (r2 * r)
     return np.array((k * (uy * jz - uz * jy), k * (uz * jx - ux * jz), k * (ux * jy - uy * jx)))
-
-
-def gravity_gradient_torque(mu: float, r_body_m: np.ndarray, J_kgm2: np.ndarray) -> np.ndarray:
-    """Gravity-gradient torque [N m] on a body of inertia ``J`` at position ``r`` (body axes)."""
-    r = np.linalg.norm(r_body_m)
-    u = r_body_m / r
-    return 3.0 * mu / r**3 * cross3(u, J_kgm2 @ u)
