@@ -57,14 +57,10 @@ class EtdStep:
     """Precomputed ETDRK4 matrices for one step length ``h`` [s]."""
 
     h: float
-    E: np.ndarray            # e^{F h}
     E2: np.ndarray           # e^{F h / 2}
+    EE: np.ndarray           # [e^{F h / 2}; e^{F h}]: one product for both
     Q: np.ndarray            # (h/2) phi1(F h/2) G
-    P1: np.ndarray           # h (phi1 - 3 phi2 + 4 phi3)(F h) G
-    P2: np.ndarray           # 2 h (phi2 - 2 phi3)(F h) G
-    P3: np.ndarray           # h (4 phi3 - phi2)(F h) G
-    EE: np.ndarray = None    # [E2; E], one product for both
-    P: np.ndarray = None     # [P1, P2, P3]
+    P: np.ndarray            # h [phi1 - 3 phi2 + 4 phi3, 2 (phi2 - 2 phi3), 4 phi3 - phi2](F h) G
 
 
 @dataclass
@@ -158,9 +154,8 @@ class FlexibleSpacecraft:
 
     def derivatives(self, x: np.ndarray, u: np.ndarray, tau_ext: np.ndarray) -> np.ndarray:
         """The right-hand side, for reference integrators and tests (the plant uses ETDRK4)."""
-        q, om, h, e, ed = self.split(x)
-        H = self.J_eff @ om + self.A @ h + self.L.T @ ed
-        f = -cross3(om, H) - self.A @ u + tau_ext
+        q, om, _, e, ed = self.split(x)
+        f = -cross3(om, self.angular_momentum_body(x)) - self.A @ u + tau_ext
         z = np.concatenate([om, e, ed])
         zd = self.F @ z + self.G @ f
         qd = 0.5 * qmul(q, np.array([om[0], om[1], om[2], 0.0]))
@@ -172,8 +167,8 @@ class FlexibleSpacecraft:
         if s is None:
             E, (p1, p2, p3) = phi_times(self.F * h, self.G)
             E2, (q1,) = phi_times(self.F * (h / 2), self.G, 1)
-            P1, P2, P3 = h * (p1 - 3 * p2 + 4 * p3), 2 * h * (p2 - 2 * p3), h * (4 * p3 - p2)
-            s = EtdStep(h, E, E2, (h / 2) * q1, P1, P2, P3, np.vstack([E2, E]), np.hstack([P1, P2, P3]))
+            P = h * np.hstack([p1 - 3 * p2 + 4 * p3, 2 * (p2 - 2 * p3), 4 * p3 - p2])
+            s = EtdStep(h, E2, np.vstack([E2, E]), (h / 2) * q1, P)
             self._steps = {h: s}
         return s
 
