@@ -109,3 +109,13 @@ def from_euler_zxy(roll: float, pitch: float, yaw: float) -> np.ndarray:
 def cross3(a, b) -> np.ndarray:
     """Cross product of two 3-vectors (``np.cross`` costs ~50 us per call on small arrays)."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def skew(v) -> np.ndarray:
+    """``[v]x`` with ``skew(a) @ b == cross(a, b)``."""
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def unskew(S: np.ndarray) -> np.ndarray:
+    """The vector of a skew-symmetric matrix: ``unskew(skew(v)) == v``."""
+    return np.array([S[2, 1], S[0, 2], S[1, 0]])

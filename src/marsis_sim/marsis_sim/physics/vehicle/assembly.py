@@ -14,6 +14,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import eigsh
 
+from ..frames import skew
 from ..structure.boom import SHIFT, direct_model
 from .model import VehicleParams
 
@@ -64,7 +65,7 @@ def full_assembly(p: VehicleParams):
     # bus (about the bus-frame origin) and wheels
     Mbus = np.zeros((n_bus, n_bus))
     m, c, Jc = p.bus_mass_kg, p.bus_com_bus_m, p.bus_inertia_kgm2
-    cx = np.array([[0, -c[2], c[1]], [c[2], 0, -c[0]], [-c[1], c[0], 0]])
+    cx = skew(c)
     Mbus[:3, :3] = m * np.eye(3)
     Mbus[:3, 3:6] = -m * cx
     Mbus[3:6, :3] = m * cx

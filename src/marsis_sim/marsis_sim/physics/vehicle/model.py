@@ -36,20 +36,12 @@ from typing import Mapping
 import numpy as np
 
 from ...params import ParameterError, require, require_vector
+from ..frames import skew, unskew
 from ..spacecraft import WheelParams, require_inertia
 from ..structure.boom import BoomParams
 from ..structure.modal import Modes, boom_modes as solve_boom_modes
 
 BOOM_MODELS = ("dipole", "monopole")
-
-
-def skew(v) -> np.ndarray:
-    """``[v]x`` with ``skew(a) @ b == cross(a, b)``."""
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
-def unskew(S: np.ndarray) -> np.ndarray:
-    return np.array([S[2, 1], S[0, 2], S[1, 0]])
 
 
 def rigid_mass_about(m: float, c: np.ndarray, J_c: np.ndarray) -> np.ndarray:

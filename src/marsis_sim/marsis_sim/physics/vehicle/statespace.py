@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from ..frames import skew
 from .dynamics import FlexibleSpacecraft
 from .model import Vehicle
 
@@ -46,8 +47,7 @@ def state_space(v: Vehicle, damping_ratio: float | None = None,
     Mq = np.block([[sc.J_eff, sc.L.T], [sc.L, sc.M_ee]])
     Minv = np.linalg.inv(Mq)
     h0 = np.zeros(N) if wheel_bias_nms is None else np.asarray(wheel_bias_nms, float)
-    b = A_w @ h0
-    Gy = -np.array([[0, -b[2], b[1]], [b[2], 0, -b[0]], [-b[1], b[0], 0]])
+    Gy = -skew(A_w @ h0)
     Kq = np.zeros((3 + n, 3 + n))
     Kq[3:, 3:] = np.diag(sc.K_diag)
     Dq = np.zeros((3 + n, 3 + n))
