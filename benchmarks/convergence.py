@@ -18,7 +18,8 @@ sys.path[:0] = [str(ROOT / "src" / "marsis_sim"), str(ROOT / "src" / "marsis_adc
 
 def main() -> None:
     from inprocess import adcs_controller
-    from marsis_sim.analysis.audit import doublet, plant_parameters
+    from marsis_sim.analysis.audit import doublet
+    from marsis_sim.params import plant_parameters
     from marsis_sim.physics.frames import axis_angle
     from marsis_sim.physics.plant_model import PlantModel
     from marsis_sim.physics.simulate import simulate

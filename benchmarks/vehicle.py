@@ -11,7 +11,8 @@ def in_process(root: Path, model: str, closed: bool, dt: float = 0.1) -> tuple[f
     """(sim seconds per wall second while stepping, one-off set-up seconds)."""
     sys.path.insert(0, str(root / "tests" / "helpers"))
     from inprocess import adcs_controller
-    from marsis_sim.analysis.audit import doublet, plant_parameters
+    from marsis_sim.analysis.audit import doublet
+    from marsis_sim.params import plant_parameters
     from marsis_sim.physics.plant_model import PlantModel
     from marsis_sim.physics.simulate import simulate
     t0 = time.perf_counter()
@@ -26,7 +27,7 @@ def in_process(root: Path, model: str, closed: bool, dt: float = 0.1) -> tuple[f
 
 
 def eigen_solution_s() -> float:
-    from marsis_sim.analysis.audit import load_vehicle
+    from marsis_sim.physics.vehicle.model import load_vehicle
     from marsis_sim.physics.vehicle.modes import vehicle_modes
     t = time.perf_counter()
     vehicle_modes(load_vehicle("physical"))      # boom modes, hybrid assembly, every mode labelled

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from marsis_sim.analysis.audit import doublet, linear_closed_loop_run, load_vehicle
+from marsis_sim.analysis.audit import doublet, linear_closed_loop_run
+from marsis_sim.physics.vehicle.model import load_vehicle
 from marsis_sim.analysis.metrics import fit_damped_sine
 from marsis_sim.physics.vehicle.modes import vehicle_modes
 from marsis_sim.physics.vehicle.statespace import poles, state_space

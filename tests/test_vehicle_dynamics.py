@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from marsis_sim.analysis.audit import doublet, linear_closed_loop_run, load_vehicle
+from marsis_sim.analysis.audit import doublet, linear_closed_loop_run
+from marsis_sim.physics.vehicle.model import load_vehicle
 from marsis_sim.analysis.metrics import fit_damped_sine
 from marsis_sim.physics.frames import axis_angle, qconj, qmul
 from marsis_sim.physics.plant_model import PlantModel

@@ -133,13 +133,10 @@ def test_paper_replica_set_is_the_fit_and_is_labelled():
     """The non-physical set: its bus is what the free fit gives (refit here), it brings the
     first four integrated modes within 2 % of Table 2 where the physical set misses by 11 %,
     and its RMS over the column (19.8 %) is the best any bus gives these booms."""
-    from marsis_sim.params import merged_parameters
     from marsis_sim.physics.vehicle.derive import fit_bus_to_spectrum
-    from marsis_sim.physics.vehicle.model import Vehicle, VehicleParams
-    rep = vehicle("vehicle_paper_replica.yaml")
+    rep = vehicle("paper_replica")
     assert rep.params.set_name == "paper_replica"
-    p = merged_parameters(("spacecraft.yaml", "booms_paper_replica.yaml", "vehicle_paper_replica.yaml"), "plant")
-    rep = Vehicle(VehicleParams.from_dict(p))
+    assert rep.params.booms["dipole"].elements_per_segment == 1            # the coarse booms
     target = np.array(REF["table2_frequencies_hz"]["integrated_spacecraft"][9:])
     m, J, f_fit = fit_bus_to_spectrum(rep, target, [1000.0, 1200.0, 1000.0, 1400.0])
     assert m == pytest.approx(rep.params.bus_mass_kg, rel=1e-3)

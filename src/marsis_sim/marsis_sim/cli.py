@@ -2,7 +2,7 @@
 
     marsis launch SCENARIO.yaml [--out DIR] [--domain-id N]   run a scenario, print a summary
     marsis summary BAG_DIR                                     summary of a recorded bag
-    marsis modes [--json FILE] [--params FILE]                 boom modes beside Tables 1-2
+    marsis modes [--json FILE] [--params FILE]                 boom and vehicle modes beside Tables 1-4
     marsis calibrate [--set S] [--out FILE]                    fit the booms to Table 2
     marsis audit [--json FILE]                                 the paper-consistency audit
 """
@@ -31,6 +31,22 @@ def cmd_summary(a) -> int:
     return 0
 
 
+def cmd_modes(a) -> int:
+    import json
+    from pathlib import Path
+    from .analysis.vehicle_report import vehicle_report
+    from .physics.structure.report import boom_report
+    booms_text, booms_json = boom_report(Path(a.params) if a.params else None)
+    vehicle_text, vehicle_json = vehicle_report()
+    if a.json:
+        Path(a.json).write_text(json.dumps({**booms_json, **vehicle_json}))
+        print(f"wrote {a.json}")
+    print(booms_text)
+    print()
+    print(vehicle_text)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="marsis", description="MARSIS flexible-spacecraft simulator")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -42,7 +58,7 @@ def main(argv=None) -> int:
     p = sub.add_parser("summary", help="print the summary of a recorded bag")
     p.add_argument("bag")
     p.set_defaults(fn=cmd_summary)
-    from .physics.structure.report import cmd_calibrate, cmd_modes
+    from .physics.structure.report import cmd_calibrate
     p = sub.add_parser("modes", help="Table 1 and the calibrated booms' modes beside Table 2")
     p.add_argument("--json", help="also write {'dipole': [...Hz], 'monopole': [...Hz]} here")
     p.add_argument("--params", help="boom parameter file (default: ros_ws/config/booms_calibrated.yaml)")

@@ -69,6 +69,14 @@ PARAMETER_SETS = {
 }
 
 
+def plant_parameters(set_name: str = "physical", config: Path | None = None, **overrides) -> dict:
+    """The plant's parameters under a parameter set, with nested ``overrides`` per section
+    (e.g. ``vehicle={"damping_ratio": 0.05}``)."""
+    if set_name not in PARAMETER_SETS:
+        raise ParameterError(f"parameter set {set_name!r}: allowed {tuple(PARAMETER_SETS)}")
+    return merged_parameters(PARAMETER_SETS[set_name], "plant", config, overrides)
+
+
 def deep_update(base: dict, extra: Mapping) -> dict:
     """Recursively merge ``extra`` into ``base`` (in place) and return ``base``."""
     for k, v in extra.items():

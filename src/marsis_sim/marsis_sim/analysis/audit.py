@@ -17,32 +17,18 @@ import control
 import numpy as np
 from scipy.optimize import brentq
 
-from ..params import PARAMETER_SETS, config_dir, load_yaml, merged_parameters, node_parameters
+from ..params import PARAMETER_SETS, config_dir, node_parameters, plant_parameters
 from ..physics.disturbance import TorqueProfile
 from ..physics.plant_model import PlantModel
 from ..physics.simulate import simulate
-from ..physics.vehicle.model import Vehicle, VehicleParams, with_bus
+from ..physics.structure.report import reference
+from ..physics.vehicle.model import Vehicle, load_vehicle, with_bus
 from ..physics.vehicle.modes import free_free_eigen, vehicle_modes
 from ..physics.vehicle.statespace import closed_loop, pd_gain, poles, state_space
 from .metrics import ARCSEC_RAD, fit_damped_sine, settling_time, settling_time_p2p
 
 SETS = tuple(PARAMETER_SETS)
 RPM = 60.0 / (2 * np.pi)
-
-
-def reference() -> dict:
-    return load_yaml(config_dir() / "paper_reference.yaml")
-
-
-def plant_parameters(set_name: str, **overrides) -> dict:
-    return merged_parameters(PARAMETER_SETS[set_name], "plant", overrides=overrides)
-
-
-def load_vehicle(set_name: str, damping_ratio: float | None = None) -> Vehicle:
-    p = plant_parameters(set_name)
-    if damping_ratio is not None:
-        p["vehicle"]["damping_ratio"] = damping_ratio
-    return Vehicle(VehicleParams.from_dict(p))
 
 
 def gains() -> tuple[np.ndarray, np.ndarray]:
@@ -89,9 +75,7 @@ def linear_closed_loop_run(v: Vehicle, dt: float, duration_s: float, profile: To
 
 def nonlinear_open_loop_run(set_name: str, dt: float, duration_s: float, profile: TorqueProfile,
                             damping_ratio: float) -> Run:
-    p = plant_parameters(set_name)
-    p["vehicle"]["damping_ratio"] = damping_ratio
-    m = PlantModel(p)
+    m = PlantModel(plant_parameters(set_name, vehicle={"damping_ratio": damping_ratio}))
     tr = simulate(m, dt, int(round(duration_s / dt)), None, profile)
     return Run(tr.t_s, tr.euler_rad, tr.wheel_speed_rad_s[:, 2], tr.wheel_momentum_nms[:, 2])
 
@@ -180,9 +164,9 @@ def audit(dt: float = 0.1, duration_s: float = 100.0) -> dict:
     t_end = prof.start_s + 2 * prof.pulse_s
     kp, kd = gains()
     rows: list[Row] = []
-    integrated, closed, runs = {}, {}, {}
+    integrated, closed, runs, vehicles = {}, {}, {}, {}
     for s in SETS:
-        v = load_vehicle(s)
+        v = vehicles[s] = load_vehicle(s)
         f, _ = free_free_eigen(v, 29)
         integrated[s] = f.tolist()
         lin = state_space(v)
@@ -192,14 +176,14 @@ def audit(dt: float = 0.1, duration_s: float = 100.0) -> dict:
         for z in (0.02, 0.05):
             r = linear_closed_loop_run(load_vehicle(s, z), dt, duration_s, prof)
             runs[s][f"closed_{int(round(100 * z))}pct"] = closed_loop_metrics(r, t_end)
-    # Table 2 boom columns and integrated column: RMS, and each integrated mode
-    from ..physics.structure.report import load_booms
-    from ..physics.structure.modal import boom_modes
+    # Table 2 boom columns (the booms' modes each vehicle was built from) and integrated column
     for col in ("dipole", "monopole"):
         vals = {}
-        for s, fname in (("physical", "booms_calibrated.yaml"), ("paper_replica", "booms_paper_replica.yaml")):
-            fb = boom_modes(load_booms(config_dir() / fname)[col], 20).frequencies_hz
-            vals[s] = 100 * float(np.sqrt(np.mean((fb / np.array(t2[col]) - 1) ** 2)))
+        for s in SETS:
+            fb = vehicles[s].boom_modes[col].frequencies_hz
+            if fb.size < 20:
+                raise ValueError(f"set {s}: vehicle.modes_per_boom must be >= 20 to compare Table 2")
+            vals[s] = 100 * float(np.sqrt(np.mean((fb[:20] / np.array(t2[col]) - 1) ** 2)))
         rows.append(Row(f"Table 2 {col} column, RMS error over 20 modes", 0.0, "%", vals))
     ti = np.array(t2["integrated_spacecraft"])
     rows.append(Row("Table 2 integrated: zero modes (rigid + wheel)", 9, "",
@@ -253,7 +237,7 @@ def audit(dt: float = 0.1, duration_s: float = 100.0) -> dict:
         Row("closed loop 2 %: pitch wheel momentum change", 1.66, "N m s", R("wheel_momentum_change_nms", "closed_2pct"),
             "1.66 N m s / 0.2 kg m^2 = 79 rpm, not 475; the doublet alone is 0.33 x 6 = 1.98 N m s"),
     ]
-    vphys = load_vehicle("physical")
+    vphys = vehicles["physical"]
     bounds = {
         "bus_mass_for_12pct_symmetric_rise_kg": bus_mass_for_symmetric_rise(vphys, 0.12),
         "boom_inertia_about_yaw_kgm2": float(vphys.inertia_kgm2[1, 1] - vphys.params.bus_inertia_kgm2[1, 1]),

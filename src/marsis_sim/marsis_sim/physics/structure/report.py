@@ -3,11 +3,10 @@
 ``marsis calibrate`` fits the free parameters of each boom (see :mod:`.calibration`) starting
 from ``ros_ws/config/booms.yaml`` and writes ``ros_ws/config/booms_calibrated.yaml``;
 ``marsis modes`` prints Table 1 (analytic and finite-element) and the calibrated booms' 20
-modes beside Table 2, and with ``--json FILE`` writes ``{"dipole": [...], "monopole": [...]}``.
+modes beside Table 2 (:func:`boom_report`; the CLI adds the vehicle's modes).
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -158,53 +157,11 @@ def run_calibration(out: Path | None = None, set_name: str = "physical") -> dict
     return results
 
 
-def vehicle_json(set_name: str = "physical") -> dict:
-    """``integrated``: the free-free spectrum of the vehicle, zeros included [Hz];
-    ``closed_loop``: the closed-loop pole frequencies with Table 3's gains [Hz]."""
-    from ..vehicle.statespace import closed_loop, pd_gain, poles, state_space
-    from ...analysis.audit import gains, load_vehicle
-    from ..vehicle.modes import free_free_eigen
-    v = load_vehicle(set_name)
-    f, _ = free_free_eigen(v, 29)
-    lin = state_space(v)
-    kp, kd = gains()
-    cl = poles(closed_loop(lin, pd_gain(lin, kp, kd, v.wheel_axes)))
-    return {"integrated": f.tolist(), "closed_loop": [p.frequency_hz for p in cl[:29]]}
-
-
-def vehicle_text(set_name: str = "physical", n_flexible: int = 20) -> str:
-    """The vehicle's free-free modes, labelled, beside Table 2's integrated column, and the
-    closed-loop poles with Table 3's gains beside Table 4."""
-    from ..vehicle.modes import vehicle_modes
-    from ...analysis.audit import load_vehicle
-    v = load_vehicle(set_name)
-    ref = reference()
-    ti = ref["table2_frequencies_hz"]["integrated_spacecraft"]
-    rows = [f"Integrated vehicle ({set_name} set), free-free modes beside Table 2's integrated column",
-            f"{'mode':>4} {'Hz':>10} {'paper':>10}  what moves"]
-    for i, m in enumerate(vehicle_modes(v, n_flexible)):
-        paper = ti[i] if i < len(ti) else float("nan")
-        rows.append(f"{i + 1:>4} {m.frequency_hz:>10.5g} {paper:>10.5g}  {m.label()}")
-    cl = vehicle_json(set_name)["closed_loop"]
-    t4 = ref["table4"]["closed_loop"]
-    rows.append("Closed-loop poles (Table 3 gains, continuous PD), lowest 7, beside Table 4's closed-loop column:")
-    rows.append("  " + ", ".join(f"{f:.5g}" for f in cl[:7]) + "  | paper: " + ", ".join(f"{f:.5g}" for f in t4))
-    return "\n".join(rows)
-
-
-def cmd_modes(a) -> int:
-    modes = solve(load_booms(Path(a.params) if a.params else None))
-    if a.json:
-        Path(a.json).write_text(json.dumps({**modes_json(modes), **vehicle_json()}))
-        print(f"wrote {a.json}")
-    print(table1_text())
-    print()
-    print(table2_text(modes))
-    print()
-    print(participation_text(modes))
-    print()
-    print(vehicle_text())
-    return 0
+def boom_report(params: Path | None = None) -> tuple[str, dict]:
+    """``marsis modes``' boom part: Table 1, the booms beside Table 2 and their effective
+    masses as text, and the booms' frequencies as json."""
+    modes = solve(load_booms(params))
+    return "\n\n".join([table1_text(), table2_text(modes), participation_text(modes)]), modes_json(modes)
 
 
 def cmd_calibrate(a) -> int:

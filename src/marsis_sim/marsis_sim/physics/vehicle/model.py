@@ -35,7 +35,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ...params import ParameterError, require, require_vector
+from ...params import ParameterError, plant_parameters, require, require_vector
 from ..frames import skew, unskew
 from ..spacecraft import WheelParams, require_inertia
 from ..structure.boom import BoomParams
@@ -240,6 +240,12 @@ class Vehicle:
     @property
     def boom_names(self) -> tuple[str, ...]:
         return tuple(b.mount.name for b in self.blocks)
+
+
+def load_vehicle(set_name: str = "physical", damping_ratio: float | None = None) -> Vehicle:
+    """The vehicle of a parameter set (``physical`` or ``paper_replica``) from its files."""
+    over = {} if damping_ratio is None else {"vehicle": {"damping_ratio": damping_ratio}}
+    return Vehicle(VehicleParams.from_dict(plant_parameters(set_name, **over)))
 
 
 def with_bus(v: Vehicle, **changes) -> Vehicle:
