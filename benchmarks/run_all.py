@@ -63,19 +63,13 @@ def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_fl
 
 def library_costs() -> dict:
     from marsis_adcs.allocation import WheelConfig, allocate
-    from marsis_adcs.config import load_params_file
+    from marsis_adcs.config import load_params_files
     from marsis_adcs.control_law import NadirHoldLaw
-    from marsis_sim.params import deep_update, node_parameters
+    from marsis_sim.params import plant_parameters
     from marsis_sim.physics.plant_model import PlantModel
-    p: dict = {}
-    for f in ("timing", "spacecraft", "orbit", "plant", "booms_calibrated", "vehicle"):
-        deep_update(p, node_parameters(ROOT / f"ros_ws/config/{f}.yaml", "plant"))
-    model = PlantModel(p)
+    model = PlantModel(plant_parameters("physical"))
     model.prepare(0.1)
-    a: dict = {}
-    for f in ("spacecraft", "adcs"):
-        for k, v in load_params_file(ROOT / f"ros_ws/config/{f}.yaml").items():
-            a[k] = {**a.get(k, {}), **v} if isinstance(v, dict) else v
+    a = load_params_files([ROOT / f"ros_ws/config/{f}.yaml" for f in ("spacecraft", "adcs")])
     law, wheels = NadirHoldLaw.from_dict(a), WheelConfig.from_dict(a)
     n = 2000
     t = time.perf_counter()

@@ -19,32 +19,23 @@ for pkg in ("marsis_sim", "marsis_adcs"):
 
 
 def plant_params(**overrides):
-    from marsis_sim.params import deep_update, node_parameters
-    p: dict = {}
-    for f in ("timing", "spacecraft", "orbit", "plant", "booms_calibrated", "vehicle"):
-        deep_update(p, node_parameters(CONFIG / f"{f}.yaml", "plant"))
-    return deep_update(p, overrides)
+    """The plant's parameters of the ``physical`` set, with nested overrides per section."""
+    from marsis_sim.params import plant_parameters
+    return plant_parameters("physical", CONFIG, **overrides)
 
 
-def vehicle(set_file: str = "vehicle.yaml", **changes):
+def vehicle(set_name: str = "physical", **changes):
     """The integrated vehicle of a parameter set, with optional ``VehicleParams`` changes."""
     from dataclasses import replace
-    from marsis_sim.params import deep_update, node_parameters
+    from marsis_sim.params import plant_parameters
     from marsis_sim.physics.vehicle.model import Vehicle, VehicleParams
-    p: dict = {}
-    for f in ("spacecraft.yaml", "booms_calibrated.yaml", set_file):
-        deep_update(p, node_parameters(CONFIG / f, "plant"))
-    v = VehicleParams.from_dict(p)
+    v = VehicleParams.from_dict(plant_parameters(set_name, CONFIG))
     return Vehicle(replace(v, **changes) if changes else v)
 
 
 def adcs_params():
-    from marsis_adcs.config import load_params_file
-    p: dict = {}
-    for f in ("timing", "spacecraft", "adcs"):
-        for k, v in load_params_file(CONFIG / f"{f}.yaml", "adcs").items():
-            p[k] = {**p.get(k, {}), **v} if isinstance(v, dict) else v
-    return p
+    from marsis_adcs.config import load_params_files
+    return load_params_files([CONFIG / f"{f}.yaml" for f in ("timing", "spacecraft", "adcs")])
 
 
 @pytest.fixture

@@ -3,16 +3,13 @@
 from __future__ import annotations
 
 from marsis_adcs.allocation import WheelConfig, allocate
-from marsis_adcs.config import load_params_file
+from marsis_adcs.config import load_params_files
 from marsis_adcs.control_law import NadirHoldLaw
 
 
 def adcs_controller(config_dir, dt: float):
     """``controller(outputs) -> motor torques`` as the ADCS node computes them."""
-    p: dict = {}
-    for f in ("spacecraft", "adcs"):
-        for k, v in load_params_file(config_dir / f"{f}.yaml").items():
-            p[k] = {**p.get(k, {}), **v} if isinstance(v, dict) else v
+    p = load_params_files([config_dir / "spacecraft.yaml", config_dir / "adcs.yaml"])
     law = NadirHoldLaw.from_dict(p)
     wheels = WheelConfig.from_dict(p)
 

@@ -34,6 +34,16 @@ def load_params_file(path: str | Path, node_name: str = "adcs") -> dict:
     return out
 
 
+def load_params_files(paths, node_name: str = "adcs") -> dict:
+    """Several params files merged in order (later files win per top-level section), as
+    ``--params-file`` given in that order does for the node."""
+    out: dict = {}
+    for path in paths:
+        for k, v in load_params_file(path, node_name).items():
+            out[k] = {**out.get(k, {}), **v} if isinstance(v, dict) else v
+    return out
+
+
 def from_ros_parameters(flat: Mapping[str, object]) -> dict:
     """ROS parameters (dotted names, as a node declares them from a params file) as the
     nested dict the params file spells, which the ``from_dict`` readers take."""
