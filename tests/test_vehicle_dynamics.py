@@ -28,7 +28,7 @@ def free(t, q):
     return ZERO3
 
 
-def vibrating(sc, modes_per_boom=4):
+def vibrating(sc):
     eta = np.zeros(sc.n)
     for b in sc.vehicle.blocks:
         eta[b.index.start:b.index.start + 4] = [0.3, -0.2, 0.05, 0.02]
