@@ -137,6 +137,29 @@ class RunResult:
     wall_s: float
 
 
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
+class _Interrupted(Exception):
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _raise_interrupted(signum, _frame):
+    raise _Interrupted(signum)
+
+
+def _set_stop_handlers(handler) -> dict:
+    """Install ``handler`` for SIGINT, SIGTERM and SIGHUP, whatever was inherited (a script's
+    background job starts with SIGINT ignored); returns the previous handlers. Only the main
+    thread can set handlers; elsewhere nothing changes."""
+    import threading
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    return {s: signal.signal(s, handler) for s in STOP_SIGNALS}
+
+
 def _ros_args(spec: NodeSpec, run_params: Path) -> list[str]:
     args = ["--ros-args", "-r", f"__node:={spec.name}"]
     for f in spec.params + [run_params]:
@@ -172,6 +195,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     order = [n for n in START_ORDER if n in sc.nodes] + [n for n in sc.nodes if n not in START_ORDER]
     t0 = time.monotonic()
     code, message = 0, ""
+    previous = _set_stop_handlers(_raise_interrupted)
     try:
         for name in order:
             spec = sc.nodes[name]
@@ -202,15 +226,22 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             if time.monotonic() - t0 > sc.wall_timeout_s:
                 code, message = 1, f"run exceeded wall_timeout_s = {sc.wall_timeout_s} s"
                 break
-    except KeyboardInterrupt:
-        code, message = 130, "interrupted"
+    except (KeyboardInterrupt, _Interrupted) as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        code, message = 128 + signum, f"interrupted by {signal.Signals(signum).name}"
     finally:
-        stop_order = [n for n in procs if n != "recorder"] + (["recorder"] if "recorder" in procs else [])
-        for name in stop_order:
-            _stop(procs[name])
-        for fh in logs.values():
-            fh.close()
-        lock.close()
+        # the shutdown runs to its end: a second Ctrl-C must not leave the recorder unclosed
+        _set_stop_handlers(signal.SIG_IGN)
+        try:
+            stop_order = [n for n in procs if n != "recorder"] + (["recorder"] if "recorder" in procs else [])
+            for name in stop_order:
+                _stop(procs[name])
+            for fh in logs.values():
+                fh.close()
+            lock.close()
+        finally:
+            for s, h in previous.items():
+                signal.signal(s, h)
     from .bag.repair import needs_repair, repair
     if needs_repair(bag_dir):
         n_kept = repair(bag_dir)

@@ -1,0 +1,54 @@
+"""Stopping a run from outside: SIGTERM, and SIGINT to a launcher that inherited SIGINT
+ignored (a script's background job). Every node stops, the bag is closed, the exit code
+says which signal."""
+from __future__ import annotations
+
+import os
+import re
+import signal
+import subprocess
+import time
+
+import pytest
+import yaml
+
+from conftest import CONFIG, ROOT
+
+pytestmark = pytest.mark.integration
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as fh:            # a zombie is gone for our purposes
+        return fh.read().split()[2] != "Z"
+
+
+@pytest.mark.parametrize("signum, ignore_sigint", [(signal.SIGTERM, False), (signal.SIGINT, True)])
+def test_signal_stops_every_node_and_closes_the_bag(tmp_path, signum, ignore_sigint):
+    sc = yaml.safe_load((ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text())
+    sc.update(name="sig", duration_s=600.0, params_dir=str(CONFIG))
+    f = tmp_path / "sig.yaml"
+    f.write_text(yaml.safe_dump(sc))
+    pre = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if ignore_sigint else None
+    p = subprocess.Popen([str(ROOT / ".venv/bin/marsis"), "launch", str(f), "--out", str(tmp_path / "bags")],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, preexec_fn=pre)
+    lines = []
+    for line in p.stdout:
+        lines.append(line)
+        if "ROS_DOMAIN_ID=" in line:
+            break
+    time.sleep(3.0)                                   # stepping by now
+    p.send_signal(signum)
+    out = "".join(lines) + p.communicate(timeout=60)[0]
+    assert p.returncode == 128 + signum, out
+    assert f"interrupted by {signal.Signals(signum).name}" in out
+    pids = [int(x) for x in re.findall(r"started \w+ \(pid (\d+)\)", out)]
+    assert len(pids) == 4
+    assert not [q for q in pids if _alive(q)]
+    bag = tmp_path / "bags" / "sig"
+    assert (bag / "metadata.yaml").is_file()          # closed by the recorder itself
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["message_count"] > 0
