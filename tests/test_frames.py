@@ -58,5 +58,5 @@ def test_eigenaxis_error_is_the_rotation_back_to_command():
     # applying the error rotation to the estimate gives the command
     q_est, q_cmd = rand_q(), rand_q()
     e, ang = eigenaxis_error(q_est, q_cmd)
-    q = qmul(q_est, axis_angle(e / ang, ang))
+    q = qmul(q_est, axis_angle(np.asarray(e) / ang, ang))
     assert abs(abs(np.dot(q, q_cmd)) - 1) < 1e-12

@@ -92,7 +92,7 @@ def test_solar_pressure_torque_is_off_by_default_and_matches_its_closed_form():
     from marsis_sim.physics.frames import axis_angle
     from marsis_sim.physics.plant_model import PlantModel
     m = PlantModel(plant_params(plant={"gravity_gradient": False}))
-    assert m.solar is None and np.all(m.external_torque(0.0, m.x[0:4]) == 0.0)
+    assert m.solar is None and np.all(np.asarray(m.external_torque(0.0, m.x[0:4])) == 0.0)
     sp = {"enabled": True, "area_m2": 10.0, "reflectivity": 0.5, "cp_offset_body_m": [0.0, 0.0, 0.3],
           "sun_direction_mci": [1.0, 0.0, 0.0], "sun_distance_au": 1.5}
     m = PlantModel(plant_params(plant={"gravity_gradient": False, "solar_pressure": sp}))
@@ -100,3 +100,18 @@ def test_solar_pressure_torque_is_off_by_default_and_matches_its_closed_form():
     tau = m.external_torque(0.0, q)
     F = 4.56e-6 / 1.5**2 * 1.5 * 10.0                    # pushes along -x
     np.testing.assert_allclose(tau, [0.0, -0.3 * F, 0.0], rtol=1e-12, atol=1e-18)
+
+
+@pytest.mark.parametrize("ecc", [0.0, 0.1, 0.568, 0.9, 0.97])
+def test_kepler_equation_solved_to_round_off_over_the_whole_orbit(ecc):
+    """The eccentric anomaly satisfies E - e sin E = M to 3 ulp of E, at every mean anomaly
+    (periapsis, apoapsis and both sides of them), for near-circular to very eccentric orbits."""
+    from marsis_sim.physics.orbit import KeplerOrbit, OrbitParams
+    rp = 3.3895e6 + 3.0e5
+    ra = rp * (1 + ecc) / (1 - ecc)
+    o = KeplerOrbit(OrbitParams(MU, 3.3895e6, rp - 3.3895e6, ra - 3.3895e6, 0.0, 0.0, 0.0, 0.0))
+    assert o.e == pytest.approx(ecc, abs=1e-12)
+    for t in np.linspace(-0.5, 0.5, 401) * o.period_s:
+        E = o.eccentric_anomaly(t)
+        M = (o.n * t + np.pi) % (2 * np.pi) - np.pi
+        assert abs(E - o.e * np.sin(E) - M) <= 3 * np.spacing(max(1.0, abs(E)))      # 3 ulp

@@ -139,10 +139,16 @@ def test_paper_replica_set_is_the_fit_and_is_labelled():
     assert rep.params.booms["dipole"].elements_per_segment == 1            # the coarse booms
     target = np.array(REF["table2_frequencies_hz"]["integrated_spacecraft"][9:])
     m, J, f_fit = fit_bus_to_spectrum(rep, target, [1000.0, 1200.0, 1000.0, 1400.0])
-    assert m == pytest.approx(rep.params.bus_mass_kg, rel=1e-3)
-    np.testing.assert_allclose(J, np.diag(rep.params.bus_inertia_kgm2), rtol=1e-3)
     f, _ = free_free_eigen(rep, 29)
     err = f[9:] / target - 1
+    # the optimum lies in a flat valley: the mass and J_xx are fixed by the fit (measured 0.03 %
+    # and 0.3 % apart between machines), J_yy and J_zz only in sum (0.5 %), each one moving by
+    # ~3 % for an RMS change of 2e-5; the stored set is that optimum to within 1e-4 of RMS
+    Js = np.diag(rep.params.bus_inertia_kgm2)
+    assert m == pytest.approx(rep.params.bus_mass_kg, rel=5e-3)
+    assert J[0] == pytest.approx(Js[0], rel=0.01)
+    assert J[1] + J[2] == pytest.approx(Js[1] + Js[2], rel=0.01)
+    assert abs(np.sqrt(np.mean((f_fit / target - 1) ** 2)) - np.sqrt(np.mean(err**2))) < 1e-4
     assert np.all(np.abs(err[:4]) < 0.02)
     assert np.sqrt(np.mean(err**2)) == pytest.approx(0.198, abs=0.002)
     phys, _ = free_free_eigen(vehicle(), 29)

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Mapping
 
+import math
+
 import numpy as np
 
 from .config import ConfigError, number, vector
@@ -62,22 +64,24 @@ def allocate(cfg: WheelConfig, tau_body_nm: np.ndarray, wheel_momentum_nms: np.n
     h = np.asarray(wheel_momentum_nms, dtype=float)
     A = cfg.axes_body
     n = A.shape[1]
-    if tau.shape != (3,) or not np.all(np.isfinite(tau)):
+    if tau.shape != (3,) or not all(map(math.isfinite, tau.tolist())):
         raise ValueError(f"tau_body_nm must be 3 finite values, got {tau}")
-    if h.shape != (n,) or not np.all(np.isfinite(h)):
+    if h.shape != (n,) or not all(map(math.isfinite, h.tolist())):
         raise ValueError(f"wheel_momentum_nms must be {n} finite values, got {h}")
     if not dt_s > 0:
         raise ValueError(f"dt_s must be > 0, got {dt_s}")
     # bounds: torque limit intersected with what keeps |h| <= h_max after dt
-    t_lo = np.full(n, -cfg.max_torque_nm)
-    t_hi = np.full(n, cfg.max_torque_nm)
-    m_lo = np.minimum((-cfg.max_momentum_nms - h) / dt_s, 0.0)
-    m_hi = np.maximum((cfg.max_momentum_nms - h) / dt_s, 0.0)
-    lo, hi = np.maximum(t_lo, m_lo), np.minimum(t_hi, m_hi)
+    t_max, h_max = cfg.max_torque_nm, cfg.max_momentum_nms
     u = -(cfg.pinv @ tau)
-    if np.all((u >= lo) & (u <= hi)):          # the usual case: no limit is touched
-        none = np.zeros(n, dtype=bool)
+    if all(max(-t_max, min((-h_max - hi) / dt_s, 0.0)) <= ui <= min(t_max, max((h_max - hi) / dt_s, 0.0))
+           for ui, hi in zip(u.tolist(), h.tolist())):
+        none = np.zeros(n, dtype=bool)          # the usual case: no limit is touched
         return Allocation(u, -A @ u, none, none.copy())
+    t_lo = np.full(n, -t_max)
+    t_hi = np.full(n, t_max)
+    m_lo = np.minimum((-h_max - h) / dt_s, 0.0)
+    m_hi = np.maximum((h_max - h) / dt_s, 0.0)
+    lo, hi = np.maximum(t_lo, m_lo), np.minimum(t_hi, m_hi)
     u = np.zeros(n)
     free = np.ones(n, dtype=bool)
     for _ in range(n):

@@ -4,41 +4,50 @@ Quaternions are scalar last ``[x, y, z, w]`` (geometry_msgs); ``q_a_to_b`` carri
 onto frame b and its matrix maps b-coordinates to a-coordinates. The error convention is
 the paper's eigenaxis form: ``theta * lambda`` is the rotation that takes the estimated
 body attitude onto the commanded one, in body axes.
+
+The functions take any sequence of floats and return tuples of Python floats: the control
+law runs them once per control period on 3- and 4-vectors, where numpy's per-call cost is
+larger than the arithmetic.
 """
 from __future__ import annotations
 
-import numpy as np
+import math
+from typing import Sequence
+
+Quat = tuple[float, float, float, float]
 
 
-def quat_product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+def quat_product(p: Sequence[float], q: Sequence[float]) -> Quat:
     """Hamilton product p * q (scalar last), written with vector algebra."""
-    (a, b, c), pw = p[:3], p[3]
-    (d, e, f), qw = q[:3], q[3]
-    return np.array([pw * d + qw * a + (b * f - c * e), pw * e + qw * b + (c * d - a * f),
-                     pw * f + qw * c + (a * e - b * d), pw * qw - (a * d + b * e + c * f)])
+    a, b, c, pw = p
+    d, e, f, qw = q
+    return (pw * d + qw * a + (b * f - c * e), pw * e + qw * b + (c * d - a * f),
+            pw * f + qw * c + (a * e - b * d), pw * qw - (a * d + b * e + c * f))
 
 
-def quat_inverse(q: np.ndarray) -> np.ndarray:
-    return np.array([-q[0], -q[1], -q[2], q[3]]) / float(np.dot(q, q))
+def quat_inverse(q: Sequence[float]) -> Quat:
+    n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]
+    return (-q[0] / n2, -q[1] / n2, -q[2] / n2, q[3] / n2)
 
 
-def rotate_to_body(q_ref_to_body: np.ndarray, v_ref: np.ndarray) -> np.ndarray:
+def rotate_to_body(q_ref_to_body: Sequence[float], v_ref: Sequence[float]) -> tuple[float, float, float]:
     """Coordinates in body of a vector given in the reference frame: ``q^-1 * v * q``."""
-    vq = np.concatenate([v_ref, [0.0]])
+    vq = (v_ref[0], v_ref[1], v_ref[2], 0.0)
     return quat_product(quat_product(quat_inverse(q_ref_to_body), vq), q_ref_to_body)[:3]
 
 
-def eigenaxis_error(q_ref_to_body_est: np.ndarray, q_ref_to_body_cmd: np.ndarray):
+def eigenaxis_error(q_ref_to_body_est: Sequence[float], q_ref_to_body_cmd: Sequence[float]):
     """Eigenaxis ``lambda`` (unit, body axes) and angle ``theta`` in [0, pi] [rad] of the
     rotation from the estimated to the commanded attitude, the shorter way round.
 
     Returns ``(theta * lambda, theta)``.
     """
-    qe = quat_product(quat_inverse(q_ref_to_body_est), q_ref_to_body_cmd)
-    if qe[3] < 0.0:
-        qe = -qe
-    s = float(np.linalg.norm(qe[:3]))
-    theta = 2.0 * np.arctan2(s, qe[3])
+    x, y, z, w = quat_product(quat_inverse(q_ref_to_body_est), q_ref_to_body_cmd)
+    if w < 0.0:
+        x, y, z, w = -x, -y, -z, -w
+    s = math.sqrt(x * x + y * y + z * z)
+    theta = 2.0 * math.atan2(s, w)
     if s < 1e-300:
-        return np.zeros(3), 0.0
-    return qe[:3] / s * theta, float(theta)
+        return (0.0, 0.0, 0.0), 0.0
+    k = theta / s
+    return (x * k, y * k, z * k), theta

@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping
 
+import math
+
 import numpy as np
 
 from .attitude import eigenaxis_error, rotate_to_body
@@ -63,23 +65,25 @@ class NadirHoldLaw:
     def compute(self, q_lvlh_to_body_est, omega_body_mci_est_rad_s, lvlh_rate_rad_s: float,
                 lvlh_accel_rad_s2: float) -> ControlOutput:
         """Torque request on the bus [N m, body axes] from the estimated state."""
-        q_est = np.asarray(q_lvlh_to_body_est, dtype=float)
-        w_est = np.asarray(omega_body_mci_est_rad_s, dtype=float)
-        for name, arr in (("q_lvlh_to_body", q_est), ("omega_body_mci_rad_s", w_est)):
-            if not np.all(np.isfinite(arr)):
-                raise ValueError(f"{name} is not finite: {arr}")
-        if not (np.isfinite(lvlh_rate_rad_s) and np.isfinite(lvlh_accel_rad_s2)):
+        q = np.asarray(q_lvlh_to_body_est, dtype=float).ravel().tolist()
+        w = np.asarray(omega_body_mci_est_rad_s, dtype=float).ravel().tolist()
+        n, ndot = float(lvlh_rate_rad_s), float(lvlh_accel_rad_s2)
+        for name, arr, size in (("q_lvlh_to_body", q, 4), ("omega_body_mci_rad_s", w, 3)):
+            if len(arr) != size or not all(map(math.isfinite, arr)):
+                raise ValueError(f"{name} must be {size} finite values, got {arr}")
+        if not (math.isfinite(n) and math.isfinite(ndot)):
             raise ValueError("lvlh_rate_rad_s / lvlh_accel_rad_s2 are not finite")
-        n = np.linalg.norm(q_est)
-        if abs(n - 1.0) > 1e-6:
-            raise ValueError(f"q_lvlh_to_body has norm {n}, expected 1 within 1e-6")
-        e_vec, e_ang = eigenaxis_error(q_est, self.q_lvlh_to_body_cmd)
+        norm = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+        if abs(norm - 1.0) > 1e-6:
+            raise ValueError(f"q_lvlh_to_body has norm {norm}, expected 1 within 1e-6")
+        e_vec, e_ang = eigenaxis_error(q, self.q_lvlh_to_body_cmd.tolist())
         # commanded motion: rotate with LVLH (about its z axis), seen in the *current* body axes
-        z_body = rotate_to_body(q_est, np.array([0.0, 0.0, 1.0]))
-        w_cmd = lvlh_rate_rad_s * z_body
-        a_cmd = lvlh_accel_rad_s2 * z_body
-        rate_err = w_cmd - w_est
-        tau = self.gains.kp_nm_per_rad * e_vec + self.gains.kd_nms_per_rad * rate_err
+        z_body = rotate_to_body(q, (0.0, 0.0, 1.0))
+        rate_err = [n * z_body[i] - w[i] for i in range(3)]
+        kp, kd = self.gains.kp_nm_per_rad.tolist(), self.gains.kd_nms_per_rad.tolist()
+        tau = [kp[i] * e_vec[i] + kd[i] * rate_err[i] for i in range(3)]
         if self.feedforward:
-            tau = tau + self.inertia_kgm2 @ a_cmd
-        return ControlOutput(tau, e_vec, e_ang, rate_err)
+            J = self.inertia_kgm2.tolist()
+            tau = [tau[i] + ndot * (J[i][0] * z_body[0] + J[i][1] * z_body[1] + J[i][2] * z_body[2])
+                   for i in range(3)]
+        return ControlOutput(np.array(tau), np.array(e_vec), e_ang, np.array(rate_err))

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from .frames import cross3, from_dcm
+from .frames import axis_angle, dcm, from_dcm, qmul
 from ..params import require
 
 
@@ -57,11 +57,12 @@ class OrbitSample:
     radius_m: float
     lvlh_rate_rad_s: float       # d(nu)/dt, about LVLH z
     lvlh_accel_rad_s2: float     # d2(nu)/dt2
-    C_mci_lvlh: np.ndarray       # columns = LVLH axes in MCI; v_mci = C @ v_lvlh
+    q_mci_to_lvlh: np.ndarray    # scalar last
 
     @cached_property
-    def q_mci_to_lvlh(self) -> np.ndarray:
-        return from_dcm(self.C_mci_lvlh)
+    def C_mci_lvlh(self) -> np.ndarray:
+        """Columns = LVLH axes in MCI; ``v_mci = C @ v_lvlh``."""
+        return dcm(self.q_mci_to_lvlh)
 
 
 class KeplerOrbit:
@@ -77,7 +78,7 @@ class KeplerOrbit:
         self.n = np.sqrt(p.mu_m3_s2 / self.a**3)                 # mean motion [rad/s]
         self.period_s = 2.0 * np.pi / self.n
         self._cache: dict[float, OrbitSample] = {}
-        self._pos_cache: dict[float, tuple] = {}
+        self._pos_cache: dict[float, tuple] = {}       # t -> (position, eccentric anomaly)
         self.h = np.sqrt(p.mu_m3_s2 * self.a * (1.0 - self.e**2))  # specific ang. momentum
         ci, si = np.cos(p.inclination_rad), np.sin(p.inclination_rad)
         cO, sO = np.cos(p.raan_rad), np.sin(p.raan_rad)
@@ -89,18 +90,36 @@ class KeplerOrbit:
             [sw * si, cw * si, ci],
         ])
         self._C_rows = self.C_mci_pqw.tolist()
+        # LVLH is the perifocal frame turned about W by nu + 90 deg (x = y cross z along-track,
+        # y = -r / |r| nadir, z = W), so q_mci_to_lvlh = q_mci_to_pqw * q_z(nu + pi / 2)
+        self._q_pqw = tuple(qmul(from_dcm(self.C_mci_pqw), axis_angle([0, 0, 1], 0.5 * np.pi)).tolist())
 
     def eccentric_anomaly(self, t: float) -> float:
-        M = self.n * (t - self.p.t_periapsis_s)
-        M = np.mod(M + np.pi, 2.0 * np.pi) - np.pi
-        E = M if self.e < 0.8 else np.pi * np.sign(M) if M != 0 else 0.0
-        for _ in range(50):
-            f = E - self.e * math.sin(E) - M
-            dE = -f / (1.0 - self.e * math.cos(E))
+        """Kepler's equation ``E - e sin E = M``; cached with the position."""
+        hit = self._pos_cache.get(t)
+        return hit[1] if hit is not None else self._position(t)[1]
+
+    def _solve_kepler(self, t: float) -> float:
+        """Halley's iteration (third order) from Smith's starter ``M + e sin M / (1 - sin(M + e)
+        + sin M)`` (for e < 0.8; from +/- pi above), in Python floats: 2-3 iterations for Mars
+        Express (e = 0.57). A correction
+        below 1e-6 leaves an error of order its cube, so the iteration stops there; the
+        residual is at round-off (tests)."""
+        e = self.e
+        M = (self.n * (t - self.p.t_periapsis_s) + math.pi) % (2.0 * math.pi) - math.pi
+        if e < 0.8:
+            sM = math.sin(M)
+            E = M + e * sM / (1.0 - math.sin(M + e) + sM)
+        else:                                      # the starter can overshoot: start at apoapsis
+            E = math.copysign(math.pi, M) if M != 0.0 else 0.0
+        for _ in range(60):
+            s, c = math.sin(E), math.cos(E)
+            f, fp = E - e * s - M, 1.0 - e * c
+            dE = -f / (fp - 0.5 * f * e * s / fp)
             E += dE
-            if abs(dE) < 1e-15:
+            if abs(dE) < 1e-6:
                 break
-        return float(E)
+        return E
 
     def sample(self, t: float) -> OrbitSample:
         """Orbit at time ``t`` [s]; the last few samples are cached (RK stages share them)."""
@@ -116,15 +135,16 @@ class KeplerOrbit:
         """Position [m, MCI] at ``t`` alone, in scalar arithmetic: the gravity-gradient torque
         needs it at every integration stage, and :meth:`sample` takes it from here."""
         hit = self._pos_cache.get(t)
-        if hit is not None:
-            return hit
-        E = self.eccentric_anomaly(t)
+        return hit[0] if hit is not None else self._position(t)[0]
+
+    def _position(self, t: float):
+        E = self._solve_kepler(t)
         e = self.e
         c, s = math.cos(E), math.sin(E)
         # perifocal position from E directly: a (cos E - e), b sin E
         x, y = self.a * (c - e), self.a * math.sqrt(1.0 - e * e) * s
         C = self._C_rows
-        hit = (C[0][0] * x + C[0][1] * y, C[1][0] * x + C[1][1] * y, C[2][0] * x + C[2][1] * y)
+        hit = ((C[0][0] * x + C[0][1] * y, C[1][0] * x + C[1][1] * y, C[2][0] * x + C[2][1] * y), E)
         if len(self._pos_cache) > 8:
             self._pos_cache.clear()
         self._pos_cache[t] = hit
@@ -138,24 +158,24 @@ class KeplerOrbit:
         mu = self.p.mu_m3_s2
         cn, sn = math.cos(nu), math.sin(nu)
         vs = math.sqrt(mu / (self.a * (1 - e * e)))
-        C = self.C_mci_pqw
-        r_mci = np.array(self.position_mci(t))
-        v_mci = vs * (-sn * C[:, 0] + (e + cn) * C[:, 1])
+        C = self._C_rows
+        vp, vq = -vs * sn, vs * (e + cn)                 # perifocal velocity
+        v_mci = np.array([C[i][0] * vp + C[i][1] * vq for i in range(3)])
         nu_dot = self.h / (r * r)
         r_dot = mu / self.h * e * sn
         nu_ddot = -2.0 * self.h * r_dot / r**3
-        # LVLH: y to nadir, z the orbit normal (the perifocal W axis), x = y cross z
-        y = -r_mci / r
-        z = C[:, 2].copy()
-        x = cross3(y, z)
-        return OrbitSample(r_mci, v_mci, float(nu), float(r), float(nu_dot), float(nu_ddot),
-                           np.column_stack([x, y, z]))
+        a, b, c, d = self._q_pqw                         # times q_z(nu): (0, 0, sin, cos)(nu / 2)
+        sz, cz = math.sin(0.5 * nu), math.cos(0.5 * nu)
+        q = np.array([a * cz + b * sz, b * cz - a * sz, c * cz + d * sz, d * cz - c * sz])
+        return OrbitSample(np.array(self.position_mci(t)), v_mci, float(nu), float(r),
+                           float(nu_dot), float(nu_ddot), q)
 
 
-def gravity_gradient_torque_q(mu: float, r_mci_m, q_mci_to_body, J_rows) -> np.ndarray:
+def gravity_gradient_torque_q(mu: float, r_mci_m, q_mci_to_body, J_rows) -> tuple[float, float, float]:
     """Gravity-gradient torque [N m, body axes] ``3 mu / r^3 u x (J u)`` (``u`` the unit
     position vector in body axes) on a body of inertia ``J`` (nested lists, body axes) at
-    ``r_mci_m`` with attitude ``q_mci_to_body`` (scalar last), in scalar arithmetic."""
+    ``r_mci_m`` with attitude ``q_mci_to_body`` (scalar last), in scalar arithmetic (three
+    floats: the plant evaluates it at every integration stage)."""
     x, y, z, w = q_mci_to_body
     rx, ry, rz = r_mci_m
     # r_body = R^T r with R = dcm(q): rotate by the conjugate quaternion
@@ -171,4 +191,4 @@ def gravity_gradient_torque_q(mu: float, r_mci_m, q_mci_to_body, J_rows) -> np.n
     jy = J1[0] * ux + J1[1] * uy + J1[2] * uz
     jz = J2[0] * ux + J2[1] * uy + J2[2] * uz
     k = 3.0 * mu / (r2 * r)
-    return np.array((k * (uy * jz - uz * jy), k * (uz * jx - ux * jz), k * (ux * jy - uy * jx)))
+    return (k * (uy * jz - uz * jy), k * (uz * jx - ux * jz), k * (ux * jy - uy * jx))

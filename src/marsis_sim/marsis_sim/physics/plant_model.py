@@ -16,10 +16,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping
 
+import math
+
 import numpy as np
 
 from ..params import ParameterError, require, require_vector
-from .frames import dcm, euler_zxy, from_euler_zxy, qconj, qmul
+from .frames import dcm, from_euler_zxy, qmul
 from .orbit import KeplerOrbit, OrbitParams, OrbitSample, gravity_gradient_torque_q
 from .solar import SolarPressure
 from .spacecraft import RigidSpacecraft, SpacecraftParams, WheelLimitReport
@@ -95,7 +97,7 @@ class PlantModel:
         self.x = self.sc.initial_state(q_mb, w_lvlh_b + rate0, spd0)
         n = self.sc.n_wheels
         self.last_limits = WheelLimitReport(np.zeros(n), np.zeros(n, bool), np.zeros(n, bool))
-        self._tau_dist = np.zeros(3)
+        self._tau_dist = (0.0, 0.0, 0.0)
 
     @property
     def n_wheels(self) -> int:
@@ -111,16 +113,18 @@ class PlantModel:
     def wheel_names(self) -> tuple[str, ...]:
         return self.wheels.names
 
-    def external_torque(self, t: float, q_mci_to_body: np.ndarray) -> np.ndarray:
+    def external_torque(self, t: float, q_mci_to_body) -> tuple[float, float, float]:
         """Gravity gradient and solar pressure (each if enabled) plus the external disturbance
-        held over the step."""
-        tau = self._tau_dist
+        held over the step [N m, body axes], as three floats (evaluated at every stage)."""
+        tx, ty, tz = self._tau_dist
         if self.gravity_gradient:
-            tau = tau + gravity_gradient_torque_q(self.mu, self.orbit.position_mci(t), q_mci_to_body,
-                                                  self._J_rows)
+            g = gravity_gradient_torque_q(self.mu, self.orbit.position_mci(t), q_mci_to_body,
+                                          self._J_rows)
+            tx, ty, tz = tx + g[0], ty + g[1], tz + g[2]
         if self.solar is not None:
-            tau = tau + self.solar.torque_body_nm(q_mci_to_body)
-        return tau
+            s = self.solar.torque_body_nm(np.asarray(q_mci_to_body, dtype=float))
+            tx, ty, tz = tx + float(s[0]), ty + float(s[1]), tz + float(s[2])
+        return tx, ty, tz
 
     def step(self, dt: float, motor_torque_nm: np.ndarray, disturbance_wheels_body_nm=None,
              disturbance_external_body_nm=None) -> None:
@@ -131,12 +135,12 @@ class PlantModel:
         with the wheels' pseudo-inverse and added before the limits; an external one acts on
         the bus directly.
         """
-        u = np.asarray(motor_torque_nm, dtype=float).copy()
+        u = np.array(motor_torque_nm, dtype=float)
         if disturbance_wheels_body_nm is not None:
-            u += -self.A_pinv @ np.asarray(disturbance_wheels_body_nm, dtype=float)
+            u -= self.A_pinv @ np.asarray(disturbance_wheels_body_nm, dtype=float)
         self.last_limits = self.sc.apply_wheel_limits(self.x, u, dt)
-        self._tau_dist = np.zeros(3) if disturbance_external_body_nm is None else \
-            np.asarray(disturbance_external_body_nm, dtype=float)
+        self._tau_dist = (0.0, 0.0, 0.0) if disturbance_external_body_nm is None else \
+            tuple(np.asarray(disturbance_external_body_nm, dtype=float).reshape(3).tolist())
         h = dt / self.substeps
         for i in range(self.substeps):
             self.x = self.sc.step(self.x, self.t + i * h, h, self.last_limits.applied_nm,
@@ -145,23 +149,33 @@ class PlantModel:
 
     def outputs(self) -> PlantOutputs:
         orb = self.orbit.sample(self.t)
-        q_mb, om = self.x[0:4], self.x[4:7]
-        q_lb = qmul(qconj(orb.q_mci_to_lvlh), q_mb)
-        if q_lb[3] < 0:
-            q_lb = -q_lb
-        w_lvlh_b = dcm(q_lb).T @ np.array([0.0, 0.0, orb.lvlh_rate_rad_s])
-        h_rel = self.sc.wheel_momentum_rel_nms(self.x)
+        x = self.x
+        q_mb, om = x[0:4], x[4:7]
+        a, b, c, d = orb.q_mci_to_lvlh.tolist()
+        e, f, g, h = q_mb.tolist()          # q_lb = conj(q_ml) * q_mb, scalar part kept >= 0
+        qx, qy, qz, qw = d * e - a * h - b * g + c * f, d * f - b * h - c * e + a * g, \
+            d * g - c * h - a * f + b * e, d * h + a * e + b * f + c * g
+        if qw < 0:
+            qx, qy, qz, qw = -qx, -qy, -qz, -qw
+        # third row of dcm(q_lb): LVLH z in body axes, and the Z-X-Y Euler angles
+        r20, r21, r22 = 2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)
+        n = orb.lvlh_rate_rad_s
+        roll = math.asin(min(max(r21, -1.0), 1.0))
+        pitch = math.atan2(-2 * (qx * qy - qz * qw), 1 - 2 * (qx * qx + qz * qz))
+        yaw = math.atan2(-r20, r22)
+        speed = self.sc.wheel_speed_rad_s(x)
+        h_rel = self.wheels.spin_inertia_kgm2 * speed
         lim = self.last_limits
         out = PlantOutputs(
-            t_s=self.t, orbit=orb, q_mci_to_body=q_mb.copy(), q_lvlh_to_body=q_lb,
-            omega_body_mci_rad_s=om.copy(), omega_body_lvlh_rad_s=om - w_lvlh_b,
-            euler_rad=euler_zxy(q_lb), wheel_speed_rad_s=self.sc.wheel_speed_rad_s(self.x),
+            t_s=self.t, orbit=orb, q_mci_to_body=q_mb.copy(), q_lvlh_to_body=np.array([qx, qy, qz, qw]),
+            omega_body_mci_rad_s=om.copy(), omega_body_lvlh_rad_s=om - np.array([n * r20, n * r21, n * r22]),
+            euler_rad=(roll, pitch, yaw), wheel_speed_rad_s=speed,
             wheel_momentum_nms=h_rel, wheel_applied_torque_nm=lim.applied_nm.copy(),
             wheel_torque_saturated=lim.torque_saturated.copy(),
             wheel_momentum_saturated=lim.momentum_saturated.copy(),
             wheel_momentum_body_nms=self.wheels.axes_body @ h_rel)
         if self.flexible:
-            _, _, _, eta, eta_dot = self.sc.split(self.x)
+            _, _, _, eta, eta_dot = self.sc.split(x)
             out.boom_names = self.sc.vehicle.boom_names
             out.boom_tip_deflection_body_m = self.sc.vehicle.tip_deflection_body_m(eta)
             out.modal_coordinates = eta.copy()

@@ -186,11 +186,14 @@ class RigidSpacecraft:
 def limit_wheel_torque(w: WheelParams, h_rel_nms: np.ndarray, u_request_nm: np.ndarray,
                        dt: float) -> WheelLimitReport:
     """Clip a motor torque request to the torque limit, and to what keeps every wheel's
-    relative momentum ``h_rel_nms`` within the momentum limit over the next step ``dt``."""
-    u = np.clip(u_request_nm, -w.max_torque_nm, w.max_torque_nm)
-    torque_sat = np.abs(u_request_nm) > w.max_torque_nm
-    lo = (-w.max_momentum_nms - h_rel_nms) / dt
-    hi = (w.max_momentum_nms - h_rel_nms) / dt
-    u_m = np.clip(u, np.minimum(lo, 0.0), np.maximum(hi, 0.0))
-    mom_sat = (u_m != u) | (np.abs(h_rel_nms) >= w.max_momentum_nms * (1 - 1e-9))
-    return WheelLimitReport(u_m, torque_sat, mom_sat)
+    relative momentum ``h_rel_nms`` within the momentum limit over the next step ``dt``
+    (wheel by wheel in Python floats: three wheels cost less so than as arrays)."""
+    t_max, h_max = w.max_torque_nm, w.max_momentum_nms
+    applied, t_sat, m_sat = [], [], []
+    for h, ur in zip(np.asarray(h_rel_nms, float).tolist(), np.asarray(u_request_nm, float).tolist()):
+        u = min(max(ur, -t_max), t_max)
+        um = min(max(u, min((-h_max - h) / dt, 0.0)), max((h_max - h) / dt, 0.0))
+        applied.append(um)
+        t_sat.append(abs(ur) > t_max)
+        m_sat.append(um != u or abs(h) >= h_max * (1 - 1e-9))
+    return WheelLimitReport(np.array(applied), np.array(t_sat), np.array(m_sat))

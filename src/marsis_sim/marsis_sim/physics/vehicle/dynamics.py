@@ -27,6 +27,7 @@ no nonlinear term it is exact for any step; for the quaternion and wheels it is 
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -54,13 +55,20 @@ def phi_times(F: np.ndarray, G: np.ndarray, orders: int = 3) -> tuple[np.ndarray
 
 @dataclass
 class EtdStep:
-    """Precomputed ETDRK4 matrices for one step length ``h`` [s]."""
+    """Precomputed ETDRK4 matrices for one step length ``h`` [s].
+
+    The stages only need the bus rate and the angular momentum ``R z = [Hz z; omega]``
+    (6 numbers) of the intermediate states, so they are carried in that reduced form; the
+    full modal state is formed once, at the end of the step."""
 
     h: float
-    E2: np.ndarray           # e^{F h / 2}
-    EE: np.ndarray           # [e^{F h / 2}; e^{F h}]: one product for both
-    Q: np.ndarray            # (h/2) phi1(F h/2) G
-    P: np.ndarray            # h [phi1 - 3 phi2 + 4 phi3, 2 (phi2 - 2 phi3), 4 phi3 - phi2](F h) G
+    S: np.ndarray            # 18 x m: [R; R e^{Fh/2}; R e^{Fh}], one product for all three
+    RQ: np.ndarray           # 6 x 3: R (h/2) phi1(F h/2) G
+    RE2Q: np.ndarray         # 6 x 3: R e^{Fh/2} (h/2) phi1(F h/2) G
+    EP: np.ndarray           # m x (m + 9): [e^{Fh} | h [phi1 - 3 phi2 + 4 phi3, 2 (phi2 - 2 phi3),
+    #                          4 phi3 - phi2](F h) G]
+    RQ_rows: list = field(default_factory=list)      # RQ and RE2Q as nested lists (floats)
+    RE2Q_rows: list = field(default_factory=list)
 
 
 @dataclass
@@ -142,11 +150,10 @@ class FlexibleSpacecraft:
                      + 0.5 * np.sum(self.K_diag * e**2))
 
     def wheel_speed_rad_s(self, x: np.ndarray) -> np.ndarray:
-        _, om, h, _, _ = self.split(x)
-        return h / self.Js - self.A.T @ om
+        return x[7:7 + self.N] / self.Js - self.A.T @ x[4:7]
 
     def wheel_momentum_rel_nms(self, x: np.ndarray) -> np.ndarray:
-        return self.Js * self.wheel_speed_rad_s(x)
+        return x[7:7 + self.N] - self.Js * (self.A.T @ x[4:7])
 
     def apply_wheel_limits(self, x: np.ndarray, u_request_nm: np.ndarray, dt: float) -> WheelLimitReport:
         return limit_wheel_torque(self.vehicle.params.wheels, self.wheel_momentum_rel_nms(x),
@@ -168,7 +175,11 @@ class FlexibleSpacecraft:
             E, (p1, p2, p3) = phi_times(self.F * h, self.G)
             E2, (q1,) = phi_times(self.F * (h / 2), self.G, 1)
             P = h * np.hstack([p1 - 3 * p2 + 4 * p3, 2 * (p2 - 2 * p3), 4 * p3 - p2])
-            s = EtdStep(h, E2, np.vstack([E2, E]), (h / 2) * q1, P)
+            Q = (h / 2) * q1
+            R = np.vstack([self.Hz, np.eye(3, self.m)])
+            RQ, RE2Q = R @ Q, R @ E2 @ Q
+            s = EtdStep(h, np.vstack([R, R @ E2, R @ E]), RQ, RE2Q, np.hstack([E, P]),
+                        RQ.tolist(), RE2Q.tolist())
             self._steps = {h: s}
         return s
 
@@ -177,55 +188,72 @@ class FlexibleSpacecraft:
         """One ETDRK4 step of ``h`` [s] with the motor torques ``u`` held; ``tau_ext(t, q)`` is
         the external torque on the bus [N m, body], re-evaluated at each stage's time.
 
-        Written for speed (small vectors as Python floats, stacked products): the plant runs
-        it once per control period."""
+        With ``z = [omega, eta, eta_dot]`` and ``f(z, q, t)`` the nonlinear torque, the stages
+        are ``a = E2 z + Q f1``, ``b = E2 z + Q fa``, ``c = E2 a + Q (2 fb - f1)`` and
+        ``z+ = E z + P [f1, fa + fb, fc]`` (Cox and Matthews' eq. 26). ``f`` depends on a stage
+        only through ``R z`` (rate and momentum), so the stages are carried as six numbers
+        (``R c = R E z + R E2 Q f1 + R Q (2 fb - f1)``, using ``E2 E2 = E``) in Python floats:
+        the plant runs this once per control period and numpy's per-call cost on 3-vectors
+        would dominate."""
         s = self.etd(h)
         N = self.N
-        q = x[0:4]
+        m = self.m
+        zf = np.empty(m + 9)                    # [z, f1, fa + fb, fc]
+        zf[0:3] = x[4:7]
+        zf[3:m] = x[7 + N:]
         hw = x[7:7 + N]
-        z = np.concatenate((x[4:7], x[7 + N:]))
-        Au = self.A @ u
-        Ah0 = self.A @ hw
-        Hz = self.Hz
-        ez = s.EE @ z                           # [e^{Fh/2} z; e^{Fh} z]
-        Ez2, Ez = ez[:self.m], ez[self.m:]
+        u0, u1, u2 = (self.A @ u).tolist()
+        g0, g1, g2 = (self.A @ hw).tolist()
+        y = (s.S @ zf[:m]).tolist()
+        RQ, RE2Q = s.RQ_rows, s.RE2Q_rows
+        hh = 0.5 * h
 
-        def torque(zs, hfrac, ts, qs):
-            H = Hz @ zs + Ah0 + (hfrac * h) * Au
-            w0, w1, w2 = zs[0], zs[1], zs[2]
-            g = np.array((w2 * H[1] - w1 * H[2], w0 * H[2] - w2 * H[0], w1 * H[0] - w0 * H[1]))
-            return g - Au + tau_ext(ts, qs)
+        def torque(r, k, ts, qs):
+            """-omega x H - A u + tau_ext for the reduced stage ``r = [Hz z, omega]`` with the
+            wheels' momentum ``A (h + k u)``."""
+            H0, H1, H2 = r[0] + g0 + k * u0, r[1] + g1 + k * u1, r[2] + g2 + k * u2
+            w0, w1, w2 = r[3], r[4], r[5]
+            e0, e1, e2 = tau_ext(ts, qs)
+            return (w2 * H1 - w1 * H2 - u0 + e0, w0 * H2 - w2 * H0 - u1 + e1,
+                    w1 * H0 - w0 * H1 - u2 + e2)
 
-        def qdot(qs, zs):
+        def stage(base, M, f):
+            """``base + M f`` for a 6 x 3 matrix ``M`` (rows)."""
+            f0, f1, f2 = f
+            return [b + m0 * f0 + m1 * f1 + m2 * f2 for b, (m0, m1, m2) in zip(base, M)]
+
+        def qdot(qs, r):
+            """``0.5 qs * [omega, 0]``."""
             x_, y_, z_, w_ = qs
-            a, b, c = 0.5 * zs[0], 0.5 * zs[1], 0.5 * zs[2]
-            return (w_ * a + y_ * c - z_ * b, w_ * b - x_ * c + z_ * a,
-                    w_ * c + x_ * b - y_ * a, -x_ * a - y_ * b - z_ * c)
+            a, b, d = 0.5 * r[3], 0.5 * r[4], 0.5 * r[5]
+            return (w_ * a + y_ * d - z_ * b, w_ * b - x_ * d + z_ * a,
+                    w_ * d + x_ * b - y_ * a, -x_ * a - y_ * b - z_ * d)
 
-        def qadd(qs, c, d):
-            return (qs[0] + c * d[0], qs[1] + c * d[1], qs[2] + c * d[2], qs[3] + c * d[3])
-
-        f1 = torque(z, 0.0, t, q)
-        d1 = qdot(q, z)
-        za = Ez2 + s.Q @ f1
-        qa = qadd(q, 0.5 * h, d1)
-        fa = torque(za, 0.5, t + 0.5 * h, qa)
-        da = qdot(qa, za)
-        zb = Ez2 + s.Q @ fa
-        qb = qadd(q, 0.5 * h, da)
-        fb = torque(zb, 0.5, t + 0.5 * h, qb)
-        db = qdot(qb, zb)
-        zc = s.E2 @ za + s.Q @ (2.0 * fb - f1)
-        qc = qadd(q, h, db)
-        fc = torque(zc, 1.0, t + h, qc)
-        dc = qdot(qc, zc)
-        zn = Ez + s.P @ np.concatenate((f1, fa + fb, fc))
+        q0 = tuple(x[0:4].tolist())
+        r1 = y[0:6]
+        f1 = torque(r1, 0.0, t, q0)
+        d1 = qdot(q0, r1)
+        ra = stage(y[6:12], RQ, f1)
+        qa = (q0[0] + hh * d1[0], q0[1] + hh * d1[1], q0[2] + hh * d1[2], q0[3] + hh * d1[3])
+        fa = torque(ra, hh, t + hh, qa)
+        da = qdot(qa, ra)
+        rb = stage(y[6:12], RQ, fa)
+        qb = (q0[0] + hh * da[0], q0[1] + hh * da[1], q0[2] + hh * da[2], q0[3] + hh * da[3])
+        fb = torque(rb, hh, t + hh, qb)
+        db = qdot(qb, rb)
+        rc = stage(stage(y[12:18], RE2Q, f1), RQ, (2.0 * fb[0] - f1[0], 2.0 * fb[1] - f1[1],
+                                                   2.0 * fb[2] - f1[2]))
+        qc = (q0[0] + h * db[0], q0[1] + h * db[1], q0[2] + h * db[2], q0[3] + h * db[3])
+        fc = torque(rc, h, t + h, qc)
+        dc = qdot(qc, rc)
+        zf[m:] = (*f1, fa[0] + fb[0], fa[1] + fb[1], fa[2] + fb[2], *fc)
+        zn = s.EP @ zf
         k = h / 6.0
-        qn = np.array([q[i] + k * (d1[i] + 2.0 * (da[i] + db[i]) + dc[i]) for i in range(4)])
-        qn /= np.sqrt(qn @ qn)
+        qn = [q + k * (p1 + 2.0 * (pa + pb) + pc) for q, p1, pa, pb, pc in zip(q0, d1, da, db, dc)]
+        nq = math.sqrt(qn[0] * qn[0] + qn[1] * qn[1] + qn[2] * qn[2] + qn[3] * qn[3])
         out = np.empty_like(x)
-        out[0:4] = qn
+        out[0:4] = [v / nq for v in qn]
         out[4:7] = zn[0:3]
-        out[7:7 + N] = hw + h * u
+        out[7:7 + N] = [a + h * b for a, b in zip(hw.tolist(), u.tolist())]
         out[7 + N:] = zn[3:]
         return out

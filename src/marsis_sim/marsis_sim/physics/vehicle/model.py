@@ -233,9 +233,17 @@ class Vehicle:
         """Displacement of O's bus point relative to the system centre of mass [m, body]."""
         return -self.participation[:, 0:3].T @ eta / self.mass_kg
 
+    @cached_property
+    def tip_matrix(self) -> np.ndarray:
+        """(3 n_booms) x n_modes: the booms' tip displacements (body axes) from ``eta``."""
+        T = np.zeros((3 * len(self.blocks), self.n_modes))
+        for i, b in enumerate(self.blocks):
+            T[3 * i:3 * i + 3, b.index] = b.mount.C_boom_to_body @ b.tip_shape
+        return T
+
     def tip_deflection_body_m(self, eta: np.ndarray) -> np.ndarray:
         """n_booms x 3: elastic tip displacement of each boom relative to its root frame."""
-        return np.array([b.mount.C_boom_to_body @ (b.tip_shape @ eta[b.index]) for b in self.blocks])
+        return (self.tip_matrix @ eta).reshape(-1, 3)
 
     @property
     def boom_names(self) -> tuple[str, ...]:
