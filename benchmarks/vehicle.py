@@ -7,8 +7,9 @@ import time
 from pathlib import Path
 
 
-def in_process(root: Path, model: str, closed: bool, dt: float = 0.1) -> tuple[float, float]:
-    """(sim seconds per wall second while stepping, one-off set-up seconds)."""
+def in_process(root: Path, model: str, closed: bool, dt: float = 0.1, repeats: int = 3) -> tuple[float, float]:
+    """(sim seconds per wall second while stepping, one-off set-up seconds): the best of
+    ``repeats`` runs, as timeit reports (a shared machine only ever slows a run down)."""
     sys.path.insert(0, str(root / "tests" / "helpers"))
     from inprocess import adcs_controller
     from marsis_sim.analysis.audit import doublet
@@ -21,9 +22,14 @@ def in_process(root: Path, model: str, closed: bool, dt: float = 0.1) -> tuple[f
     m.prepare(dt)
     ctrl = adcs_controller(root / "ros_ws" / "config", dt) if closed else None
     t1 = time.perf_counter()
-    simulate(m, dt, int(round(100.0 / dt)), ctrl, doublet())
-    t2 = time.perf_counter()
-    return 100.0 / (t2 - t1), t1 - t0
+    best = float("inf")
+    for _ in range(repeats):
+        m = PlantModel(p)
+        m.prepare(dt)
+        ts = time.perf_counter()
+        simulate(m, dt, int(round(100.0 / dt)), ctrl, doublet())
+        best = min(best, time.perf_counter() - ts)
+    return 100.0 / best, t1 - t0
 
 
 def eigen_solution_s() -> float:
@@ -43,5 +49,7 @@ def main(root: Path) -> None:
         for model in ("flexible", "rigid"):
             rate, setup = in_process(root, model, closed)
             cells.append(f"{model} {rate:7.1f}x (set-up {setup:.2f} s)")
+            if model == "flexible":
+                verdict = "met" if rate >= 1000 else "NOT met"
         print(f"  100 s scenario in process, 10 Hz, {'closed' if closed else 'open  '} loop: "
-              + " | ".join(cells) + "  [x real time]")
+              + " | ".join(cells) + f"  [x real time; goal 1000x flexible: {verdict}]")

@@ -185,6 +185,10 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
                   "loop": {"mode": sc.mode, "wait_for_recorder": recorder,
                            "required_inputs": required or [""]}},
         "recorder": {"bag_dir": str(bag_dir), "use_sim_time": True},
+        # stepped by the plant's messages (their step index and stamps), never by a clock: no
+        # /clock subscription, two deliveries per step fewer (user controllers keep sim time)
+        "adcs": {"use_sim_time": False},
+        "disturbance": {"use_sim_time": False},
     }
     env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get(
         "ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"), PYTHONUNBUFFERED="1",

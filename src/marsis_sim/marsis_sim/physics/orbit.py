@@ -47,9 +47,10 @@ class OrbitParams:
         )
 
 
-@dataclass(frozen=True)
+@dataclass
 class OrbitSample:
-    """Orbit at one instant. Vectors in MCI [m, m/s]."""
+    """Orbit at one instant. Vectors in MCI [m, m/s]. Treat as read-only (samples are cached
+    and shared; not frozen, because a frozen dataclass costs microseconds per sample)."""
 
     r_mci_m: np.ndarray
     v_mci_m_s: np.ndarray
@@ -160,15 +161,15 @@ class KeplerOrbit:
         vs = math.sqrt(mu / (self.a * (1 - e * e)))
         C = self._C_rows
         vp, vq = -vs * sn, vs * (e + cn)                 # perifocal velocity
-        v_mci = np.array([C[i][0] * vp + C[i][1] * vq for i in range(3)])
+        v_mci = np.array((C[0][0] * vp + C[0][1] * vq, C[1][0] * vp + C[1][1] * vq,
+                          C[2][0] * vp + C[2][1] * vq))
         nu_dot = self.h / (r * r)
         r_dot = mu / self.h * e * sn
         nu_ddot = -2.0 * self.h * r_dot / r**3
         a, b, c, d = self._q_pqw                         # times q_z(nu): (0, 0, sin, cos)(nu / 2)
         sz, cz = math.sin(0.5 * nu), math.cos(0.5 * nu)
         q = np.array([a * cz + b * sz, b * cz - a * sz, c * cz + d * sz, d * cz - c * sz])
-        return OrbitSample(np.array(self.position_mci(t)), v_mci, float(nu), float(r),
-                           float(nu_dot), float(nu_ddot), q)
+        return OrbitSample(np.array(self.position_mci(t)), v_mci, nu, r, nu_dot, nu_ddot, q)
 
 
 def gravity_gradient_torque_q(mu: float, r_mci_m, q_mci_to_body, J_rows) -> tuple[float, float, float]:

@@ -31,7 +31,8 @@ MODELS = ("flexible", "rigid")
 
 @dataclass
 class PlantOutputs:
-    """Everything the plant publishes for one step (SI units, frames in the names)."""
+    """Everything the plant publishes for one step (SI units, frames in the names). The arrays
+    may be read-only views of the plant's state: copy before changing them."""
 
     t_s: float
     orbit: OrbitSample
@@ -98,6 +99,8 @@ class PlantModel:
         n = self.sc.n_wheels
         self.last_limits = WheelLimitReport(np.zeros(n), np.zeros(n, bool), np.zeros(n, bool))
         self._tau_dist = (0.0, 0.0, 0.0)
+        self._A = np.ascontiguousarray(self.wheels.axes_body)
+        self._no_booms = ((), np.zeros((0, 3)), np.zeros(0), np.zeros(0))
 
     @property
     def n_wheels(self) -> int:
@@ -145,6 +148,7 @@ class PlantModel:
         for i in range(self.substeps):
             self.x = self.sc.step(self.x, self.t + i * h, h, self.last_limits.applied_nm,
                                   self.external_torque)
+        self.x.flags.writeable = False          # outputs() hands out views of it
         self.t += dt
 
     def outputs(self) -> PlantOutputs:
@@ -166,18 +170,14 @@ class PlantModel:
         speed = self.sc.wheel_speed_rad_s(x)
         h_rel = self.wheels.spin_inertia_kgm2 * speed
         lim = self.last_limits
-        out = PlantOutputs(
-            t_s=self.t, orbit=orb, q_mci_to_body=q_mb.copy(), q_lvlh_to_body=np.array([qx, qy, qz, qw]),
-            omega_body_mci_rad_s=om.copy(), omega_body_lvlh_rad_s=om - np.array([n * r20, n * r21, n * r22]),
-            euler_rad=(roll, pitch, yaw), wheel_speed_rad_s=speed,
-            wheel_momentum_nms=h_rel, wheel_applied_torque_nm=lim.applied_nm.copy(),
-            wheel_torque_saturated=lim.torque_saturated.copy(),
-            wheel_momentum_saturated=lim.momentum_saturated.copy(),
-            wheel_momentum_body_nms=self.wheels.axes_body @ h_rel)
         if self.flexible:
-            _, _, _, eta, eta_dot = self.sc.split(x)
-            out.boom_names = self.sc.vehicle.boom_names
-            out.boom_tip_deflection_body_m = self.sc.vehicle.tip_deflection_body_m(eta)
-            out.modal_coordinates = eta.copy()
-            out.modal_rates = eta_dot.copy()
-        return out
+            sc = self.sc
+            eta = x[sc.eta_slice]
+            flex = (sc.vehicle.boom_names, sc.vehicle.tip_deflection_body_m(eta), eta, x[sc.eta_dot_slice])
+        else:
+            flex = self._no_booms
+        # views of the state and the limit report: both are replaced, never changed in place
+        return PlantOutputs(
+            self.t, orb, q_mb, np.array((qx, qy, qz, qw)), om,
+            om - np.array((n * r20, n * r21, n * r22)), (roll, pitch, yaw), speed, h_rel,
+            lim.applied_nm, lim.torque_saturated, lim.momentum_saturated, self._A @ h_rel, *flex)

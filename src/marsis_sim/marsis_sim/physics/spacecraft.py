@@ -190,10 +190,13 @@ def limit_wheel_torque(w: WheelParams, h_rel_nms: np.ndarray, u_request_nm: np.n
     (wheel by wheel in Python floats: three wheels cost less so than as arrays)."""
     t_max, h_max = w.max_torque_nm, w.max_momentum_nms
     applied, t_sat, m_sat = [], [], []
-    for h, ur in zip(np.asarray(h_rel_nms, float).tolist(), np.asarray(u_request_nm, float).tolist()):
+    for h, ur in zip(h_rel_nms.tolist(), np.asarray(u_request_nm, float).tolist()):
         u = min(max(ur, -t_max), t_max)
         um = min(max(u, min((-h_max - h) / dt, 0.0)), max((h_max - h) / dt, 0.0))
         applied.append(um)
         t_sat.append(abs(ur) > t_max)
         m_sat.append(um != u or abs(h) >= h_max * (1 - 1e-9))
-    return WheelLimitReport(np.array(applied), np.array(t_sat), np.array(m_sat))
+    rep = WheelLimitReport(np.array(applied), np.array(t_sat), np.array(m_sat))
+    for a in (rep.applied_nm, rep.torque_saturated, rep.momentum_saturated):
+        a.flags.writeable = False              # shared by the plant's outputs
+    return rep

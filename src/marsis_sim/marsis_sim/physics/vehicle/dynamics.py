@@ -83,9 +83,12 @@ class FlexibleSpacecraft:
         v = self.vehicle
         w = v.params.wheels
         self.A = w.axes_body
+        self.AT = np.ascontiguousarray(self.A.T)
         self.Js = w.spin_inertia_kgm2
         self.N = w.count
         self.n = v.n_modes
+        self.eta_slice = slice(7 + self.N, 7 + self.N + self.n)
+        self.eta_dot_slice = slice(7 + self.N + self.n, 7 + self.N + 2 * self.n)
         zeta = v.params.damping_ratio if self.damping_ratio is None else self.damping_ratio
         self.zeta = float(zeta)
         self.J = v.inertia_kgm2
@@ -150,10 +153,10 @@ class FlexibleSpacecraft:
                      + 0.5 * np.sum(self.K_diag * e**2))
 
     def wheel_speed_rad_s(self, x: np.ndarray) -> np.ndarray:
-        return x[7:7 + self.N] / self.Js - self.A.T @ x[4:7]
+        return x[7:7 + self.N] / self.Js - self.AT @ x[4:7]
 
     def wheel_momentum_rel_nms(self, x: np.ndarray) -> np.ndarray:
-        return x[7:7 + self.N] - self.Js * (self.A.T @ x[4:7])
+        return x[7:7 + self.N] - self.Js * (self.AT @ x[4:7])
 
     def apply_wheel_limits(self, x: np.ndarray, u_request_nm: np.ndarray, dt: float) -> WheelLimitReport:
         return limit_wheel_torque(self.vehicle.params.wheels, self.wheel_momentum_rel_nms(x),
