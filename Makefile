@@ -4,7 +4,7 @@ ROOT := $(abspath .)
 ENV := source $(ROOT)/tools/env.sh
 SCENARIO ?= ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml
 
-.PHONY: bootstrap run test bench clean
+.PHONY: bootstrap run test bench mutate clean
 
 bootstrap:
 	@bash tools/bootstrap.sh
@@ -19,6 +19,10 @@ test: bootstrap
 
 bench: bootstrap
 	@$(ENV) && python -m benchmarks.run_all
+
+# curated domain mutations (each must be killed) and mutmut's generic score; minutes, not CI
+mutate: bootstrap
+	@$(ENV) && python tools/mutation/run.py
 
 clean:
 	rm -rf ros_ws/build ros_ws/install ros_ws/log ros_ws/colcon_build.log

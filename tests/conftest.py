@@ -12,10 +12,11 @@ CONFIG = ROOT / "ros_ws" / "config"
 SCENARIOS = ROOT / "ros_ws" / "scenarios"
 os.environ.setdefault("MARSIS_ROOT", str(ROOT))
 # the pure libraries are importable straight from src/ (integration tests use ros_ws/install)
+# (not when src/ holds the packages themselves, as in the flattened copy `make mutate` runs)
 for pkg in ("marsis_sim", "marsis_adcs"):
-    p = str(ROOT / "src" / pkg)
-    if p not in sys.path:
-        sys.path.insert(0, p)
+    p = ROOT / "src" / pkg
+    if (p / pkg).is_dir() and str(p) not in sys.path:
+        sys.path.insert(0, str(p))
 
 
 def plant_params(**overrides):

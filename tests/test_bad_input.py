@@ -59,6 +59,7 @@ def test_missing_and_out_of_range_plant_parameters():
         PlantModel(p)
 
 
+@pytest.mark.integration
 def test_a_plant_missing_a_parameter_fails_the_launch_with_its_name(tmp_path):
     import yaml
     from marsis_sim.launch import Scenario, run_scenario

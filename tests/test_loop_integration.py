@@ -134,9 +134,8 @@ def test_two_runs_give_byte_identical_payloads(closed_loop_runs):
         assert res.code == 0, res.message
         for topic, _t, data in raw_messages(res.bag_dir, topics=DATA_TOPICS):
             store.setdefault(topic, []).append(data)
-    for topic in DATA_TOPICS:
-        sa, sb = sorted(a[topic]), sorted(b[topic])
-        assert len(sa) == N + 1 and sa == sb, topic
+    for topic in DATA_TOPICS:       # in recorded order: each topic's messages come in step order
+        assert len(a[topic]) == N + 1 and a[topic] == b[topic], topic
 
 
 def test_open_loop_runs_without_adcs(tmp_path):
@@ -174,6 +173,79 @@ def test_dead_node_stops_the_run_and_keeps_the_bag(tmp_path):
     assert "node 'controller' died with exit status 7" in res.message
     att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
     assert [m.step for m in att] == list(range(31))
+
+
+def test_a_command_for_the_wrong_step_is_never_applied(tmp_path):
+    """A controller that labels its answers with the next step: the plant files each command
+    under the step it names, so step 30 never gets one and the run times out naming it."""
+    res = launch(scenario(tmp_path, "wrong", adcs=False, controller=["--after", "30", "--then", "wrong_step"],
+                          input_timeout_s=2.0), tmp_path)
+    assert res.code != 0
+    log = (res.bag_dir / "launch" / "plant.log").read_text()
+    assert "no message on /marsis/wheel_cmd for step 30" in log
+
+
+def test_recorded_sequences_and_log_times(closed_loop_runs):
+    """Each channel's MCAP sequence numbers count its messages from 0, in file order; log times
+    are ROS time, i.e. simulation time: attitude k is logged at the clock of step k (or k - 1
+    when its /clock message was taken after it), never at wall-clock time."""
+    from mcap.reader import make_reader
+    from marsis_sim.bag.reader import mcap_path
+    seq, att_log = {}, []
+    with open(mcap_path(closed_loop_runs[0].bag_dir), "rb") as f:
+        for _s, ch, msg in make_reader(f).iter_messages(log_time_order=False):
+            seq.setdefault(ch.topic, []).append(msg.sequence)
+            if ch.topic == "/marsis/attitude":
+                att_log.append(msg.log_time)
+    for topic in DATA_TOPICS:
+        assert seq[topic] == list(range(len(seq[topic]))), topic
+    k_ns = np.arange(N + 1) * int(DT * 1e9)
+    att_log = np.array(att_log)
+    assert np.all((att_log <= k_ns + 1) & (att_log >= k_ns - int(DT * 1e9) - 1)), att_log - k_ns   # 1 ns rounding
+
+
+def test_flow_control_window_counts_only_the_progress_topic(tmp_path):
+    """A 5-step window (the 200-step default is never reached by a 200-step run): the run
+    completes with every step recorded, and the recorder's progress, as the plant sees it on
+    the recorded status topic, counts attitude messages only: never more than were logged."""
+    from marsis_sim.bag.reader import decoded
+    res = launch(scenario(tmp_path, "window", overrides={
+        "plant": {"loop": {"input_timeout_s": 20.0, "start_timeout_s": 60.0, "recorder_window_steps": 5}},
+        "recorder": {"status_every_n": 1}}), tmp_path)
+    assert res.code == 0, res.message
+    msgs = decoded(res.bag_dir, topics=["/marsis/attitude", "/marsis/recorder/status"])
+    assert [m.step for m in msgs["/marsis/attitude"]] == list(range(N + 1))
+    progress = [m.progress_count for m in msgs["/marsis/recorder/status"]]
+    assert max(progress) <= N + 1
+    assert max(progress) >= N - 5         # it did count, up to the end
+
+
+def test_recorded_run_equals_the_in_process_simulation_with_an_external_torque(tmp_path):
+    """A 3 Hz sinusoidal torque on the bus (ROUTE_EXTERNAL) about an oblique axis, the flight
+    software closing the loop: the recorded disturbance, attitude and wheel momenta are
+    exactly (bit for bit) those of the in-process loop of the same parameters, which samples
+    the profile at mid-step as the disturbance node does."""
+    from marsis_sim.bag.reader import decoded
+    from marsis_sim.physics.disturbance import TorqueProfile
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.physics.simulate import simulate
+    sys.path.insert(0, str(ROOT / "tests" / "helpers"))
+    from inprocess import adcs_controller
+    prof = {"kind": "sine", "route": "external", "axis_body": [0.6, 0.0, 0.8], "amplitude_nm": 0.2,
+            "start_s": 0.25, "frequency_hz": 3.0, "cycles": 4.0}
+    res = launch(scenario(tmp_path, "ext", overrides={"disturbance": {"profile": prof}}), tmp_path)
+    assert res.code == 0, res.message
+    msgs = decoded(res.bag_dir, topics=["/marsis/attitude", "/marsis/disturbance", "/marsis/wheels"])
+    dist = msgs["/marsis/disturbance"]
+    assert {m.route for m in dist} == {1}                                  # ROUTE_EXTERNAL
+    tr = simulate(PlantModel(plant_params()), DT, N, adcs_controller(CONFIG, DT),
+                  TorqueProfile.from_dict({"profile": prof}))
+    rec = np.array([[m.torque_body_nm.x, m.torque_body_nm.y, m.torque_body_nm.z] for m in dist])
+    assert np.abs(rec[:, 2]).max() > 0.159                            # 0.8 x 0.2 N m
+    np.testing.assert_array_equal(rec[:N], tr.disturbance_nm)
+    np.testing.assert_array_equal([[m.roll_rad, m.pitch_rad, m.yaw_rad] for m in msgs["/marsis/attitude"]],
+                                  tr.euler_rad)
+    np.testing.assert_array_equal([list(m.momentum_nms) for m in msgs["/marsis/wheels"]], tr.wheel_momentum_nms)
 
 
 def test_nan_command_is_rejected_with_a_clear_error(tmp_path):

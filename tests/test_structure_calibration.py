@@ -1,5 +1,6 @@
 """Calibrated booms against Table 2, the calibration itself, and `marsis modes --json`."""
 import json
+from pathlib import Path
 import subprocess
 import sys
 
@@ -64,12 +65,18 @@ def test_coarse_lumped_chain_hypothesis(name, rms_max):
         np.testing.assert_allclose(f, r.model_hz, rtol=1e-4)
 
 
+def _package_root():
+    """The directory the tests import marsis_sim from (src/marsis_sim, or a mutated copy)."""
+    import marsis_sim
+    return Path(marsis_sim.__file__).resolve().parents[1]
+
+
 def test_modes_cli_writes_json(tmp_path):
     out = tmp_path / "modes.json"
     res = subprocess.run([sys.executable, "-m", "marsis_sim.cli", "modes", "--json", str(out)],
                          cwd=ROOT, capture_output=True, text=True, timeout=120,
                          env={**__import__("os").environ,
-                              "PYTHONPATH": f"{ROOT / 'src/marsis_sim'}:" + __import__("os").environ.get("PYTHONPATH", "")})
+                              "PYTHONPATH": f"{_package_root()}:" + __import__("os").environ.get("PYTHONPATH", "")})
     assert res.returncode == 0, res.stderr
     data = json.loads(out.read_text())
     assert set(data) == {"dipole", "monopole", "integrated", "closed_loop"}

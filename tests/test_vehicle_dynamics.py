@@ -79,6 +79,27 @@ def test_etdrk4_against_dop853_and_its_order():
     assert 10 < err[0.1] / err[0.05] < 25
 
 
+def test_etdrk4_with_a_time_and_attitude_dependent_torque():
+    """An external torque that varies in time (0.3 Hz) and with the attitude (the inertial x
+    axis seen in body, times 5 N m): every stage must evaluate it at its own time and its own
+    quaternion. Against DOP853 at 1e-12 over 20 s at 0.05 s steps, measured 3.5e-10 relative;
+    tolerance 2e-9 (six times). A stage evaluated at the wrong time or attitude errs far more."""
+    from marsis_sim.physics.frames import dcm
+    sc = FlexibleSpacecraft(vehicle(modes_per_boom=4))
+    x0 = vibrating(sc)
+    u = np.array([0.1, -0.2, 0.05])
+
+    def tau(t, q):
+        return 5.0 * dcm(np.asarray(q)).T[:, 0] * np.cos(2 * np.pi * 0.3 * t) + [0.0, 0.2 * t, 0.0]
+
+    ref = solve_ivp(lambda t, x: sc.derivatives(x, u, tau(t, x[0:4] / np.linalg.norm(x[0:4]))),
+                    (0, 20), x0, method="DOP853", rtol=1e-12, atol=1e-12).y[:, -1]
+    x = x0
+    for k in range(400):
+        x = sc.step(x, k * 0.05, 0.05, u, tau)
+    assert np.abs(x - ref).max() / np.abs(ref).max() < 2e-9
+
+
 def test_derivatives_are_the_lagrange_equations():
     """Energy rate of the right-hand side equals the power of the motor torques on the
     wheels' relative motion (none from the internal gyroscopic terms)."""
@@ -93,13 +114,19 @@ def test_derivatives_are_the_lagrange_equations():
 
 def test_nonlinear_open_loop_frequency_is_the_linear_eigenvalue():
     """A small doublet: the bus oscillation seen in the nonlinear plant (damped-sine fit)
-    equals the pitch-coupled linear eigenfrequency within 0.5 % (measured 0.003 %)."""
+    equals the pitch-coupled linear eigenfrequency within 0.5 % (measured 0.003 %), and it
+    decays at that pole's damping ratio (0.0224, the booms' 2 % raised by the coupling) within
+    1 % (measured 0.09 %)."""
+    from marsis_sim.physics.vehicle.statespace import poles
     p = plant_params(plant={"gravity_gradient": False})
     tr = simulate(PlantModel(p), 0.1, 1000, None, doublet())
     after = tr.t_s > 25
     fit = fit_damped_sine(tr.t_s[after], tr.euler_rad[after, 1])
     f_lin = next(m.frequency_hz for m in vehicle_modes(vehicle(), 12) if m.bus_axis == "pitch")
     assert fit.frequency_hz == pytest.approx(f_lin, rel=0.005)
+    pole = min(poles(state_space(vehicle()).sys), key=lambda q: abs(q.frequency_hz - f_lin))
+    assert pole.damping == pytest.approx(0.0224, abs=0.0002)
+    assert fit.damping == pytest.approx(pole.damping, rel=0.01)
     assert abs(np.degrees(tr.euler_rad[:, [0, 2]])).max() < 1e-9           # roll and yaw still
 
 

@@ -3,6 +3,8 @@
 ``--after N --then hang``: stops answering after N steps (the plant must time out).
 ``--after N --then exit``: exits with status 7 after N steps (the launcher must notice).
 ``--then nan``: sends a NaN torque at step N (the plant must reject it).
+``--then wrong_step``: from step N on, labels each answer with the next step (the plant must
+never apply it to the step it is waiting for, and time out).
 """
 import argparse
 import sys
@@ -14,7 +16,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--after", type=int, default=50)
-ap.add_argument("--then", choices=["hang", "exit", "nan", "continue"], default="hang")
+ap.add_argument("--then", choices=["hang", "exit", "nan", "wrong_step", "continue"], default="hang")
 ap.add_argument("--late-topic", action="store_true", help="publish /late_topic from step --after on")
 args, ros_args = ap.parse_known_args()
 
@@ -35,6 +37,9 @@ def on_state(m: AttitudeState):
         if args.then == "exit":
             sys.exit(7)
         if args.then == "hang":
+            return
+        if args.then == "wrong_step":
+            pub.publish(WheelTorqueCommand(header=m.header, step=m.step + 1, motor_torque_nm=[0.0, 0.0, 0.0]))
             return
         pub.publish(WheelTorqueCommand(header=m.header, step=m.step, motor_torque_nm=[0.0, float("nan"), 0.0]))
         return

@@ -12,6 +12,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..params import nest
+from ..physics.disturbance import stamp_parts
 
 #: Data topics: reliable, deep enough for the recorder's flow-control window.
 DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
@@ -30,8 +31,8 @@ def node_params(node: Node) -> dict:
 
 def stamp(t_s: float) -> Time:
     """builtin_interfaces/Time of a simulation time [s] (t >= 0)."""
-    ns = int(round(t_s * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+    sec, nanosec = stamp_parts(t_s)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def vec3(v) -> Vector3:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from marsis_msgs.msg import AttitudeState, DisturbanceTorque
 from rclpy.node import Node
 
-from ..physics.disturbance import TorqueProfile
+from ..physics.disturbance import TorqueProfile, sample_time_s
 from ..params import require
 from .common import DATA_QOS, node_params, run, vec3
 
@@ -32,9 +32,9 @@ class DisturbanceNode(Node):
                                f"from t={self.profile.start_s} s")
 
     def on_state(self, state: AttitudeState) -> None:
-        t = state.header.stamp.sec + state.header.stamp.nanosec * 1e-9
+        t = sample_time_s(state.header.stamp.sec, state.header.stamp.nanosec, self.dt)
         msg = DisturbanceTorque(step=state.step, route=self.route,
-                                torque_body_nm=vec3(self.profile.torque_body_nm(t + 0.5 * self.dt)))
+                                torque_body_nm=vec3(self.profile.torque_body_nm(t)))
         msg.header.stamp = state.header.stamp
         msg.header.frame_id = "body"
         self.pub.publish(msg)

@@ -69,3 +69,16 @@ class TorqueProfile:
 
     def torque_body_nm(self, t: float) -> np.ndarray:
         return self.magnitude(t) * self.axis_body
+
+
+def stamp_parts(t_s: float) -> tuple[int, int]:
+    """``(sec, nanosec)`` of a simulation time [s] (t >= 0), as message stamps carry it."""
+    ns = int(round(t_s * 1e9))
+    return ns // 1_000_000_000, ns % 1_000_000_000
+
+
+def sample_time_s(sec: int, nanosec: int, dt: float) -> float:
+    """When the disturbance for the step that starts at the stamp ``(sec, nanosec)`` is sampled:
+    mid-step, ``t + dt / 2``, from the stamp as the disturbance node receives it (so that the
+    in-process loop samples at exactly the same float)."""
+    return sec + nanosec * 1e-9 + 0.5 * dt

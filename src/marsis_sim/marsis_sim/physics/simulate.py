@@ -3,7 +3,8 @@ called in the same order and with the same holds as the nodes use.
 
 Step k: the plant's outputs at ``t_k`` go to the controller, which returns the wheel motor
 torques for ``[t_k, t_k + dt)``; the disturbance is the profile's value at ``t_k + dt/2``
-(the disturbance node's convention); the plant integrates to ``t_{k+1}``. Used by the
+(the disturbance node's convention, from ``t_k`` in whole nanoseconds as the state message
+stamps it); the plant integrates to ``t_{k+1}``. Used by the
 benchmarks, the tests and the audit; a controller is any callable, so that the flight
 software (which this package does not import) is plugged in by the caller.
 """
@@ -14,7 +15,7 @@ from typing import Callable
 
 import numpy as np
 
-from .disturbance import TorqueProfile
+from .disturbance import TorqueProfile, sample_time_s, stamp_parts
 from .plant_model import PlantModel, PlantOutputs
 
 Controller = Callable[[PlantOutputs], np.ndarray]
@@ -45,7 +46,7 @@ def simulate(model: PlantModel, dt: float, n_steps: int, controller: Controller 
         u = zero if controller is None else np.asarray(controller(outs[-1]), dtype=float)
         dw = de = None
         if disturbance is not None:
-            tau = disturbance.torque_body_nm(model.t + 0.5 * dt)
+            tau = disturbance.torque_body_nm(sample_time_s(*stamp_parts(model.t), dt))
             dist[k] = tau
             if disturbance.route == "wheels":
                 dw = tau

@@ -1,0 +1,208 @@
+"""``make mutate``: mutation testing of the physics, the flight software and the recorder.
+
+1. Curated domain mutations (``domain_mutations.yaml``): each applied alone to a copy of the
+   tree, the fast suite (or, for node and recorder code, the selected integration tests) run
+   against it; every one must be killed. The killing test is printed beside what it checks.
+2. Generic mutations by mutmut (pinned) of ``marsis_sim.physics`` and ``marsis_adcs``
+   against the fast tests, in a flattened copy of the tree (mutmut names modules from paths
+   under ``src/``); the score per module and the survivors are printed.
+
+Usage: ``python tools/mutation/run.py [--curated-only | --generic-only] [--only ID ...]``.
+Exit status 1 when a curated mutation survives (the generic score is reported, not gated).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+HERE = Path(__file__).resolve().parent
+COPY = ("src", "tests", "pytest.ini", "ros_ws/config", "ros_ws/scenarios")
+FAST = ["-m", "not integration"]
+
+
+def _copy_tree(dst: Path) -> None:
+    for rel in COPY:
+        s, d = ROOT / rel, dst / rel
+        d.parent.mkdir(parents=True, exist_ok=True)
+        if s.is_dir():
+            shutil.copytree(s, d, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+        else:
+            shutil.copy2(s, d)
+
+
+def load_mutations(path: Path = HERE / "domain_mutations.yaml") -> list[dict]:
+    """The curated list, each ``find`` checked to occur exactly once in its file."""
+    muts = yaml.safe_load(path.read_text())["mutations"]
+    for m in muts:
+        text = (ROOT / m["file"]).read_text()
+        n = text.count(m["find"])
+        if n != 1:
+            raise SystemExit(f"{path.name}: mutation {m['id']}: 'find' occurs {n} times in {m['file']} "
+                             f"(must be exactly once)")
+    return muts
+
+
+def _pytest(tree: Path, args: list[str], timeout: float) -> tuple[int, str]:
+    env = dict(os.environ, MARSIS_ROOT=str(tree),
+               PYTHONPATH=os.pathsep.join([str(tree / "src" / "marsis_sim"), str(tree / "src" / "marsis_adcs"),
+                                           os.environ.get("PYTHONPATH", "")]),
+               PYTHONDONTWRITEBYTECODE="1")
+    try:
+        r = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *args],
+                           cwd=tree, env=env, capture_output=True, text=True, timeout=timeout)
+        return r.returncode, r.stdout + r.stderr
+    except subprocess.TimeoutExpired:
+        return -1, "timeout"
+
+
+def _test_args(m: dict) -> list[str]:
+    if m.get("tests", "fast") == "integration":
+        return ["-m", "integration", "-k", m["select"]]
+    return FAST
+
+
+def run_curated(only: list[str] | None = None) -> bool:
+    muts = [m for m in load_mutations() if not only or m["id"] in only]
+    print(f"Curated domain mutations: {len(muts)}")
+    with tempfile.TemporaryDirectory(prefix="marsis_mutate_") as tmp:
+        tree = Path(tmp) / "tree"
+        _copy_tree(tree)
+        for kind in sorted({m.get("tests", "fast") for m in muts}):     # the baseline must pass
+            args = FAST if kind == "fast" else ["-m", "integration", "-k",
+                                                " or ".join(f"({m['select']})" for m in muts
+                                                            if m.get("tests") == "integration")]
+            rc, out = _pytest(tree, args, 1800)
+            if rc != 0:
+                print(out[-3000:])
+                raise SystemExit(f"baseline ({kind} tests) fails on the unmutated tree: fix that first")
+        survivors = []
+        for m in muts:
+            f = tree / m["file"]
+            original = f.read_text()
+            f.write_text(original.replace(m["find"], m["replace"]))
+            t0 = time.monotonic()
+            rc, out = _pytest(tree, _test_args(m), 900)
+            f.write_text(original)
+            killer = re.search(r"^FAILED (\S+)", out, re.M) or re.search(r"^ERROR (\S+)", out, re.M)
+            if rc == 0:
+                survivors.append(m)
+                verdict, by = "SURVIVED", "-"
+            elif rc == -1:
+                verdict, by = "killed (timeout)", "-"
+            else:
+                verdict, by = "killed", killer.group(1).split("::")[-1] if killer else f"pytest exit {rc}"
+            print(f"  {m['id']:<36} {verdict:<9} {time.monotonic() - t0:5.1f} s  by {by}\n"
+                  f"  {'':<36} checks: {m['checks']}", flush=True)
+    print(f"Curated: {len(muts) - len(survivors)}/{len(muts)} killed"
+          + (f"; SURVIVED: {', '.join(m['id'] for m in survivors)}" if survivors else ""))
+    return not survivors
+
+
+# ---- generic mutations (mutmut) ------------------------------------------------------------
+MUTMUT_CFG = """[mutmut]
+source_paths=
+    src/marsis_sim/physics/
+    src/marsis_adcs/
+do_not_mutate=
+    src/marsis_adcs/adcs_node.py
+also_copy=
+    src/
+    ros_ws/
+    pytest.ini
+pytest_add_cli_args_test_selection=
+    -m
+    not integration
+"""
+
+
+def _flat_tree(dst: Path) -> None:
+    """src/<pkg>/<pkg> -> src/<pkg>: the module paths mutmut derives from file names."""
+    _copy_tree(dst)
+    for pkg in ("marsis_sim", "marsis_adcs"):
+        inner = dst / "src" / pkg / pkg
+        tmp = dst / "src" / f"_{pkg}"
+        inner.rename(tmp)
+        shutil.rmtree(dst / "src" / pkg)
+        tmp.rename(dst / "src" / pkg)
+    for p in (dst / "src").iterdir():
+        if p.name not in ("marsis_sim", "marsis_adcs"):
+            shutil.rmtree(p) if p.is_dir() else p.unlink()
+    (dst / "setup.cfg").write_text(MUTMUT_CFG)
+
+
+def run_generic(max_children: int) -> None:
+    mutmut = Path(sys.executable).with_name("mutmut")
+    with tempfile.TemporaryDirectory(prefix="marsis_mutmut_") as tmp:
+        tree = Path(tmp) / "tree"
+        _flat_tree(tree)
+        env = dict(os.environ, MARSIS_ROOT=str(tree / "mutants"), PYTHONDONTWRITEBYTECODE="1")
+        env.pop("PYTHONPATH", None)
+        t0 = time.monotonic()
+        r = subprocess.run([str(mutmut), "run", "--max-children", str(max_children)], cwd=tree, env=env,
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            print(r.stdout[-2000:], r.stderr[-2000:])
+            raise SystemExit("mutmut run failed")
+        res = subprocess.run([str(mutmut), "results", "--all", "true"], cwd=tree, env=env,
+                             capture_output=True, text=True).stdout
+        print(f"Generic mutations (mutmut, {time.monotonic() - t0:.0f} s):")
+        report_generic(res)
+
+
+def report_generic(results: str) -> None:
+    """Score per module from ``mutmut results --all true`` lines ``name: status``."""
+    per = defaultdict(lambda: defaultdict(int))
+    survivors = []
+    for line in results.splitlines():
+        m = re.match(r"\s*([\w.ǁ]+)__mutmut_\d+: (\w[\w ]*)", line)
+        if not m:
+            continue
+        name, status = m.group(1), m.group(2).strip()
+        module = name.split(".x")[0].split("ǁ")[0]
+        module = module.rsplit(".", 1)[0] if "ǁ" in name or ".x_" in name else module
+        per[module][status] += 1
+        if status == "survived":
+            survivors.append(line.strip())
+    print(f"  {'module':<44} {'killed':>7} {'survived':>8} {'other':>6} {'score':>7}")
+    tk = ts = 0
+    for mod in sorted(per):
+        c = per[mod]
+        k, s = c.get("killed", 0) + c.get("timeout", 0), c.get("survived", 0)
+        other = sum(c.values()) - k - s
+        tk, ts = tk + k, ts + s
+        print(f"  {mod:<44} {k:>7} {s:>8} {other:>6} {100 * k / max(k + s, 1):6.1f}%")
+    print(f"  {'all':<44} {tk:>7} {ts:>8} {'':>6} {100 * tk / max(tk + ts, 1):6.1f}%")
+    print(f"  survivors ({len(survivors)}):")
+    for s in survivors:
+        print(f"    {s}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--curated-only", action="store_true")
+    g.add_argument("--generic-only", action="store_true")
+    ap.add_argument("--only", nargs="+", help="curated mutation ids to run")
+    ap.add_argument("--max-children", type=int, default=os.cpu_count() or 2)
+    a = ap.parse_args()
+    ok = True
+    if not a.generic_only:
+        ok = run_curated(a.only)
+    if not a.curated_only and not a.only:
+        run_generic(a.max_children)
+    raise SystemExit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
