@@ -207,3 +207,19 @@ def test_boom_tips_lag_a_pitch_acceleration_in_body_axes():
     for name, along in (("dipole_plus_x", 0), ("dipole_minus_x", 0), ("monopole", 1)):
         in_plane = np.abs(tip[name]).max()
         assert abs(tip[name][2]) < 1e-11 * in_plane and abs(tip[name][along]) < 1e-12 * in_plane, name
+
+
+def test_disturbance_is_sampled_at_mid_step():
+    """The disturbance acting over ``[t_k, t_k + dt)`` is the profile's value at
+    ``t_k + dt / 2`` (the node and the in-process loop share the rule; the recorded run equals
+    the in-process loop bit for bit, tests/test_loop_integration.py): a 3 Hz sine, written
+    here from its definition, to 1e-12 N m."""
+    from marsis_sim.physics.disturbance import TorqueProfile
+    prof = {"kind": "sine", "route": "external", "axis_body": [0.6, 0.0, 0.8], "amplitude_nm": 0.2,
+            "start_s": 0.25, "frequency_hz": 3.0, "cycles": 4.0}
+    dt = 0.01
+    tr = simulate(PlantModel(plant_params(plant={"model": "rigid"})), dt, 200, None,
+                  TorqueProfile.from_dict({"profile": prof}))
+    s = np.arange(200) * dt + dt / 2 - 0.25
+    mag = np.where((s >= 0) & (s < 4 / 3.0), 0.2 * np.sin(2 * np.pi * 3.0 * s), 0.0)
+    np.testing.assert_allclose(tr.disturbance_nm, np.outer(mag, [0.6, 0.0, 0.8]), rtol=0, atol=1e-12)

@@ -147,7 +147,7 @@ mutations:
     file: src/marsis_sim/marsis_sim/physics/disturbance.py
     find: "return sec + nanosec * 1e-9 + 0.5 * dt"
     replace: "return sec + nanosec * 1e-9"
-    checks: the disturbance is sampled at mid-step (the linear loop; a recorded run equals the in-process loop)
+    checks: the disturbance over a step is the profile at mid-step, from its definition (the paper's doublet has its edges on the step grid, so it cannot tell)
   # ---- flight software --------------------------------------------------------------------
   - id: adcs_derivative_sign
     file: src/marsis_adcs/marsis_adcs/control_law.py

@@ -3,9 +3,12 @@
 1. Curated domain mutations (``domain_mutations.yaml``): each applied alone to a copy of the
    tree, the fast suite (or, for node and recorder code, the selected integration tests) run
    against it; every one must be killed. The killing test is printed beside what it checks.
-2. Generic mutations by mutmut (pinned) of ``marsis_sim.physics`` and ``marsis_adcs``
-   against the fast tests, in a flattened copy of the tree (mutmut names modules from paths
-   under ``src/``); the score per module and the survivors are printed.
+2. Generic mutations by mutmut (pinned) of the loop's physics (frames, orbit, spacecraft,
+   plant model, disturbance, simulate, the flexible dynamics) and the flight software (attitude,
+   control law, allocation) against the fast tests, in a flattened copy of the tree (mutmut
+   names modules from paths under ``src/``); the score per module and the survivors are
+   printed. (The boom and vehicle model builders are held by the curated list and by the
+   analytic and cross-model tests; their generic run takes hours on two cores.)
 
 Usage: ``python tools/mutation/run.py [--curated-only | --generic-only] [--only ID ...]``.
 Exit status 1 when a curated mutation survives (the generic score is reported, not gated).
@@ -114,8 +117,17 @@ MUTMUT_CFG = """[mutmut]
 source_paths=
     src/marsis_sim/physics/
     src/marsis_adcs/
-do_not_mutate=
-    src/marsis_adcs/adcs_node.py
+only_mutate=
+    src/marsis_sim/physics/frames.py
+    src/marsis_sim/physics/orbit.py
+    src/marsis_sim/physics/spacecraft.py
+    src/marsis_sim/physics/plant_model.py
+    src/marsis_sim/physics/disturbance.py
+    src/marsis_sim/physics/simulate.py
+    src/marsis_sim/physics/vehicle/dynamics.py
+    src/marsis_adcs/attitude.py
+    src/marsis_adcs/control_law.py
+    src/marsis_adcs/allocation.py
 also_copy=
     src/
     ros_ws/
