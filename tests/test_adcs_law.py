@@ -104,3 +104,44 @@ def test_three_wheels_torque_limit_clips_and_reports(adcs_p):
     assert list(a.torque_limited) == [False, False, True]
     a = allocate(cfg, np.array([0.0, 0.0, -0.5]), np.array([0, 0, 9.999]), 0.01)
     assert a.motor_torque_nm[2] == pytest.approx(0.1) and a.momentum_limited[2]
+
+
+def test_large_angle_attitude_passes_the_norm_check_and_quaternion_inverse_is_general(adcs_p):
+    """A valid unit quaternion far from identity (106 deg about yaw) is accepted (the norm
+    check uses every component) and gives the eigenaxis error back; the inverse holds for a
+    quaternion of any norm (q q^-1 = identity)."""
+    from marsis_adcs.attitude import quat_inverse, quat_product
+    law = NadirHoldLaw.from_dict(adcs_p)
+    out = law.compute([0.0, 0.8, 0.0, 0.6], [0, 0, 0], 0.0, 0.0)
+    np.testing.assert_allclose(out.attitude_error_rad, [0, -2 * np.arctan2(0.8, 0.6), 0], atol=1e-12)
+    q = (0.3, -1.2, 0.5, 2.0)
+    np.testing.assert_allclose(quat_product(q, quat_inverse(q)), [0, 0, 0, 1], atol=1e-15)
+
+
+def test_feedforward_defaults_on_and_is_checked(adcs_p):
+    del adcs_p["control"]
+    assert NadirHoldLaw.from_dict(adcs_p).feedforward is True
+    adcs_p["control"] = {"feedforward": "yes"}
+    with pytest.raises(ConfigError, match="control.feedforward"):
+        NadirHoldLaw.from_dict(adcs_p)
+
+
+@pytest.mark.parametrize("axes, match", [
+    ([1, 0, 0, 0, 1, 0], "3 values per wheel, at least 3 wheels"),        # two wheels
+    ([1, 0, 0, 0, 1, 0, 0, 0, 2.0], "unit vectors"),
+    ([1, 0, 0, 0, 1, 0, 0.6, 0.8, 0], "span 3-D space"),                   # coplanar
+])
+def test_wheel_configuration_errors_name_the_field(adcs_p, axes, match):
+    adcs_p["wheels"]["axes_body"] = axes
+    with pytest.raises(ConfigError, match=r"wheels.axes_body.*" + match):
+        WheelConfig.from_dict(adcs_p)
+
+
+def test_allocation_rejects_a_malformed_request_and_reports_boolean_flags(adcs_p):
+    cfg = three_wheels(adcs_p)
+    with pytest.raises(ValueError, match="tau_body_nm must be 3 finite values"):
+        allocate(cfg, np.array([0.1, 0.2]), np.zeros(3), 0.1)
+    with pytest.raises(ValueError, match="wheel_momentum_nms"):
+        allocate(cfg, np.zeros(3), np.array([0.0, np.inf, 0.0]), 0.1)
+    a = allocate(cfg, np.array([0.01, 0.0, 0.0]), np.zeros(3), 0.1)
+    assert a.torque_limited.dtype == bool and a.momentum_limited.dtype == bool

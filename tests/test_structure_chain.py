@@ -27,7 +27,10 @@ def test_svd_reduction_equals_direct_assembly(name):
     f_svd = frequencies_hz(cm.K_r, cm.M_r, 30)
     K, M = direct_model(b)
     f_dir = frequencies_hz(K, M, 30)
-    np.testing.assert_allclose(f_svd, f_dir, rtol=1e-9)
+    # measured 3.5e-10 (dipole) and 4.6e-10 (monopole): round-off of the null-space projection
+    # with 1e9-stiff constraints; 1e-8 leaves a recalibration room while a modelling
+    # difference between the two (a hinge or a spring misplaced) is 1e-3 or more
+    np.testing.assert_allclose(f_svd, f_dir, rtol=1e-8)
     # a third solver (sparse shift-invert Lanczos, its own convergence tolerance) agrees too
     np.testing.assert_allclose(frequencies_hz(K, M, 20, sparse=True), f_dir[:20], rtol=1e-8)
 
@@ -57,6 +60,15 @@ def test_chain_of_stiff_hinges_is_the_continuous_beam():
     bend2 = [f for f, k in zip(m2.frequencies_hz, m2.kind) if k == "bending_y"][:3]
     exact2 = analytic.frequency_hz(analytic.spring_root_free(kz * 20.0 / 300.0, 3), 20.0, 300.0, 0.1)
     np.testing.assert_allclose(bend2, exact2, rtol=1e-5)
+    # the x-z plane too: its bending (about y) is the cantilever's, and a soft root spring
+    # about y (not z) lowers it alone, by the same equation
+    bend_z = [f for f, k in zip(m.frequencies_hz, m.kind) if k == "bending_z"][:3]
+    np.testing.assert_allclose(bend_z, exact, rtol=1e-5)
+    m3 = boom_modes(replace(b, root=Springs(1e9, kz, 1e9)), 8)
+    bz3 = [f for f, k in zip(m3.frequencies_hz, m3.kind) if k == "bending_z"][:3]
+    by3 = [f for f, k in zip(m3.frequencies_hz, m3.kind) if k == "bending_y"][:3]
+    np.testing.assert_allclose(bz3, exact2, rtol=1e-5)
+    np.testing.assert_allclose(by3, exact, rtol=1e-5)
 
 
 def test_modes_are_mass_normalised_and_participation_is_consistent():
@@ -71,10 +83,12 @@ def test_modes_are_mass_normalised_and_participation_is_consistent():
     J = b.section.mass_per_length_kg_m * 20.0**3 / 3 + b.hinge_mass_kg * np.sum(x_h**2)
     assert b.hinge_mass_kg > 0
     assert m.rigid_mass[5, 5] == pytest.approx(J, rel=1e-6)
+    assert m.rigid_mass[4, 4] == pytest.approx(J, rel=1e-6)            # about y: the x-z plane
     # complete set: effective masses add up to the rigid mass less what the fixed root node carries
     total = m.effective_mass.sum(axis=0)
     assert np.all(total <= np.diag(m.rigid_mass) * (1 + 1e-9))
     assert total[1] / m.rigid_mass[1, 1] > 0.98 and total[5] / m.rigid_mass[5, 5] > 0.9999
+    assert total[2] / m.rigid_mass[2, 2] > 0.98 and total[4] / m.rigid_mass[4, 4] > 0.9999
     # the first bending pair carries most of the transverse mass, in its own plane only
     frac = m.effective_mass_fraction
     assert frac[0, 1] > 0.5 and frac[0, 2] < 1e-12 and frac[1, 2] > 0.5
@@ -87,6 +101,8 @@ def test_cantilever_effective_mass_fractions():
     m = boom_modes(b, 12, root="clamped")
     fy = [fr for fr, k in zip(m.effective_mass_fraction[:, 1], m.kind) if k == "bending_y"]
     np.testing.assert_allclose(fy[:3], [0.6131, 0.1883, 0.0647], atol=2e-4)
+    fz = [fr for fr, k in zip(m.effective_mass_fraction[:, 2], m.kind) if k == "bending_z"]
+    np.testing.assert_allclose(fz[:3], [0.6131, 0.1883, 0.0647], atol=2e-4)
 
 
 def test_bad_boom_parameters_name_the_field():

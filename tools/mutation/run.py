@@ -153,26 +153,40 @@ def _flat_tree(dst: Path) -> None:
     (dst / "setup.cfg").write_text(MUTMUT_CFG)
 
 
-def run_generic(max_children: int) -> None:
+def run_generic(max_children: int, sample: int) -> None:
+    """Generate every mutant, then run ``sample`` of them chosen evenly over the sorted names
+    (every module in proportion; deterministic), or all with ``sample`` 0. All of them take
+    about 1.5 s each on two cores (3400 mutants: 1.5 h), hence the sample."""
     mutmut = Path(sys.executable).with_name("mutmut")
     with tempfile.TemporaryDirectory(prefix="marsis_mutmut_") as tmp:
         tree = Path(tmp) / "tree"
         _flat_tree(tree)
         env = dict(os.environ, MARSIS_ROOT=str(tree / "mutants"), PYTHONDONTWRITEBYTECODE="1")
         env.pop("PYTHONPATH", None)
+
+        def mm(*args, check=True):
+            r = subprocess.run([str(mutmut), *args], cwd=tree, env=env, capture_output=True, text=True)
+            if check and r.returncode != 0:
+                print(r.stdout[-2000:], r.stderr[-2000:])
+                raise SystemExit(f"mutmut {args[0]} failed")
+            return r.stdout
         t0 = time.monotonic()
-        r = subprocess.run([str(mutmut), "run", "--max-children", str(max_children)], cwd=tree, env=env,
-                           capture_output=True, text=True)
-        if r.returncode != 0:
-            print(r.stdout[-2000:], r.stderr[-2000:])
-            raise SystemExit("mutmut run failed")
-        res = subprocess.run([str(mutmut), "results", "--all", "true"], cwd=tree, env=env,
-                             capture_output=True, text=True).stdout
-        print(f"Generic mutations (mutmut, {time.monotonic() - t0:.0f} s):")
-        report_generic(res)
+        # generation and the per-test coverage stats, by running one mutant (mutmut has no
+        # generate-only command)
+        mm("run", "--max-children", str(max_children), "marsis_adcs.attitude.x_quat_inverse__mutmut_1")
+        names = sorted(re.findall(r"^\s*(\S+__mutmut_\d+):", mm("results", "--all", "true"), re.M))
+        chosen = names if not sample or sample >= len(names) else \
+            [names[int(i * len(names) / sample)] for i in range(sample)]
+        mm("run", "--max-children", str(max_children), *chosen)
+        res = mm("results", "--all", "true")
+        keep = set(chosen)
+        res = "\n".join(line for line in res.splitlines() if line.strip().split(":")[0] in keep)
+        print(f"Generic mutations (mutmut): {len(chosen)} of {len(names)} mutants run "
+              f"({time.monotonic() - t0:.0f} s):")
+        report_generic(res, lambda name: mm("show", name, check=False))
 
 
-def report_generic(results: str) -> None:
+def report_generic(results: str, show=None) -> None:
     """Score per module from ``mutmut results --all true`` lines ``name: status``."""
     per = defaultdict(lambda: defaultdict(int))
     survivors = []
@@ -181,8 +195,7 @@ def report_generic(results: str) -> None:
         if not m:
             continue
         name, status = m.group(1), m.group(2).strip()
-        module = name.split(".x")[0].split("ǁ")[0]
-        module = module.rsplit(".", 1)[0] if "ǁ" in name or ".x_" in name else module
+        module = re.split(r"\.xǁ|\.x_", name)[0]
         per[module][status] += 1
         if status == "survived":
             survivors.append(line.strip())
@@ -198,6 +211,11 @@ def report_generic(results: str) -> None:
     print(f"  survivors ({len(survivors)}):")
     for s in survivors:
         print(f"    {s}")
+        if show is not None:       # the mutated line(s) of mutmut's diff
+            diff = [d for d in show(s.split(":")[0]).splitlines()
+                    if d[:1] in "+-" and not d.startswith(("+++", "---"))]
+            for d in diff[:4]:
+                print(f"        {d.strip()[:110]}")
 
 
 def main() -> None:
@@ -207,12 +225,14 @@ def main() -> None:
     g.add_argument("--generic-only", action="store_true")
     ap.add_argument("--only", nargs="+", help="curated mutation ids to run")
     ap.add_argument("--max-children", type=int, default=os.cpu_count() or 2)
+    ap.add_argument("--sample", type=int, default=300,
+                    help="generic mutants to run, evenly over the sorted names (0: all)")
     a = ap.parse_args()
     ok = True
     if not a.generic_only:
         ok = run_curated(a.only)
     if not a.curated_only and not a.only:
-        run_generic(a.max_children)
+        run_generic(a.max_children, a.sample)
     raise SystemExit(0 if ok else 1)
 
 
