@@ -121,9 +121,9 @@ class PlantModel:
         held over the step [N m, body axes], as three floats (evaluated at every stage)."""
         tx, ty, tz = self._tau_dist
         if self.gravity_gradient:
-            g = gravity_gradient_torque_q(self.mu, self.orbit.position_mci(t), q_mci_to_body,
-                                          self._J_rows)
-            tx, ty, tz = tx + g[0], ty + g[1], tz + g[2]
+            gx, gy, gz = gravity_gradient_torque_q(self.mu, self.orbit.position_mci(t), q_mci_to_body,
+                                                   self._J_rows)
+            tx, ty, tz = tx + gx, ty + gy, tz + gz
         if self.solar is not None:
             s = self.solar.torque_body_nm(np.asarray(q_mci_to_body, dtype=float))
             tx, ty, tz = tx + float(s[0]), ty + float(s[1]), tz + float(s[2])
