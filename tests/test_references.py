@@ -223,3 +223,63 @@ def test_disturbance_is_sampled_at_mid_step():
     s = np.arange(200) * dt + dt / 2 - 0.25
     mag = np.where((s >= 0) & (s < 4 / 3.0), 0.2 * np.sin(2 * np.pi * 3.0 * s), 0.0)
     np.testing.assert_allclose(tr.disturbance_nm, np.outer(mag, [0.6, 0.0, 0.8]), rtol=0, atol=1e-12)
+
+
+# ---- the flexible closed loop by a second route ---------------------------------------------
+def full_assembly_closed_loop(v, dt, n_steps, profile, n_modes=60):
+    """The sampled PD loop on a modal model of the *full assembly* (every boom's direct FE
+    model tied to the bus; no fixed-interface modes, no participation factors): its ``n_modes``
+    lowest free-free modes (mass-normalised, scipy's shift-invert Lanczos), motor torques acting
+    on the wheels' relative spin angles, the bus rotation and rate measured. Undamped.
+    Returns pitch [rad] and the pitch wheel's relative speed [rad/s] at the steps."""
+    from scipy.sparse.linalg import eigsh
+    from marsis_sim.analysis.audit import gains
+    from marsis_sim.physics.structure.boom import SHIFT
+    from marsis_sim.physics.vehicle.assembly import full_assembly
+    K, M = full_assembly(v.params)
+    n, N = K.shape[0], v.params.wheels.count
+    lam, Phi = eigsh(K, k=n_modes, M=M, sigma=-SHIFT, which="LM", v0=np.ones(n), tol=1e-14)
+    lam = np.clip(lam, 0.0, None)
+    Bq = np.zeros((n, N))
+    Bq[6:6 + N] = np.eye(N)
+    Z, I = np.zeros((n_modes, n_modes)), np.eye(n_modes)
+    out = np.vstack([Phi[3:6], Phi[6 + 2:6 + 3]])            # bus rotation, pitch wheel angle
+    C = np.block([[out[:3], np.zeros((3, n_modes))], [np.zeros((3, n_modes)), out[:3]],
+                  [np.zeros((1, n_modes)), out[3:]]])
+    plant = control.ss(np.block([[Z, I], [-np.diag(lam), Z]]),
+                       np.vstack([np.zeros((n_modes, N)), Phi.T @ Bq]), C, 0)
+    kp, kd = gains()
+    P = np.linalg.pinv(v.wheel_axes)
+    Kg = np.hstack([P @ np.diag(kp), P @ np.diag(kd), np.zeros((N, 1))])
+    loop = control.feedback(control.c2d(plant, dt, "zoh"), Kg, sign=+1)
+    U = np.zeros((N, n_steps + 1))
+    for k in range(n_steps):
+        U[:, k] = -P @ profile.torque_body_nm(k * dt + 0.5 * dt)
+    y = control.forced_response(loop, np.arange(n_steps + 1) * dt, U).outputs
+    return y[2], y[6]
+
+
+def test_flexible_closed_loop_equals_a_second_route_through_the_full_assembly():
+    """The paper's doublet, undamped booms, Table 3 gains at 10 Hz. The hybrid state-space model
+    of the flight-software loop (``statespace``) against the same loop on the full assembly's
+    own modes: pitch to 4.4e-8 of its 0.0999 deg peak and the pitch wheel's speed alike
+    (measured; tolerance 1e-6). The nonlinear plant with the flight software against it: pitch to
+    2.0e-4 of the peak (the orbit: gravity gradient and the LVLH rate's variation; tolerance
+    1e-3)."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).parent / "helpers"))
+    from inprocess import adcs_controller
+    from marsis_sim.analysis.audit import doublet, linear_closed_loop_run
+    from marsis_sim.physics.vehicle.model import load_vehicle
+    dt, prof = 0.1, doublet()
+    v = load_vehicle("physical", damping_ratio=0.0)
+    pitch_full, wheel_full = full_assembly_closed_loop(v, dt, 1000, prof)
+    peak = np.max(np.abs(pitch_full))
+    assert np.rad2deg(peak) == pytest.approx(0.0999, abs=0.0005)
+    hyb = linear_closed_loop_run(v, dt, 100.0, prof)
+    assert np.max(np.abs(hyb.euler_rad[:, 1] - pitch_full)) < 1e-6 * peak
+    assert np.max(np.abs(hyb.pitch_wheel_rad_s - wheel_full)) < 1e-6 * np.max(np.abs(wheel_full))
+    m = PlantModel(plant_params(vehicle={"damping_ratio": 0.0}))
+    tr = simulate(m, dt, 1000, adcs_controller(CONFIG, dt), prof)
+    assert np.max(np.abs(tr.euler_rad[:, 1] - pitch_full)) < 1e-3 * peak
