@@ -19,7 +19,10 @@ def cmd_launch(a) -> int:
     from .launch import Scenario, run_scenario
     sc = Scenario.load(a.scenario, a.out)
     res = run_scenario(sc, a.domain_id)
-    if res.code == 0:
+    if res.code == 0 and "recorder" not in sc.nodes:
+        print(f"run complete; no recorder in this scenario, so no bag to summarise "
+              f"(node logs in {res.bag_dir / 'launch'})")
+    elif res.code == 0:
         print(summarize(res.bag_dir).text())
         print(f"  wall time       : {res.wall_s:.2f} s")
     return res.code
@@ -73,10 +76,14 @@ def main(argv=None) -> int:
                    help="physical: converged chain -> booms_calibrated.yaml; paper_replica: one "
                         "lumped-mass element per segment -> booms_paper_replica.yaml")
     p.set_defaults(fn=cmd_calibrate)
+    ap.add_argument("--debug", action="store_true", help="show the traceback of an error")
     a = ap.parse_args(argv)
+    from .bag.reader import BagError
     try:
         return a.fn(a)
-    except (ParameterError, FileNotFoundError, FileExistsError) as exc:
+    except (ParameterError, BagError, FileNotFoundError, FileExistsError) as exc:
+        if a.debug:
+            raise
         print(f"marsis: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:      # output piped into head & co.

@@ -9,14 +9,37 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 
-def mcap_path(bag_dir: str | Path) -> Path:
-    bag_dir = Path(bag_dir)
-    meta = yaml.safe_load((bag_dir / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    return bag_dir / meta["relative_file_paths"][0]
+class BagError(ValueError):
+    """A bag that cannot be read, said in one line."""
+
+
+def mcap_path(bag: str | Path) -> Path:
+    """The MCAP file of a bag: a bare ``.mcap`` file, or a bag directory (its
+    ``metadata.yaml``'s file, or its only ``.mcap`` when the metadata is missing)."""
+    p = Path(bag)
+    if p.is_file():
+        if p.suffix != ".mcap":
+            raise BagError(f"{p}: not a bag (give a bag directory or a .mcap file)")
+        return p
+    if not p.is_dir():
+        raise BagError(f"{p}: no such bag (give a bag directory or a .mcap file)")
+    if (p / "metadata.yaml").is_file():
+        f = p / metadata(p)["relative_file_paths"][0]
+        if not f.is_file():
+            raise BagError(f"{p}: metadata.yaml names {f.name}, which is missing")
+        return f
+    files = sorted(p.glob("*.mcap"))
+    if len(files) != 1:
+        raise BagError(f"{p}: no metadata.yaml and {len(files)} .mcap files (not a bag directory)")
+    return files[0]
 
 
 def metadata(bag_dir: str | Path) -> dict:
-    return yaml.safe_load((Path(bag_dir) / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    f = Path(bag_dir) / "metadata.yaml"
+    try:
+        return yaml.safe_load(f.read_text())["rosbag2_bagfile_information"]
+    except (OSError, KeyError, TypeError, yaml.YAMLError) as exc:
+        raise BagError(f"{f}: not a rosbag2 metadata file ({exc.__class__.__name__})") from None
 
 
 def raw_messages(bag_dir: str | Path, topics=None):

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .reader import decoded
+from .reader import BagError, channels, decoded
 
 ATT, WHL = "/marsis/attitude", "/marsis/wheels"
 
@@ -19,6 +19,7 @@ class RunSummary:
     peak_error_deg: dict          # |roll|, |pitch|, |yaw| peaks vs LVLH [deg]
     peak_wheel_momentum_nms: float
     peak_wheel_name: str
+    incomplete: str = ""          # why the bag is not the whole run ("" when it is)
 
     def text(self) -> str:
         e = self.peak_error_deg
@@ -29,14 +30,25 @@ class RunSummary:
             *(f"    {ax:<5}: {e[ax]:.6f} deg  ({e[ax] * 3600:.2f} arcsec)" for ax in ("roll", "pitch", "yaw")),
             f"  peak wheel momentum: {self.peak_wheel_momentum_nms:.4f} N m s ({self.peak_wheel_name} wheel)",
             f"  bag             : {self.bag}",
+            *([f"  INCOMPLETE      : {self.incomplete}"] if self.incomplete else []),
         ])
 
 
 def summarize(bag_dir: str | Path) -> RunSummary:
+    """The summary of a bag directory or a bare ``.mcap``; a bag left unclosed by a killed
+    recorder is recovered first (everything up to its last complete chunk) and flagged."""
+    from .repair import needs_repair, repair
+    incomplete = ""
+    if Path(bag_dir).is_dir() and needs_repair(bag_dir):
+        n = repair(bag_dir)
+        incomplete = f"the recorder did not close it; recovered {n} messages, its last chunk is lost"
+    elif Path(bag_dir).is_dir() and any(Path(bag_dir).glob("*.mcap.damaged")):
+        incomplete = "recovered from a recorder that did not close it; its last chunk is lost"
     msgs = decoded(bag_dir, topics=[ATT, WHL])
     att = msgs.get(ATT, [])
     if not att:
-        raise ValueError(f"bag {bag_dir} has no {ATT} messages")
+        raise BagError(f"{bag_dir}: no {ATT} messages to summarise "
+                       f"(topics: {', '.join(sorted(channels(bag_dir))) or 'none'})")
     t = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in att])
     eul = np.array([[m.roll_rad, m.pitch_rad, m.yaw_rad] for m in att])
     peak = np.rad2deg(np.max(np.abs(eul), axis=0))
@@ -45,4 +57,4 @@ def summarize(bag_dir: str | Path) -> RunSummary:
     names = list(msgs[WHL][0].wheel_names) if msgs.get(WHL) else ["-"]
     return RunSummary(Path(bag_dir), float(t[-1] - t[0]), len(att) - 1,
                       {"roll": peak[0], "pitch": peak[1], "yaw": peak[2]},
-                      float(np.max(np.abs(h))), names[i] if i < len(names) else str(i))
+                      float(np.max(np.abs(h))), names[i] if i < len(names) else str(i), incomplete)

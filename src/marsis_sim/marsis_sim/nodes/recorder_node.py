@@ -86,7 +86,8 @@ class RecorderNode(Node):
 
     def on_message(self, topic: str, data: bytes) -> None:
         self.bag.write(topic, data, self.get_clock().now().nanoseconds)
-        self.last_rx = time.monotonic()
+        if topic != self.status_topic:      # its own status (every 0.2 s) is not traffic to drain
+            self.last_rx = time.monotonic()
         if topic == self.progress_topic:
             self.progress += 1
             if self.progress % self.every == 0:

@@ -1,0 +1,65 @@
+"""Every bag reader takes a bag directory or a bare .mcap and fails with one line (issue #7,
+point 4); an unclosed bag is recovered by the next command and flagged as incomplete."""
+import os
+import struct
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT
+
+
+def marsis(*args):
+    import marsis_sim
+    pkg = str(Path(marsis_sim.__file__).resolve().parents[1])
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([pkg, os.environ.get("PYTHONPATH", "")]))
+    return subprocess.run([sys.executable, "-m", "marsis_sim.cli", *args], capture_output=True,
+                          text=True, timeout=120, cwd=ROOT, env=env)
+
+
+def string_cdr(text: str) -> bytes:
+    b = text.encode() + b"\0"
+    return b"\x00\x01\x00\x00" + struct.pack("<I", len(b)) + b
+
+
+def chatter_bag(d: Path, close=True) -> Path:
+    from marsis_sim.bag.writer import BagWriter
+    w = BagWriter(d)
+    w.add_topic("/chatter", "std_msgs/msg/String", [])
+    for k in range(10):
+        w.write("/chatter", string_cdr(f"hello {k}"), k * 1_000_000)
+    if close:
+        w.close()
+    return d
+
+
+@pytest.mark.parametrize("target, message", [
+    ("missing", "no such bag (give a bag directory or a .mcap file)"),
+    ("text", "not a bag (give a bag directory or a .mcap file)"),
+    ("chatter", "no /marsis/attitude messages to summarise (topics: /chatter)"),
+    ("chatter_mcap", "no /marsis/attitude messages to summarise (topics: /chatter)"),
+])
+def test_summary_fails_with_one_line(tmp_path, target, message):
+    paths = {"missing": tmp_path / "nope", "text": tmp_path / "notes.txt",
+             "chatter": tmp_path / "chatter", "chatter_mcap": tmp_path / "chatter" / "chatter_0.mcap"}
+    (tmp_path / "notes.txt").write_text("hi")
+    chatter_bag(tmp_path / "chatter")
+    r = marsis("summary", str(paths[target]))
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("marsis: error: ") and message in lines[0], r.stderr
+    assert r.stdout == ""
+    r = marsis("--debug", "summary", str(paths[target]))
+    assert "Traceback" in r.stderr                                    # --debug shows it
+
+
+def test_reader_takes_a_directory_a_bare_mcap_and_a_directory_without_metadata(tmp_path):
+    from marsis_sim.bag.reader import decoded
+    d = chatter_bag(tmp_path / "chatter")
+    a = decoded(d)["/chatter"]
+    b = decoded(d / "chatter_0.mcap")["/chatter"]
+    (d / "metadata.yaml").unlink()
+    c = decoded(d)["/chatter"]
+    assert [m.data for m in a] == [m.data for m in b] == [m.data for m in c] == [f"hello {k}" for k in range(10)]

@@ -1,0 +1,80 @@
+"""The run's ROS_DOMAIN_ID (issue #7, point 3), and the recorder's drain (point 6)."""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+import yaml
+
+from conftest import CONFIG, ROOT
+
+MARSIS = [sys.executable, "-m", "marsis_sim.cli"]
+
+
+def short_scenario(tmp_path: Path, duration_s=0.5) -> Path:
+    sc = {"name": "short", "duration_s": duration_s, "step_s": 0.01, "params_dir": str(CONFIG),
+          "nodes": {"recorder": {"params": ["recorder.yaml"]},
+                    "plant": {"params": ["timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml",
+                                         "booms_calibrated.yaml", "vehicle.yaml"]},
+                    "disturbance": {"params": ["timing.yaml", "disturbance.yaml"]},
+                    "adcs": {"params": ["timing.yaml", "spacecraft.yaml", "adcs.yaml"]}}}
+    f = tmp_path / "short.yaml"
+    f.write_text(yaml.safe_dump(sc))
+    return f
+
+
+def marsis(*args):
+    import marsis_sim
+    pkg = str(Path(marsis_sim.__file__).resolve().parents[1])       # what the tests import
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([pkg, os.environ.get("PYTHONPATH", "")]))
+    return subprocess.run([*MARSIS, *args], capture_output=True, text=True, timeout=120, cwd=ROOT, env=env)
+
+
+def test_explicit_domain_id_out_of_range_is_one_line_and_writes_nothing(tmp_path):
+    out = tmp_path / "bags"
+    r = marsis("launch", str(short_scenario(tmp_path)), "--out", str(out), "--domain-id", "300")
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == ["marsis: error: domain id 300: allowed 0..101 (ROS_DOMAIN_ID)"]
+    assert not out.exists()
+
+
+def test_a_domain_id_held_by_another_run_is_one_line_and_a_dead_runs_lock_is_reclaimed(tmp_path):
+    from marsis_sim.launch import acquire_domain_id
+    dom, lock = acquire_domain_id(57)            # another run holds 57
+    out = tmp_path / "bags"
+    try:
+        r = marsis("launch", str(short_scenario(tmp_path)), "--out", str(out), "--domain-id", "57")
+        assert r.returncode == 2
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and re.match(r"marsis: error: domain id 57: held by another marsis run", lines[0])
+        assert not out.exists()
+    finally:
+        lock.close()
+    assert not (Path(tempfile.gettempdir()) / "marsis_ros_domain_57.lock").exists()   # removed
+    # a run killed while holding an id: the kernel drops its lock, the next run takes the id
+    code = ("import sys, os; sys.path.insert(0, %r); from marsis_sim.launch import acquire_domain_id; "
+            "d, l = acquire_domain_id(58); print('held', flush=True); os.kill(os.getpid(), 9)"
+            % str(Path(__import__("marsis_sim").__file__).resolve().parents[1]))
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert "held" in p.stdout and p.returncode == -9
+    d, lock = acquire_domain_id(58)
+    assert d == 58
+    lock.close()
+
+
+@pytest.mark.integration
+def test_run_ends_promptly_after_its_last_step(tmp_path):
+    """The recorder drains until 0.3 s of silence; its own 5 Hz status topic no longer counts
+    as traffic, so a 0.5 s run does not pay the 5 s drain cap (it took 8.5 s before)."""
+    from marsis_sim.launch import Scenario, run_scenario
+    res = run_scenario(Scenario.load(short_scenario(tmp_path), tmp_path / "bags"), quiet=True)
+    assert res.code == 0, res.message
+    rec = (res.bag_dir / "launch" / "recorder.log").read_text()
+    assert "bag closed" in rec
+    assert res.wall_s < 6.0, res.wall_s
+    lock_files = [p for p in Path(tempfile.gettempdir()).glob("marsis_ros_domain_*.lock")
+                  if p.stat().st_mtime > os.stat(res.bag_dir).st_mtime]
+    assert not lock_files                          # the run removed its lock file
