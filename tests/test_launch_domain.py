@@ -78,3 +78,18 @@ def test_run_ends_promptly_after_its_last_step(tmp_path):
     lock_files = [p for p in Path(tempfile.gettempdir()).glob("marsis_ros_domain_*.lock")
                   if p.stat().st_mtime > os.stat(res.bag_dir).st_mtime]
     assert not lock_files                          # the run removed its lock file
+
+
+def test_a_scenario_copied_elsewhere_finds_the_workspace_parameter_files(tmp_path):
+    """``params_dir: ../config`` of a shipped scenario copied to another directory: the files
+    are taken from the workspace's ros_ws/config; a file found in neither place is named."""
+    from marsis_sim.launch import Scenario
+    from marsis_sim.params import ParameterError
+    src = (ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text()
+    f = tmp_path / "mine.yaml"
+    f.write_text(src)
+    sc = Scenario.load(f, tmp_path / "bags")
+    assert sc.nodes["plant"].params[0] == (CONFIG / "timing.yaml").resolve()
+    f.write_text(src.replace("vehicle.yaml]", "vehicle.yaml, extra_gains.yaml]"))
+    with pytest.raises(ParameterError, match=r"'extra_gains.yaml' not found in .* or .*ros_ws/config"):
+        Scenario.load(f, tmp_path / "bags")

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import yaml
 
-from .params import ParameterError, deep_update, load_yaml, require
+from .params import ParameterError, config_dir, deep_update, load_yaml, require
 
 MODULES = {
     "plant": "marsis_sim.nodes.plant_node",
@@ -82,9 +82,13 @@ class Scenario:
                                      f"{sorted(MODULES)})")
             files = []
             for f in nd.get("params", []):
-                fp = (pdir / f).resolve()
-                if not fp.is_file():
-                    raise ParameterError(f"{path}: node '{name}': parameter file {fp} not found")
+                # the scenario's own params_dir first, then the workspace's ros_ws/config, so
+                # that a scenario copied elsewhere still finds the shipped files
+                tried = [(pdir / f).resolve(), (config_dir() / f).resolve()]
+                fp = next((c for c in tried if c.is_file()), None)
+                if fp is None:
+                    raise ParameterError(f"{path}: node '{name}': parameter file {f!r} not found in "
+                                         f"{tried[0].parent} or {tried[1].parent}")
                 load_yaml(fp)   # malformed YAML is reported now, not by a node later
                 files.append(fp)
             nodes[name] = NodeSpec(name, cmd, files, nd.get("overrides") or {})
