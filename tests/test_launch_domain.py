@@ -93,3 +93,23 @@ def test_a_scenario_copied_elsewhere_finds_the_workspace_parameter_files(tmp_pat
     f.write_text(src.replace("vehicle.yaml]", "vehicle.yaml, extra_gains.yaml]"))
     with pytest.raises(ParameterError, match=r"'extra_gains.yaml' not found in .* or .*ros_ws/config"):
         Scenario.load(f, tmp_path / "bags")
+
+
+@pytest.mark.parametrize("edit, message", [
+    (("duration_s: 100.0", "durration_s: 100.0"),
+     r"mine.yaml:7: unknown key 'durration_s': did you mean 'duration_s'\?"),
+    (("plant: {params:", "plant: {parms:"),
+     r"mine.yaml:\d+: unknown key 'nodes.plant.parms': did you mean 'nodes.plant.params'\?"),
+    (("duration_s: 100.0", "duration_s: 0"), r"'duration_s' = 0.* positive whole number of steps"),
+    (("duration_s: 100.0", "duration_s: 100.05"), r"'duration_s' = 100.05 must be a positive whole number"),
+])
+def test_scenario_keys_and_duration_are_checked_before_anything_runs(tmp_path, edit, message):
+    from marsis_sim.launch import Scenario
+    from marsis_sim.params import ParameterError
+    src = (ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text()
+    assert edit[0] in src
+    f = tmp_path / "mine.yaml"
+    f.write_text(src.replace(edit[0], edit[1]))
+    with pytest.raises(ParameterError, match=message):
+        Scenario.load(f, tmp_path / "bags")
+    assert not (tmp_path / "bags").exists()

@@ -49,6 +49,42 @@ class NodeSpec:
     overrides: dict = field(default_factory=dict)
 
 
+SCENARIO_KEYS = ("name", "duration_s", "step_s", "mode", "out_dir", "params_dir", "nodes",
+                 "required_inputs", "domain_id", "wall_timeout_s")
+NODE_KEYS = ("params", "overrides", "command")
+
+
+def _key_lines(path: Path) -> dict[tuple, int]:
+    """1-based line of every mapping key in a YAML file, by its key path."""
+    out: dict[tuple, int] = {}
+
+    def walk(node, prefix):
+        if isinstance(node, yaml.MappingNode):
+            for k, v in node.value:
+                key = prefix + (k.value,)
+                out[key] = k.start_mark.line + 1
+                walk(v, key)
+    try:
+        walk(yaml.compose(path.read_text()), ())
+    except yaml.YAMLError:
+        pass
+    return out
+
+
+def _check_keys(path: Path, mapping: dict, allowed, prefix: tuple = ()) -> None:
+    """An unknown key is an error naming it, the closest known key, the file and the line."""
+    import difflib
+    lines = None
+    for k in mapping:
+        if k not in allowed:
+            lines = lines or _key_lines(path)
+            close = difflib.get_close_matches(str(k), allowed, n=1, cutoff=0.5)
+            where = ".".join((*prefix, str(k)))
+            hint = f"did you mean '{'.'.join((*prefix, close[0]))}'? " if close else ""
+            raise ParameterError(f"{path}:{lines.get((*prefix, k), '?')}: unknown key '{where}': {hint}"
+                                 f"known: {', '.join(allowed)}")
+
+
 @dataclass
 class Scenario:
     name: str
@@ -65,6 +101,7 @@ class Scenario:
     def load(cls, path: str | Path, out_dir: str | Path | None = None) -> "Scenario":
         path = Path(path).resolve()
         d = load_yaml(path)
+        _check_keys(path, d, SCENARIO_KEYS)
         base = path.parent
         pdir = (base / d.get("params_dir", "../config")).resolve()
         nodes_d = d.get("nodes")
@@ -73,6 +110,9 @@ class Scenario:
         nodes = {}
         for name, nd in nodes_d.items():
             nd = nd or {}
+            if not isinstance(nd, dict):
+                raise ParameterError(f"{path}: node '{name}' must be a mapping of {', '.join(NODE_KEYS)}")
+            _check_keys(path, nd, NODE_KEYS, ("nodes", str(name)))
             if "command" in nd:
                 cmd = [str(c) for c in nd["command"]]
             elif name in MODULES:
@@ -103,8 +143,13 @@ class Scenario:
                                 any(r not in ("command", "disturbance") for r in req)):
             raise ParameterError(f"{path}: 'required_inputs' must be a list of 'command', "
                                  f"'disturbance'; got {req!r}")
-        return cls(require(d, "name", kind=str), require(d, "duration_s", 0.0, 1e7),
-                   require(d, "step_s", 1e-4, 10.0), mode, out.resolve(), nodes,
+        duration, step = require(d, "duration_s", 0.0, 1e7), require(d, "step_s", 1e-4, 10.0)
+        n_steps = round(duration / step)
+        if duration <= 0 or abs(n_steps * step - duration) > 1e-9 * max(duration, 1.0):
+            raise ParameterError(f"{path}: 'duration_s' = {duration} must be a positive whole number of "
+                                 f"steps of step_s = {step} (e.g. {max(n_steps, 1) * step:g})")
+        return cls(require(d, "name", kind=str), duration,
+                   step, mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
                    None if dom is None else int(require(d, "domain_id", 0, 101, kind=int)), req)
 
