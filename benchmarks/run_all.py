@@ -6,8 +6,9 @@
    10 Hz (step 0.1 s) with the flexible and the rigid plant, and at 100 Hz (flexible), on the
    paper's closed-loop scenario.
 3. The flexible vehicle in process (no ROS) beside the rigid one, and one eigen-solution.
-Prints sim seconds per wall second, steps per second, and the loop's step rate as a fraction
-of the ping-pong round-trip rate. Also the pure-library costs that bound the loop, and the
+Prints sim seconds per wall second, steps per second, the loop's step rate as a fraction
+of the ping-pong round-trip rate, and the run's fixed cost (the launcher's wall time less the
+plant's stepping time: start to the first step plus the last step to exit). Also the pure-library costs that bound the loop, and the
 cost of a boom eigen-solution as its mesh grows (dense SVD reduction vs sparse direct).
 """
 from __future__ import annotations
@@ -58,7 +59,7 @@ def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_fl
         log = (res.bag_dir / "launch" / "plant.log").read_text()
     m = re.search(r"run complete: (\d+) steps, ([\d.]+) s simulated in ([\d.]+) s wall", log)
     steps, sim, wall = int(m.group(1)), float(m.group(2)), float(m.group(3))
-    return sim / wall, steps / wall
+    return sim / wall, steps / wall, res.wall_s - wall
 
 
 def library_costs() -> dict:
@@ -100,10 +101,11 @@ def main():
     for scen, step_s, dur in (("paper_closed_loop_flex_2pct", 0.1, 200.0),
                               ("paper_closed_loop_rigid", 0.1, 200.0),
                               ("paper_closed_loop_flex_2pct", 0.01, 30.0)):
-        rt, rate = loop(step_s, dur, scen)
+        rt, rate, fixed = loop(step_s, dur, scen)
         kind = "flexible" if "flex" in scen else "rigid"
         print(f"  loop {int(round(1 / step_s)):>3} Hz, {kind:<8}, full system: {rate:8.1f} steps/s, "
-              f"{rt:7.2f} x real time, {rate / pp:5.2f} of ping-pong")
+              f"{rt:7.2f} x real time, {rate / pp:5.2f} of ping-pong; fixed start + shutdown "
+              f"{fixed:5.2f} s")
 
 
 if __name__ == "__main__":

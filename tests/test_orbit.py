@@ -115,3 +115,38 @@ def test_kepler_equation_solved_to_round_off_over_the_whole_orbit(ecc):
         E = o.eccentric_anomaly(t)
         M = (o.n * t + np.pi) % (2 * np.pi) - np.pi
         assert abs(E - o.e * np.sin(E) - M) <= 3 * np.spacing(max(1.0, abs(E)))      # 3 ulp
+
+
+@pytest.mark.parametrize("raan, argp, inc", [(35.0, 120.0, 86.35), (-70.0, 10.0, 25.0)])
+def test_position_and_velocity_for_any_orientation_of_the_orbit(raan, argp, inc):
+    """With every orientation angle non-zero (so that each entry of the perifocal rotation
+    matters): the position lies at the conic's radius along the direction (cos nu, sin nu) of
+    the perifocal axes, and the velocity is the position's time derivative (central
+    difference over 1 ms: measured 7e-10 relative, round-off of the difference; tolerance 1e-8)."""
+    p = plant_params(orbit={"raan_deg": raan, "arg_periapsis_deg": argp, "inclination_deg": inc})
+    o = KeplerOrbit(OrbitParams.from_dict(p))
+    P, Q = o.C_mci_pqw[:, 0], o.C_mci_pqw[:, 1]
+    for t in (0.0, 777.0, 9000.0):
+        s = o.sample(t)
+        nu = s.true_anomaly_rad
+        r = o.a * (1 - o.e**2) / (1 + o.e * np.cos(nu))
+        np.testing.assert_allclose(s.r_mci_m, r * (np.cos(nu) * P + np.sin(nu) * Q), rtol=1e-12, atol=1e-5)
+        h = 1e-3
+        fd = (np.array(o.position_mci(t + h)) - np.array(o.position_mci(t - h))) / (2 * h)
+        np.testing.assert_allclose(s.v_mci_m_s, fd, rtol=0, atol=1e-8 * np.linalg.norm(fd))
+
+
+def test_gravity_gradient_with_products_of_inertia_equals_the_vector_form():
+    """A full inertia matrix (products of inertia) at an oblique attitude: the scalar form used
+    by the plant equals 3 mu / r^3 u x (J u) to round-off."""
+    from marsis_sim.physics.frames import axis_angle, dcm
+    from marsis_sim.physics.orbit import gravity_gradient_torque_q
+    o = orbit()
+    s = o.sample(30.0)
+    J = np.array([[1200.0, 35.0, -20.0], [35.0, 300.0, 15.0], [-20.0, 15.0, 1400.0]])
+    q = axis_angle([0.3, -0.5, 0.8], 0.7)
+    tau = np.array(gravity_gradient_torque_q(o.p.mu_m3_s2, s.r_mci_m, q, J.tolist()))
+    r_b = dcm(q).T @ s.r_mci_m
+    u = r_b / np.linalg.norm(r_b)
+    ref = 3 * o.p.mu_m3_s2 / np.linalg.norm(r_b) ** 3 * np.cross(u, J @ u)
+    np.testing.assert_allclose(tau, ref, rtol=1e-12, atol=1e-14 * np.abs(ref).max())

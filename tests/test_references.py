@@ -223,6 +223,18 @@ def test_disturbance_is_sampled_at_mid_step():
     s = np.arange(200) * dt + dt / 2 - 0.25
     mag = np.where((s >= 0) & (s < 4 / 3.0), 0.2 * np.sin(2 * np.pi * 3.0 * s), 0.0)
     np.testing.assert_allclose(tr.disturbance_nm, np.outer(mag, [0.6, 0.0, 0.8]), rtol=0, atol=1e-12)
+    # and it acts: on the bus directly (external route, the wheels untouched) as through the
+    # wheels (the same bus torque; the wheels absorb it) the body moves alike about the torque's
+    # axes (the spun-up wheels add a 1e-8 rad/s gyroscopic rate about y, far below 1e-3 of it)
+    tr_w = simulate(PlantModel(plant_params(plant={"model": "rigid"})), dt, 200, None,
+                    TorqueProfile.from_dict({"profile": {**prof, "route": "wheels"}}))
+    dw = tr.omega_body_mci_rad_s - tr.omega_body_mci_rad_s[0]
+    assert np.max(np.abs(dw[:, 0])) > 1e-5
+    np.testing.assert_allclose(tr.omega_body_mci_rad_s[:, [0, 2]], tr_w.omega_body_mci_rad_s[:, [0, 2]],
+                               rtol=0, atol=1e-3 * np.max(np.abs(dw)))
+    spin = tr.wheel_speed_rad_s + tr.omega_body_mci_rad_s      # absolute spin (axes = body axes)
+    np.testing.assert_allclose(spin, np.broadcast_to(spin[0], spin.shape), rtol=0, atol=1e-12)
+    assert np.abs(tr_w.wheel_speed_rad_s - tr_w.wheel_speed_rad_s[0]).max() > 1e-3
 
 
 # ---- the flexible closed loop by a second route ---------------------------------------------

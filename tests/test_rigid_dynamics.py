@@ -81,3 +81,11 @@ def test_plant_wheel_limits():
     assert rep.applied_nm[0] == pytest.approx(1.0) and rep.torque_saturated[0]
     assert rep.applied_nm[1] == pytest.approx((10.0 - 9.995) / 0.01) and rep.momentum_saturated[1]
     assert rep.applied_nm[2] == 0.0 and rep.momentum_saturated[2]
+
+
+def test_kinetic_energy_of_spinning_wheels_on_a_bus_at_rest():
+    """Bus at rest, wheels spinning: the energy is the wheels' 1/2 Js Omega^2 alone."""
+    sc = spacecraft()
+    Om = np.array([10.0, -20.0, 30.0])
+    x = sc.initial_state([0, 0, 0, 1.0], [0, 0, 0], Om)
+    assert sc.kinetic_energy(x) == pytest.approx(0.5 * sc.params.wheels.spin_inertia_kgm2 * Om @ Om, rel=1e-14)
