@@ -52,3 +52,36 @@ def test_signal_stops_every_node_and_closes_the_bag(tmp_path, signum, ignore_sig
     assert (bag / "metadata.yaml").is_file()          # closed by the recorder itself
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert meta["message_count"] > 0
+
+
+def test_sigkill_of_the_launcher_leaves_no_node_and_the_next_command_reads_the_bag(tmp_path):
+    """The launcher killed with SIGKILL mid-run (it cannot clean up): every node gets its
+    parent-death signal and stops within 2 s; the recorder closes its bag, or, if it could not,
+    the next `marsis summary` recovers it and says the bag is incomplete."""
+    sc = yaml.safe_load((ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text())
+    sc.update(name="killed", duration_s=600.0, params_dir=str(CONFIG))
+    f = tmp_path / "killed.yaml"
+    f.write_text(yaml.safe_dump(sc))
+    p = subprocess.Popen([str(ROOT / ".venv/bin/marsis"), "launch", str(f), "--out", str(tmp_path / "bags")],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    lines = []
+    for line in p.stdout:
+        lines.append(line)
+        if "ROS_DOMAIN_ID=" in line:
+            break
+    pids = [int(x) for x in re.findall(r"started \w+ \(pid (\d+)\)", "".join(lines))]
+    assert len(pids) == 4
+    time.sleep(3.0)                                   # stepping by now
+    p.kill()
+    p.wait(timeout=10)
+    t0 = time.monotonic()
+    while [q for q in pids if _alive(q)] and time.monotonic() - t0 < 2.0:
+        time.sleep(0.05)
+    assert not [q for q in pids if _alive(q)], "a node outlived its launcher by 2 s"
+    bag = tmp_path / "bags" / "killed"
+    r = subprocess.run([str(ROOT / ".venv/bin/marsis"), "summary", str(bag)], capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    steps = int(re.search(r"simulated, (\d+) steps", r.stdout).group(1))
+    assert steps > 10
+    assert (bag / "metadata.yaml").is_file()

@@ -18,6 +18,7 @@ when a disturbance node does). The launcher
 from __future__ import annotations
 
 import copy
+import ctypes
 import fcntl
 import os
 import signal
@@ -311,7 +312,8 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             logs[name] = open(launch_dir / f"{name}.log", "wb")
             procs[name] = subprocess.Popen(spec.command + _ros_args(spec, pf), env=env,
                                            stdout=logs[name], stderr=subprocess.STDOUT,
-                                           stdin=subprocess.DEVNULL, start_new_session=True)
+                                           stdin=subprocess.DEVNULL, start_new_session=True,
+                                           preexec_fn=_die_with_launcher(os.getpid()))
             say(f"started {name} (pid {procs[name].pid})")
         say(f"ROS_DOMAIN_ID={dom}, {sc.mode}, {sc.duration_s} s at {sc.step_s} s steps, bag {bag_dir}")
         while True:
@@ -358,6 +360,19 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
                 say(f"--- last lines of {n}.log ---\n" + "\n".join(tail))
         say(f"ERROR: {message}; bag kept at {bag_dir}")
     return RunResult(code, bag_dir, message, time.monotonic() - t0)
+
+
+def _die_with_launcher(parent_pid: int):
+    """A ``preexec_fn``: the node gets SIGINT (its clean stop: the recorder closes its bag) when
+    the launcher dies, even by SIGKILL (Linux ``prctl(PR_SET_PDEATHSIG)``)."""
+    def setup():
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGINT))     # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            return
+        if os.getppid() != parent_pid:        # the launcher died before the call took effect
+            os._exit(1)
+    return setup
 
 
 def _stop(p: subprocess.Popen, timeout_s: float = 10.0) -> None:
