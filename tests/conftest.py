@@ -47,3 +47,13 @@ def plant_p():
 @pytest.fixture
 def adcs_p():
     return adcs_params()
+
+
+def marsis_cli(*args, timeout=120):
+    """``python -m marsis_sim.cli ARGS`` on the package the tests import (src/, or a mutated copy)."""
+    import subprocess
+    import marsis_sim
+    pkg = str(Path(marsis_sim.__file__).resolve().parents[1])
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([pkg, os.environ.get("PYTHONPATH", "")]))
+    return subprocess.run([sys.executable, "-m", "marsis_sim.cli", *args], capture_output=True,
+                          text=True, timeout=timeout, cwd=ROOT, env=env)

@@ -1,22 +1,15 @@
 """Every bag reader takes a bag directory or a bare .mcap and fails with one line (issue #7,
 point 4); an unclosed bag is recovered by the next command and flagged as incomplete."""
-import os
 import struct
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
-from conftest import ROOT
+from conftest import marsis_cli
 
 
 def marsis(*args):
-    import marsis_sim
-    pkg = str(Path(marsis_sim.__file__).resolve().parents[1])
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([pkg, os.environ.get("PYTHONPATH", "")]))
-    return subprocess.run([sys.executable, "-m", "marsis_sim.cli", *args], capture_output=True,
-                          text=True, timeout=120, cwd=ROOT, env=env)
+    return marsis_cli(*args)
 
 
 def string_cdr(text: str) -> bytes:

@@ -9,9 +9,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from conftest import CONFIG, ROOT
+from conftest import CONFIG, ROOT, marsis_cli
 
-MARSIS = [sys.executable, "-m", "marsis_sim.cli"]
 
 
 def short_scenario(tmp_path: Path, duration_s=0.5) -> Path:
@@ -27,10 +26,7 @@ def short_scenario(tmp_path: Path, duration_s=0.5) -> Path:
 
 
 def marsis(*args):
-    import marsis_sim
-    pkg = str(Path(marsis_sim.__file__).resolve().parents[1])       # what the tests import
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([pkg, os.environ.get("PYTHONPATH", "")]))
-    return subprocess.run([*MARSIS, *args], capture_output=True, text=True, timeout=120, cwd=ROOT, env=env)
+    return marsis_cli(*args)
 
 
 def test_explicit_domain_id_out_of_range_is_one_line_and_writes_nothing(tmp_path):
