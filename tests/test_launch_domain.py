@@ -109,3 +109,23 @@ def test_scenario_keys_and_duration_are_checked_before_anything_runs(tmp_path, e
     with pytest.raises(ParameterError, match=message):
         Scenario.load(f, tmp_path / "bags")
     assert not (tmp_path / "bags").exists()
+
+
+@pytest.mark.integration
+def test_progress_lines_while_stepping_and_quiet_silences_them(tmp_path):
+    """Not on a terminal, `marsis launch` prints a plain progress line each time the plant
+    reports (every loop.progress_period_s of wall time): step, simulated time, rate, time
+    left; `--quiet` prints none and still the summary."""
+    f = short_scenario(tmp_path, duration_s=3.0)
+    sc = yaml.safe_load(f.read_text())
+    sc["nodes"]["plant"]["overrides"] = {"loop": {"progress_period_s": 0.1}}
+    f.write_text(yaml.safe_dump(sc))
+    r = marsis("launch", str(f), "--out", str(tmp_path / "a"))
+    assert r.returncode == 0, r.stderr
+    lines = [ln for ln in r.stdout.splitlines() if re.match(r"\[marsis launch\] step \d+/300 ", ln)]
+    assert len(lines) >= 2, r.stdout
+    assert re.search(r"t=[\d.]+ s  \d+ steps/s  \d+ s left", lines[0])
+    assert "MARSIS run summary" in r.stdout
+    q = marsis("launch", str(f), "--out", str(tmp_path / "b"), "--quiet")
+    assert q.returncode == 0 and "/300 " not in q.stdout
+    assert "MARSIS run summary" in q.stdout

@@ -1,6 +1,6 @@
 """The ``marsis`` command: front door of the MARSIS workspace.
 
-    marsis launch SCENARIO.yaml [--out DIR] [--domain-id N]   run a scenario, print a summary
+    marsis launch SCENARIO.yaml [--out DIR] [--domain-id N] [--quiet]   run a scenario, print a summary
     marsis summary BAG_DIR                                     summary of a recorded bag
     marsis modes [--json FILE] [--params FILE]                 boom and vehicle modes beside Tables 1-4
     marsis calibrate [--set S] [--out FILE]                    fit the booms to Table 2
@@ -18,7 +18,7 @@ def cmd_launch(a) -> int:
     from .bag.summary import summarize
     from .launch import Scenario, run_scenario
     sc = Scenario.load(a.scenario, a.out)
-    res = run_scenario(sc, a.domain_id)
+    res = run_scenario(sc, a.domain_id, show_progress=not a.quiet)
     if res.code == 0 and "recorder" not in sc.nodes:
         print(f"run complete; no recorder in this scenario, so no bag to summarise "
               f"(node logs in {res.bag_dir / 'launch'})")
@@ -57,6 +57,7 @@ def main(argv=None) -> int:
     p.add_argument("scenario")
     p.add_argument("--out", help="directory for the bag (default: the scenario's out_dir)")
     p.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID (default: a free one)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines while the run steps")
     p.set_defaults(fn=cmd_launch)
     p = sub.add_parser("summary", help="print the summary of a recorded bag")
     p.add_argument("bag")

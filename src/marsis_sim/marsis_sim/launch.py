@@ -21,6 +21,7 @@ import copy
 import ctypes
 import fcntl
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -264,8 +265,9 @@ def _ros_args(spec: NodeSpec, run_params: Path) -> list[str]:
 
 
 def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False,
-                 bag_name: str | None = None) -> RunResult:
-    """Run ``sc`` to the end; returns the exit code and the bag directory."""
+                 bag_name: str | None = None, show_progress: bool = True) -> RunResult:
+    """Run ``sc`` to the end; returns the exit code and the bag directory. ``quiet``: no
+    output at all; ``show_progress=False``: no progress lines (``marsis launch --quiet``)."""
     dom, lock = acquire_domain_id(domain_id if domain_id is not None else sc.domain_id)
     try:                     # nothing is written before the id is ours
         sc.out_dir.mkdir(parents=True, exist_ok=True)
@@ -300,6 +302,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     t0 = time.monotonic()
     code, message = 0, ""
     previous = _set_stop_handlers(_raise_interrupted)
+    progress = None
     try:
         for name in order:
             spec = sc.nodes[name]
@@ -316,8 +319,10 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
                                            preexec_fn=_die_with_launcher(os.getpid()))
             say(f"started {name} (pid {procs[name].pid})")
         say(f"ROS_DOMAIN_ID={dom}, {sc.mode}, {sc.duration_s} s at {sc.step_s} s steps, bag {bag_dir}")
+        progress = _Progress(launch_dir / "plant.log", quiet or not show_progress)
         while True:
             time.sleep(0.05)
+            progress.poll()
             rc = procs["plant"].poll()
             if rc is not None:
                 if rc != 0:
@@ -337,6 +342,8 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     finally:
         # the shutdown runs to its end: a second Ctrl-C must not leave the recorder unclosed
         _set_stop_handlers(signal.SIG_IGN)
+        if progress is not None:
+            progress.done()
         try:
             stop_order = [n for n in procs if n != "recorder"] + (["recorder"] if "recorder" in procs else [])
             for name in stop_order:
@@ -360,6 +367,50 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
                 say(f"--- last lines of {n}.log ---\n" + "\n".join(tail))
         say(f"ERROR: {message}; bag kept at {bag_dir}")
     return RunResult(code, bag_dir, message, time.monotonic() - t0)
+
+
+class _Progress:
+    """The plant's progress lines (``progress: step k/N, ...``, every ``loop.progress_period_s``
+    of wall time) shown while a run steps: one live line on a terminal, a plain line each
+    otherwise, nothing when quiet."""
+
+    PATTERN = re.compile(r"progress: step (\d+)/(\d+), t=([\d.]+) s, (\d+) steps/s(.*)$")
+
+    def __init__(self, log: Path, quiet: bool):
+        self.log, self.quiet, self.pos, self.live = log, quiet, 0, False
+        self.tty = sys.stdout.isatty()
+        self.next_check = 0.0
+
+    def poll(self) -> None:
+        now = time.monotonic()
+        if self.quiet or now < self.next_check:
+            return
+        self.next_check = now + 0.25
+        try:
+            with open(self.log, "rb") as fh:
+                fh.seek(self.pos)
+                chunk = fh.read()
+        except OSError:
+            return
+        cut = chunk.rfind(b"\n") + 1
+        self.pos += cut
+        for line in chunk[:cut].decode(errors="replace").splitlines():
+            m = self.PATTERN.search(line)
+            if m:
+                k, n, t, rate, rest = int(m[1]), int(m[2]), m[3], int(m[4]), m[5]
+                left = (n - k) / max(rate, 1)
+                text = (f"[marsis launch] step {k}/{n}  t={t} s  {rate} steps/s  "
+                        f"{left:.0f} s left{rest.replace(', real-time', '; real time:')}")
+                if self.tty:
+                    print("\r" + text.ljust(78), end="", flush=True)
+                    self.live = True
+                else:
+                    print(text, flush=True)
+
+    def done(self) -> None:
+        if self.live:
+            print(flush=True)
+            self.live = False
 
 
 def _die_with_launcher(parent_pid: int):

@@ -85,6 +85,8 @@ class PlantNode(Node):
         self.wait_since = time.monotonic()
         self.stats = {"late": 0, "missing": 0, "stale": 0}
         self.wall_start = None
+        self.progress_period_s = require(p, "loop.progress_period_s", 0.05, 3600.0, default=2.0)
+        self.last_progress = 0.0
         self.wheel_names = list(self.model.wheel_names)
         self.create_timer(0.02, self.on_watchdog)
         self.rt_timer = None
@@ -168,6 +170,14 @@ class PlantNode(Node):
         self.model.step(self.dt, u, d_wheels, d_external)
         self.k += 1
         self.publish_state()
+        now = time.monotonic()
+        if now - self.last_progress >= self.progress_period_s:
+            self.last_progress = now
+            wall = now - self.wall_start
+            lag = f", real-time late={self.stats['late']} missing={self.stats['missing']}" \
+                if self.mode == "realtime" else ""
+            self.get_logger().info(f"progress: step {self.k}/{self.n_steps}, t={self.k * self.dt:.1f} s, "
+                                   f"{self.k / max(wall, 1e-9):.0f} steps/s{lag}")
 
     def reject(self, exc: Exception) -> None:
         self.get_logger().error(f"rejected input, stopping the run: {exc}")
