@@ -129,3 +129,20 @@ def test_progress_lines_while_stepping_and_quiet_silences_them(tmp_path):
     q = marsis("launch", str(f), "--out", str(tmp_path / "b"), "--quiet")
     assert q.returncode == 0 and "/300 " not in q.stdout
     assert "MARSIS run summary" in q.stdout
+
+
+@pytest.mark.integration
+def test_a_waiting_plant_says_what_it_waits_for(tmp_path):
+    """A scenario that requires a command but runs no controller: before its start timeout the
+    plant says, every 2 s, what its start gate waits for, and the launcher shows it; the run
+    then fails naming it."""
+    f = short_scenario(tmp_path)
+    sc = yaml.safe_load(f.read_text())
+    del sc["nodes"]["adcs"]
+    sc["required_inputs"] = ["command", "disturbance"]
+    sc["nodes"]["plant"]["overrides"] = {"loop": {"start_timeout_s": 5.0}}
+    f.write_text(yaml.safe_dump(sc))
+    r = marsis("launch", str(f), "--out", str(tmp_path / "bags"))
+    assert r.returncode == 1
+    assert "[marsis launch] plant waiting: no publisher on /marsis/wheel_cmd" in r.stdout, r.stdout
+    assert "node 'plant' exited with status 3" in r.stdout

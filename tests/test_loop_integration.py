@@ -170,7 +170,7 @@ def test_dead_node_stops_the_run_and_keeps_the_bag(tmp_path):
     from marsis_sim.bag.reader import decoded
     res = launch(scenario(tmp_path, "dies", adcs=False, controller=["--after", "30", "--then", "exit"]), tmp_path)
     assert res.code != 0
-    assert "node 'controller' died with exit status 7" in res.message
+    assert "node 'controller' exited with status 7 before the end of the run" in res.message
     att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
     assert [m.step for m in att] == list(range(31))
 
@@ -368,7 +368,7 @@ def test_killed_recorder_loses_only_its_last_chunk(tmp_path):
     th.start()
     res = run_scenario(Scenario.load(f, bag_root), quiet=True)
     th.join()
-    assert res.code != 0 and "node 'recorder' died with exit status -9" in res.message
+    assert res.code != 0 and "node 'recorder' was killed by SIGKILL" in res.message
     meta = metadata(res.bag_dir)
     assert (res.bag_dir / "killrec_0.mcap.damaged").is_file()
     att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]

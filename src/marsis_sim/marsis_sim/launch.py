@@ -326,12 +326,12 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             rc = procs["plant"].poll()
             if rc is not None:
                 if rc != 0:
-                    code, message = 1, f"node 'plant' exited with status {rc}"
+                    code, message = 1, f"node 'plant' {_exit_words(rc)}"
                 break
             dead = [(n, p.returncode) for n, p in procs.items() if n != "plant" and p.poll() is not None]
             if dead:
                 n, rc = dead[0]
-                code, message = 1, f"node '{n}' died with exit status {rc} before the end of the run"
+                code, message = 1, f"node '{n}' {_exit_words(rc)} before the end of the run"
                 break
             if time.monotonic() - t0 > sc.wall_timeout_s:
                 code, message = 1, f"run exceeded wall_timeout_s = {sc.wall_timeout_s} s"
@@ -369,6 +369,16 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     return RunResult(code, bag_dir, message, time.monotonic() - t0)
 
 
+def _exit_words(rc: int) -> str:
+    """A node's exit in words: ``exited with status 2``, ``was killed by SIGKILL``."""
+    if rc < 0:
+        try:
+            return f"was killed by {signal.Signals(-rc).name}"
+        except ValueError:
+            return f"was killed by signal {-rc}"
+    return f"exited with status {rc}"
+
+
 class _Progress:
     """The plant's progress lines (``progress: step k/N, ...``, every ``loop.progress_period_s``
     of wall time) shown while a run steps: one live line on a terminal, a plain line each
@@ -395,6 +405,10 @@ class _Progress:
         cut = chunk.rfind(b"\n") + 1
         self.pos += cut
         for line in chunk[:cut].decode(errors="replace").splitlines():
+            w = re.search(r"waiting: (.*)$", line)
+            if w:
+                self.done()
+                print(f"[marsis launch] plant waiting: {w[1]}", flush=True)
             m = self.PATTERN.search(line)
             if m:
                 k, n, t, rate, rest = int(m[1]), int(m[2]), m[3], int(m[4]), m[5]

@@ -87,6 +87,7 @@ class PlantNode(Node):
         self.wall_start = None
         self.progress_period_s = require(p, "loop.progress_period_s", 0.05, 3600.0, default=2.0)
         self.last_progress = 0.0
+        self.last_wait_note = 0.0
         self.wheel_names = list(self.model.wheel_names)
         self.create_timer(0.02, self.on_watchdog)
         self.rt_timer = None
@@ -270,6 +271,10 @@ class PlantNode(Node):
                     self.start()
             else:
                 self.gate_since = None
+                if now - self.last_wait_note >= 2.0 and now - self.t_created >= 2.0:
+                    self.last_wait_note = now          # say what it waits for, every 2 s
+                    self.get_logger().info(f"waiting: {blocker} ({now - self.t_created:.0f} s of "
+                                           f"loop.start_timeout_s = {self.start_timeout_s:g} s)")
                 if now - self.t_created > self.start_timeout_s:
                     self.get_logger().error(
                         f"start gate not open after {self.start_timeout_s} s: {blocker}")
