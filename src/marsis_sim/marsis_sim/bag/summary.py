@@ -20,6 +20,7 @@ class RunSummary:
     peak_wheel_momentum_nms: float
     peak_wheel_name: str
     incomplete: str = ""          # why the bag is not the whole run ("" when it is)
+    loop: str = ""                # the plant's stepping statistics, from the run's launch log
 
     def text(self) -> str:
         e = self.peak_error_deg
@@ -30,6 +31,7 @@ class RunSummary:
             *(f"    {ax:<5}: {e[ax]:.6f} deg  ({e[ax] * 3600:.2f} arcsec)" for ax in ("roll", "pitch", "yaw")),
             f"  peak wheel momentum: {self.peak_wheel_momentum_nms:.4f} N m s ({self.peak_wheel_name} wheel)",
             f"  bag             : {self.bag}",
+            *([f"  stepping        : {self.loop}"] if self.loop else []),
             *([f"  INCOMPLETE      : {self.incomplete}"] if self.incomplete else []),
         ])
 
@@ -57,4 +59,22 @@ def summarize(bag_dir: str | Path) -> RunSummary:
     names = list(msgs[WHL][0].wheel_names) if msgs.get(WHL) else ["-"]
     return RunSummary(Path(bag_dir), float(t[-1] - t[0]), len(att) - 1,
                       {"roll": peak[0], "pitch": peak[1], "yaw": peak[2]},
-                      float(np.max(np.abs(h))), names[i] if i < len(names) else str(i), incomplete)
+                      float(np.max(np.abs(h))), names[i] if i < len(names) else str(i), incomplete,
+                      _loop_stats(Path(bag_dir)))
+
+
+def _loop_stats(bag: Path) -> str:
+    """``1000 steps in 2.1 s wall (476 steps/s); late 0, missing 0, stale 0`` from the plant's
+    log in the bag's ``launch/`` directory (real-time runs count late and missing commands)."""
+    import re
+    log = (bag if bag.is_dir() else bag.parent) / "launch" / "plant.log"
+    try:
+        text = log.read_text(errors="replace")
+    except OSError:
+        return ""
+    m = re.search(r"run complete: (\d+) steps, [\d.]+ s simulated in ([\d.]+) s wall \((\d+) steps/s\); "
+                  r"late=(\d+) missing=(\d+) stale=(\d+)", text)
+    if not m:
+        return ""
+    return (f"{m[1]} steps in {float(m[2]):.2f} s wall ({m[3]} steps/s); late {m[4]}, missing {m[5]}, "
+            f"stale {m[6]}")
