@@ -148,3 +148,14 @@ def test_a_waiting_plant_says_what_it_waits_for(tmp_path):
     assert r.returncode == 1
     assert "[marsis launch] plant waiting: no publisher on /marsis/wheel_cmd" in r.stdout, r.stdout
     assert "node 'plant' exited with status 3" in r.stdout
+
+
+def test_marsis_check_runs_the_pre_flight_alone(tmp_path):
+    ok = marsis("check", str(ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml"))
+    assert ok.returncode == 0 and "ok: paper_closed_loop_flex_2pct, 1000 steps of 0.1 s" in ok.stdout
+    f = tmp_path / "bad.yaml"
+    f.write_text((ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text()
+                 .replace("step_s: 0.1", "stepp_s: 0.1"))
+    bad = marsis("check", str(f))
+    assert bad.returncode == 2 and "did you mean 'step_s'?" in bad.stderr
+    assert len(bad.stderr.strip().splitlines()) == 1

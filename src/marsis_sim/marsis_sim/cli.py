@@ -1,6 +1,7 @@
 """The ``marsis`` command: front door of the MARSIS workspace.
 
     marsis launch SCENARIO.yaml [--out DIR] [--domain-id N] [--quiet]   run a scenario, print a summary
+    marsis check SCENARIO.yaml                                 its pre-flight check alone
     marsis summary BAG_DIR                                     summary of a recorded bag
     marsis modes [--json FILE] [--params FILE]                 boom and vehicle modes beside Tables 1-4
     marsis calibrate [--set S] [--out FILE]                    fit the booms to Table 2
@@ -26,6 +27,15 @@ def cmd_launch(a) -> int:
         print(summarize(res.bag_dir).text())
         print(f"  wall time       : {res.wall_s:.2f} s")
     return res.code
+
+
+def cmd_check(a) -> int:
+    from .launch import Scenario
+    sc = Scenario.load(a.scenario)
+    nodes = ", ".join(f"{n} ({len(spec.params)} files)" for n, spec in sc.nodes.items())
+    print(f"{a.scenario}: ok: {sc.name}, {round(sc.duration_s / sc.step_s)} steps of {sc.step_s} s, "
+          f"{sc.mode}; nodes {nodes}")
+    return 0
 
 
 def cmd_summary(a) -> int:
@@ -59,6 +69,9 @@ def main(argv=None) -> int:
     p.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID (default: a free one)")
     p.add_argument("--quiet", action="store_true", help="no progress lines while the run steps")
     p.set_defaults(fn=cmd_launch)
+    p = sub.add_parser("check", help="pre-flight check of a scenario (keys, duration, files) without running it")
+    p.add_argument("scenario")
+    p.set_defaults(fn=cmd_check)
     p = sub.add_parser("summary", help="print the summary of a recorded bag")
     p.add_argument("bag")
     p.set_defaults(fn=cmd_summary)
