@@ -56,3 +56,29 @@ def test_reader_takes_a_directory_a_bare_mcap_and_a_directory_without_metadata(t
     (d / "metadata.yaml").unlink()
     c = decoded(d)["/chatter"]
     assert [m.data for m in a] == [m.data for m in b] == [m.data for m in c] == [f"hello {k}" for k in range(10)]
+
+
+def test_types_without_a_msg_file_fall_back_as_rosbag2_does(tmp_path):
+    """rosbag2 Jazzy stores the ``.idl`` (``ros2idl``) when a type has no ``.msg``, and an empty
+    definition with an empty encoding when it has neither (a service event type, an unknown
+    package), and goes on recording; the recorder used to raise FileNotFoundError."""
+    from mcap.reader import make_reader
+    from marsis_sim.bag.msgdefs import schema_for
+    from marsis_sim.bag.writer import BagWriter
+    enc, text = schema_for("std_srvs/srv/Empty")
+    assert enc == "ros2idl" and text.startswith("=" * 80 + "\nIDL: std_srvs/srv/Empty\n") and "module std_srvs" in text
+    assert schema_for("std_srvs/srv/Empty_Event") == ("", "")
+    assert schema_for("no_such_pkg/msg/Thing") == ("", "")
+    assert schema_for("std_msgs/msg/String")[0] == "ros2msg"
+    w = BagWriter(tmp_path / "b")
+    for topic, typ in (("/svc", "std_srvs/srv/Empty_Event"), ("/odd", "no_such_pkg/action/Thing_Feedback"),
+                       ("/chatter", "std_msgs/msg/String")):
+        w.add_topic(topic, typ, [])
+        w.write(topic, string_cdr("x"), 5)
+    w.close()
+    with open(tmp_path / "b" / "b_0.mcap", "rb") as f:
+        summary = make_reader(f).get_summary()
+    schemas = {s.name: s for s in summary.schemas.values()}
+    assert schemas["std_srvs/srv/Empty_Event"].encoding == "" and schemas["std_srvs/srv/Empty_Event"].data == b""
+    assert schemas["std_msgs/msg/String"].encoding == "ros2msg"
+    assert sum(summary.statistics.channel_message_counts.values()) == 3

@@ -15,7 +15,7 @@ import re
 from functools import lru_cache
 from pathlib import Path
 
-_TYPENAME = re.compile(r"^([a-zA-Z][a-zA-Z0-9_]*)/((?:msg|srv)/)?([a-zA-Z][a-zA-Z0-9_]*)$")
+_TYPENAME = re.compile(r"^([a-zA-Z][a-zA-Z0-9_]*)/((?:msg|srv|action)/)?([a-zA-Z][a-zA-Z0-9_]*)$")
 _FIELD_TYPE = re.compile(r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+")
 _PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
                "int32", "uint32", "int64", "uint64", "string"}
@@ -74,13 +74,31 @@ def full_definition(type_name: str) -> str:
 
 def type_hash(type_name: str) -> str:
     """RIHS01 type-description hash of ``type_name`` ('' if the package ships none)."""
-    pkg, ns, name = _split(type_name)
     try:
+        pkg, ns, name = _split(type_name)
         data = json.loads(_share_file(pkg, f"{ns}/{name}.json").read_text())
-    except FileNotFoundError:
+    except (FileNotFoundError, ValueError):
         return ""
     full = f"{pkg}/{ns}/{name}"
     for entry in data.get("type_hashes", []):
         if entry.get("type_name") == full:
             return entry["hash_string"]
     return ""
+
+
+def schema_for(type_name: str) -> tuple[str, str]:
+    """``(encoding, text)`` of the schema rosbag2 Jazzy stores for ``type_name``: the
+    ``ros2msg`` text when the ``.msg`` files are found; else the type's ``.idl`` as ``ros2idl``
+    (its root definition behind the ``IDL:`` delimiter; included IDL files are not followed
+    here); else an empty definition with an empty encoding, which rosbag2 writes
+    (``MessageDefinition::empty_message_definition_for``) and goes on recording."""
+    try:
+        return "ros2msg", full_definition(type_name)
+    except (FileNotFoundError, ValueError, RecursionError):
+        pass
+    try:
+        pkg, ns, name = _split(type_name)
+        idl = _share_file(pkg, f"{ns}/{name}.idl").read_text()
+        return "ros2idl", DELIMITER + f"IDL: {pkg}/{ns}/{name}\n" + idl
+    except (FileNotFoundError, ValueError):
+        return "", ""

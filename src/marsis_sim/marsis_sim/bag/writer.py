@@ -15,7 +15,7 @@ from pathlib import Path
 import yaml
 from mcap.writer import CompressionType, Writer
 
-from .msgdefs import full_definition, type_hash
+from .msgdefs import schema_for, type_hash
 
 INFINITE = {"sec": 9223372036, "nsec": 854775807}
 
@@ -61,8 +61,9 @@ class BagWriter:
         if name in self.topics:
             return
         if type_name not in self._schemas:
-            self._schemas[type_name] = self._w.register_schema(
-                name=type_name, encoding="ros2msg", data=full_definition(type_name).encode())
+            encoding, text = schema_for(type_name)
+            self._schemas[type_name] = self._w.register_schema(name=type_name, encoding=encoding,
+                                                               data=text.encode())
         qos_yaml = yaml.safe_dump(offered_qos, sort_keys=False, default_flow_style=False) if offered_qos else ""
         h = type_hash(type_name)
         cid = self._w.register_channel(topic=name, message_encoding="cdr",
