@@ -45,7 +45,9 @@ def pingpong(n: int = 5000) -> float:
     return float(re.search(r"PINGPONG ([\d.]+)", out).group(1))
 
 
-def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_flex_2pct") -> tuple[float, int]:
+def loop(step_s: float, duration_s: float,
+         scenario: str = "paper_closed_loop_flex_2pct") -> tuple[float, float, float]:
+    from marsis_sim.bag.summary import loop_stats
     from marsis_sim.launch import Scenario, run_scenario
     sc = yaml.safe_load((ROOT / f"ros_ws/scenarios/{scenario}.yaml").read_text())
     sc.update(name=f"bench_{int(round(1 / step_s))}hz", step_s=step_s, duration_s=duration_s,
@@ -56,10 +58,8 @@ def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_fl
         res = run_scenario(Scenario.load(f, Path(tmp) / "bags"), quiet=True)
         if res.code:
             raise SystemExit(f"benchmark run failed: {res.message}")
-        log = (res.bag_dir / "launch" / "plant.log").read_text()
-    m = re.search(r"run complete: (\d+) steps, ([\d.]+) s simulated in ([\d.]+) s wall", log)
-    steps, sim, wall = int(m.group(1)), float(m.group(2)), float(m.group(3))
-    return sim / wall, steps / wall, res.wall_s - wall
+        st = loop_stats(res.bag_dir)
+    return st.simulated_s / st.wall_s, st.steps / st.wall_s, res.wall_s - st.wall_s
 
 
 def library_costs() -> dict:

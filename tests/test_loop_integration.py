@@ -315,10 +315,9 @@ def test_realtime_mode_paces_to_the_wall_clock(tmp_path):
     from marsis_sim.bag.reader import decoded
     res = launch(scenario(tmp_path, "rt", mode="realtime"), tmp_path)
     assert res.code == 0, res.message
-    log = (res.bag_dir / "launch" / "plant.log").read_text()
-    import re
-    m = re.search(r"run complete: (\d+) steps, ([\d.]+) s simulated in ([\d.]+) s wall.*late=(\d+) missing=(\d+)", log)
-    steps, sim, wall, late, missing = int(m[1]), float(m[2]), float(m[3]), int(m[4]), int(m[5])
+    from marsis_sim.bag.summary import loop_stats
+    st = loop_stats(res.bag_dir)
+    steps, sim, wall, late, missing = st.steps, st.simulated_s, st.wall_s, st.late, st.missing
     # paced to the wall clock: never faster than real time (lock-step runs this in ~0.4 s)
     assert steps == N and sim - 2 * DT <= wall < 2.0 * sim
     assert late + missing < N                                     # counted, and mostly on time

@@ -134,10 +134,10 @@ mutations:
     replace: "om + np.array((n * r20, n * r21, n * r22))"
     checks: the body rate relative to LVLH is zero at nadir hold
   - id: outputs_pitch_sign
-    file: src/marsis_sim/marsis_sim/physics/plant_model.py
-    find: "pitch = math.atan2(-2 * (qx * qy - qz * qw)"
-    replace: "pitch = math.atan2(2 * (qx * qy - qz * qw)"
-    checks: Euler angles of the published attitude (Z-X-Y) against the frames library
+    file: src/marsis_sim/marsis_sim/physics/frames.py
+    find: "pitch = math.atan2(-2 * (x * y - z * w)"
+    replace: "pitch = math.atan2(2 * (x * y - z * w)"
+    checks: the Z-X-Y Euler angles the plant publishes (frames.euler_zxy) against their construction
   - id: initial_attitude_order
     file: src/marsis_sim/marsis_sim/physics/plant_model.py
     find: "q_mb = qmul(orb.q_mci_to_lvlh, q_lb)"
@@ -176,8 +176,8 @@ mutations:
     checks: a motor torque u applies -u a to the bus; the closed loop against the linear loop
   - id: allocation_momentum_bound
     file: src/marsis_adcs/marsis_adcs/allocation.py
-    find: "m_hi = np.maximum((h_max - h) / dt_s, 0.0)"
-    replace: "m_hi = np.maximum((h_max + h) / dt_s, 0.0)"
+    find: "hi = [min(t_max, max((h_max - x) / dt_s, 0.0)) for x in hw]"
+    replace: "hi = [min(t_max, max((h_max + x) / dt_s, 0.0)) for x in hw]"
     checks: allocation keeps every wheel within its momentum limit
   # ---- nodes and recorder (integration tests) -------------------------------------------
   - id: plant_files_command_under_own_step

@@ -71,17 +71,16 @@ def allocate(cfg: WheelConfig, tau_body_nm: np.ndarray, wheel_momentum_nms: np.n
     if not dt_s > 0:
         raise ValueError(f"dt_s must be > 0, got {dt_s}")
     # bounds: torque limit intersected with what keeps |h| <= h_max after dt
+    # (in Python floats: a few wheels cost less so than as arrays)
     t_max, h_max = cfg.max_torque_nm, cfg.max_momentum_nms
+    hw = h.tolist()
+    lo = [max(-t_max, min((-h_max - x) / dt_s, 0.0)) for x in hw]
+    hi = [min(t_max, max((h_max - x) / dt_s, 0.0)) for x in hw]
     u = -(cfg.pinv @ tau)
-    if all(max(-t_max, min((-h_max - hi) / dt_s, 0.0)) <= ui <= min(t_max, max((h_max - hi) / dt_s, 0.0))
-           for ui, hi in zip(u.tolist(), h.tolist())):
+    if all(a <= ui <= b for a, ui, b in zip(lo, u.tolist(), hi)):
         none = np.zeros(n, dtype=bool)          # the usual case: no limit is touched
         return Allocation(u, -A @ u, none, none.copy())
-    t_lo = np.full(n, -t_max)
-    t_hi = np.full(n, t_max)
-    m_lo = np.minimum((-h_max - h) / dt_s, 0.0)
-    m_hi = np.maximum((h_max - h) / dt_s, 0.0)
-    lo, hi = np.maximum(t_lo, m_lo), np.minimum(t_hi, m_hi)
+    lo, hi = np.array(lo), np.array(hi)
     u = np.zeros(n)
     free = np.ones(n, dtype=bool)
     for _ in range(n):
@@ -97,6 +96,6 @@ def allocate(cfg: WheelConfig, tau_body_nm: np.ndarray, wheel_momentum_nms: np.n
     u = np.clip(u, lo, hi)
     at_lo, at_hi = np.isclose(u, lo, rtol=0, atol=1e-12), np.isclose(u, hi, rtol=0, atol=1e-12)
     bound = (at_lo | at_hi) & ~free
-    torque_lim = bound & ((at_lo & (lo == t_lo)) | (at_hi & (hi == t_hi)))
+    torque_lim = bound & ((at_lo & (lo == -t_max)) | (at_hi & (hi == t_max)))
     mom_lim = bound & ~torque_lim
     return Allocation(u, -A @ u, torque_lim, mom_lim)

@@ -51,6 +51,7 @@ class NodeSpec:
     overrides: dict = field(default_factory=dict)
 
 
+DOMAIN_IDS = (0, 101)           # the range ROS 2 recommends on Linux (Fast DDS ports)
 SCENARIO_KEYS = ("name", "duration_s", "step_s", "mode", "out_dir", "params_dir", "nodes",
                  "required_inputs", "domain_id", "wall_timeout_s")
 NODE_KEYS = ("params", "overrides", "command")
@@ -153,10 +154,7 @@ class Scenario:
         return cls(require(d, "name", kind=str), duration,
                    step, mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
-                   None if dom is None else int(require(d, "domain_id", 0, 101, kind=int)), req)
-
-
-DOMAIN_IDS = (0, 101)           # the range ROS 2 recommends on Linux (Fast DDS ports)
+                   None if dom is None else int(require(d, "domain_id", *DOMAIN_IDS, kind=int)), req)
 
 
 class DomainLock:
@@ -385,6 +383,7 @@ class _Progress:
     otherwise, nothing when quiet."""
 
     PATTERN = re.compile(r"progress: step (\d+)/(\d+), t=([\d.]+) s, (\d+) steps/s(.*)$")
+    WAITING = re.compile(r"waiting: (.*)$")
 
     def __init__(self, log: Path, quiet: bool):
         self.log, self.quiet, self.pos, self.live = log, quiet, 0, False
@@ -405,7 +404,7 @@ class _Progress:
         cut = chunk.rfind(b"\n") + 1
         self.pos += cut
         for line in chunk[:cut].decode(errors="replace").splitlines():
-            w = re.search(r"waiting: (.*)$", line)
+            w = self.WAITING.search(line)
             if w:
                 self.done()
                 print(f"[marsis launch] plant waiting: {w[1]}", flush=True)

@@ -1,6 +1,7 @@
 """The short summary of a run, computed from its bag."""
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -60,21 +61,38 @@ def summarize(bag_dir: str | Path) -> RunSummary:
     return RunSummary(Path(bag_dir), float(t[-1] - t[0]), len(att) - 1,
                       {"roll": peak[0], "pitch": peak[1], "yaw": peak[2]},
                       float(np.max(np.abs(h))), names[i] if i < len(names) else str(i), incomplete,
-                      _loop_stats(Path(bag_dir)))
+                      stats.text() if (stats := loop_stats(bag_dir)) else "")
 
 
-def _loop_stats(bag: Path) -> str:
-    """``1000 steps in 2.1 s wall (476 steps/s); late 0, missing 0, stale 0`` from the plant's
-    log in the bag's ``launch/`` directory (real-time runs count late and missing commands)."""
-    import re
+@dataclass
+class LoopStats:
+    """The plant's stepping statistics, as its ``run complete`` log line states them."""
+
+    steps: int
+    simulated_s: float
+    wall_s: float             # from the first step to the last
+    steps_per_s: int
+    late: int                 # real-time runs: commands for an earlier step, missing ones
+    missing: int
+    stale: int
+
+    def text(self) -> str:
+        return (f"{self.steps} steps in {self.wall_s:.2f} s wall ({self.steps_per_s} steps/s); "
+                f"late {self.late}, missing {self.missing}, stale {self.stale}")
+
+
+_RUN_COMPLETE = re.compile(r"run complete: (\d+) steps, ([\d.]+) s simulated in ([\d.]+) s wall "
+                           r"\((\d+) steps/s\); late=(\d+) missing=(\d+) stale=(\d+)")
+
+
+def loop_stats(bag: str | Path) -> LoopStats | None:
+    """From the plant's log in the bag's ``launch/`` directory (None without one)."""
+    bag = Path(bag)
     log = (bag if bag.is_dir() else bag.parent) / "launch" / "plant.log"
     try:
-        text = log.read_text(errors="replace")
+        m = _RUN_COMPLETE.search(log.read_text(errors="replace"))
     except OSError:
-        return ""
-    m = re.search(r"run complete: (\d+) steps, [\d.]+ s simulated in ([\d.]+) s wall \((\d+) steps/s\); "
-                  r"late=(\d+) missing=(\d+) stale=(\d+)", text)
+        return None
     if not m:
-        return ""
-    return (f"{m[1]} steps in {float(m[2]):.2f} s wall ({m[3]} steps/s); late {m[4]}, missing {m[5]}, "
-            f"stale {m[6]}")
+        return None
+    return LoopStats(int(m[1]), float(m[2]), float(m[3]), int(m[4]), int(m[5]), int(m[6]), int(m[7]))

@@ -14,6 +14,8 @@ Conventions (the same everywhere in this project):
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
@@ -88,15 +90,16 @@ def axis_angle(axis: np.ndarray, angle_rad: float) -> np.ndarray:
     return np.concatenate([a * np.sin(0.5 * angle_rad), [np.cos(0.5 * angle_rad)]])
 
 
-def euler_zxy(q_lvlh_to_body: np.ndarray) -> tuple[float, float, float]:
+def euler_zxy(q_lvlh_to_body) -> tuple[float, float, float]:
     """(roll, pitch, yaw) [rad] of the intrinsic Z-X-Y sequence (pitch, then roll, then yaw).
 
-    ``R = Rz(pitch) @ Rx(roll) @ Ry(yaw)`` is the matrix of ``q_lvlh_to_body``.
+    ``R = Rz(pitch) @ Rx(roll) @ Ry(yaw)`` is the matrix of ``q_lvlh_to_body``; the entries
+    of :func:`dcm` it needs are formed in Python floats (the plant calls this every step).
     """
-    R = dcm(q_lvlh_to_body)
-    roll = float(np.arcsin(np.clip(R[2, 1], -1.0, 1.0)))
-    pitch = float(np.arctan2(-R[0, 1], R[1, 1]))
-    yaw = float(np.arctan2(-R[2, 0], R[2, 2]))
+    x, y, z, w = q_lvlh_to_body
+    roll = math.asin(min(max(2 * (y * z + x * w), -1.0), 1.0))                 # R[2, 1]
+    pitch = math.atan2(-2 * (x * y - z * w), 1 - 2 * (x * x + z * z))         # -R[0, 1], R[1, 1]
+    yaw = math.atan2(-2 * (x * z - y * w), 1 - 2 * (x * x + y * y))           # -R[2, 0], R[2, 2]
     return roll, pitch, yaw
 
 

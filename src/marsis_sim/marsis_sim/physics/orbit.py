@@ -103,9 +103,8 @@ class KeplerOrbit:
     def _solve_kepler(self, t: float) -> float:
         """Halley's iteration (third order) from Smith's starter ``M + e sin M / (1 - sin(M + e)
         + sin M)`` (for e < 0.8; from +/- pi above), in Python floats: 2-3 iterations for Mars
-        Express (e = 0.57). A correction
-        below 1e-6 leaves an error of order its cube, so the iteration stops there; the
-        residual is at round-off (tests)."""
+        Express (e = 0.57). A correction below 1e-6 leaves an error of order its cube, so the
+        iteration stops there; the residual is at round-off (tests)."""
         e = self.e
         M = (self.n * (t - self.p.t_periapsis_s) + math.pi) % (2.0 * math.pi) - math.pi
         if e < 0.8:

@@ -16,12 +16,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping
 
-import math
-
 import numpy as np
 
 from ..params import ParameterError, require, require_vector
-from .frames import dcm, from_euler_zxy, qmul
+from .frames import dcm, euler_zxy, from_euler_zxy, qmul
 from .orbit import KeplerOrbit, OrbitParams, OrbitSample, gravity_gradient_torque_q
 from .solar import SolarPressure
 from .spacecraft import RigidSpacecraft, SpacecraftParams, WheelLimitReport
@@ -96,10 +94,10 @@ class PlantModel:
         w_lvlh_b = dcm(q_lb).T @ np.array([0.0, 0.0, orb.lvlh_rate_rad_s])
         self.t = self.t0
         self.x = self.sc.initial_state(q_mb, w_lvlh_b + rate0, spd0)
+        self.x.flags.writeable = False          # outputs() hands out views of it, as after a step
         n = self.sc.n_wheels
         self.last_limits = WheelLimitReport(np.zeros(n), np.zeros(n, bool), np.zeros(n, bool))
         self._tau_dist = (0.0, 0.0, 0.0)
-        self._A = np.ascontiguousarray(self.wheels.axes_body)
         self._no_booms = ((), np.zeros((0, 3)), np.zeros(0), np.zeros(0))
 
     @property
@@ -161,12 +159,9 @@ class PlantModel:
             d * g - c * h - a * f + b * e, d * h + a * e + b * f + c * g
         if qw < 0:
             qx, qy, qz, qw = -qx, -qy, -qz, -qw
-        # third row of dcm(q_lb): LVLH z in body axes, and the Z-X-Y Euler angles
+        # third row of dcm(q_lb): LVLH z in body axes
         r20, r21, r22 = 2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)
         n = orb.lvlh_rate_rad_s
-        roll = math.asin(min(max(r21, -1.0), 1.0))
-        pitch = math.atan2(-2 * (qx * qy - qz * qw), 1 - 2 * (qx * qx + qz * qz))
-        yaw = math.atan2(-r20, r22)
         speed = self.sc.wheel_speed_rad_s(x)
         h_rel = self.wheels.spin_inertia_kgm2 * speed
         lim = self.last_limits
@@ -179,5 +174,6 @@ class PlantModel:
         # views of the state and the limit report: both are replaced, never changed in place
         return PlantOutputs(
             self.t, orb, q_mb, np.array((qx, qy, qz, qw)), om,
-            om - np.array((n * r20, n * r21, n * r22)), (roll, pitch, yaw), speed, h_rel,
-            lim.applied_nm, lim.torque_saturated, lim.momentum_saturated, self._A @ h_rel, *flex)
+            om - np.array((n * r20, n * r21, n * r22)), euler_zxy((qx, qy, qz, qw)), speed, h_rel,
+            lim.applied_nm, lim.torque_saturated, lim.momentum_saturated, self.wheels.axes_body @ h_rel,
+            *flex)

@@ -63,12 +63,10 @@ class EtdStep:
 
     h: float
     S: np.ndarray            # 18 x m: [R; R e^{Fh/2}; R e^{Fh}], one product for all three
-    RQ: np.ndarray           # 6 x 3: R (h/2) phi1(F h/2) G
-    RE2Q: np.ndarray         # 6 x 3: R e^{Fh/2} (h/2) phi1(F h/2) G
     EP: np.ndarray           # m x (m + 9): [e^{Fh} | h [phi1 - 3 phi2 + 4 phi3, 2 (phi2 - 2 phi3),
     #                          4 phi3 - phi2](F h) G]
-    RQ_rows: list = field(default_factory=list)      # RQ and RE2Q as nested lists (floats)
-    RE2Q_rows: list = field(default_factory=list)
+    RQ: list                 # 6 x 3 rows (floats): R (h/2) phi1(F h/2) G
+    RE2Q: list               # 6 x 3 rows (floats): R e^{Fh/2} (h/2) phi1(F h/2) G
 
 
 @dataclass
@@ -156,7 +154,7 @@ class FlexibleSpacecraft:
         return x[7:7 + self.N] / self.Js - self.AT @ x[4:7]
 
     def wheel_momentum_rel_nms(self, x: np.ndarray) -> np.ndarray:
-        return x[7:7 + self.N] - self.Js * (self.AT @ x[4:7])
+        return self.Js * self.wheel_speed_rad_s(x)
 
     def apply_wheel_limits(self, x: np.ndarray, u_request_nm: np.ndarray, dt: float) -> WheelLimitReport:
         return limit_wheel_torque(self.vehicle.params.wheels, self.wheel_momentum_rel_nms(x),
@@ -180,9 +178,8 @@ class FlexibleSpacecraft:
             P = h * np.hstack([p1 - 3 * p2 + 4 * p3, 2 * (p2 - 2 * p3), 4 * p3 - p2])
             Q = (h / 2) * q1
             R = np.vstack([self.Hz, np.eye(3, self.m)])
-            RQ, RE2Q = R @ Q, R @ E2 @ Q
-            s = EtdStep(h, np.vstack([R, R @ E2, R @ E]), RQ, RE2Q, np.hstack([E, P]),
-                        RQ.tolist(), RE2Q.tolist())
+            s = EtdStep(h, np.vstack([R, R @ E2, R @ E]), np.hstack([E, P]),
+                        (R @ Q).tolist(), (R @ E2 @ Q).tolist())
             self._steps = {h: s}
         return s
 
@@ -208,7 +205,7 @@ class FlexibleSpacecraft:
         u0, u1, u2 = (self.A @ u).tolist()
         g0, g1, g2 = (self.A @ hw).tolist()
         y = (s.S @ zf[:m]).tolist()
-        RQ, RE2Q = s.RQ_rows, s.RE2Q_rows
+        RQ, RE2Q = s.RQ, s.RE2Q
         hh = 0.5 * h
 
         def torque(r, k, ts, qs):
