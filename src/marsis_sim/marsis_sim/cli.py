@@ -2,7 +2,10 @@
 
     marsis launch SCENARIO.yaml [--out DIR] [--domain-id N] [--quiet]   run a scenario, print a summary
     marsis check SCENARIO.yaml                                 its pre-flight check alone
-    marsis summary BAG_DIR                                     summary of a recorded bag
+    marsis summary BAG                                         summary of a recorded bag
+    marsis info BAG                                            what ros2 bag info prints
+    marsis analyze BAG [BAG ...] [--json FILE]                 metrics of each run
+    marsis export BAG --csv DIR                                one CSV per topic
     marsis modes [--json FILE] [--params FILE]                 boom and vehicle modes beside Tables 1-4
     marsis calibrate [--set S] [--out FILE]                    fit the booms to Table 2
     marsis audit [--json FILE]                                 the paper-consistency audit
@@ -44,6 +47,22 @@ def cmd_summary(a) -> int:
     return 0
 
 
+def cmd_info(a) -> int:
+    from .bag.dataset import open_bag
+    from .bag.info import info_text
+    print(info_text(open_bag(a.bag)))
+    return 0
+
+
+def cmd_export(a) -> int:
+    from .bag.dataset import open_bag
+    from .bag.export import export_csv
+    bag = open_bag(a.bag)
+    files = export_csv(bag, a.csv, a.topics)
+    print(f"wrote {len(files)} CSV files to {a.csv}" + (f" ({bag.damage})" if bag.damage else ""))
+    return 0
+
+
 def cmd_modes(a) -> int:
     import json
     from pathlib import Path
@@ -75,6 +94,16 @@ def main(argv=None) -> int:
     p = sub.add_parser("summary", help="print the summary of a recorded bag")
     p.add_argument("bag")
     p.set_defaults(fn=cmd_summary)
+    p = sub.add_parser("info", help="files, size, duration, counts, types and QoS of a bag (as ros2 bag info)")
+    p.add_argument("bag")
+    p.set_defaults(fn=cmd_info)
+    from .analysis.analyze_cli import add_parser as add_analyze
+    add_analyze(sub)
+    p = sub.add_parser("export", help="one CSV per topic with flattened field names")
+    p.add_argument("bag")
+    p.add_argument("--csv", required=True, metavar="DIR", help="directory for the CSV files")
+    p.add_argument("--topics", nargs="+", help="only these topics (default: all)")
+    p.set_defaults(fn=cmd_export)
     from .physics.structure.report import cmd_calibrate
     p = sub.add_parser("modes", help="Table 1 and the calibrated booms' modes beside Table 2")
     p.add_argument("--json", help="also write {'dipole': [...Hz], 'monopole': [...Hz]} here")

@@ -6,10 +6,11 @@ last sample that violates the condition; ``nan`` when the run ends unsettled.
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import curve_fit
+from scipy.optimize import OptimizeWarning, curve_fit
 
 ARCSEC_RAD = np.deg2rad(1.0 / 3600.0)
 
@@ -80,8 +81,10 @@ def fit_damped_sine(t: np.ndarray, x: np.ndarray, f_guess: float | None = None) 
     best = None
     for ph in (0.0, np.pi / 2, np.pi, 3 * np.pi / 2):
         try:
-            p, _ = curve_fit(model, s, x, p0=[amp, np.log(0.05), f_guess, ph, x.mean(), 0.0],
-                             maxfev=20000)
+            with warnings.catch_warnings():     # an ill-conditioned covariance is not our concern
+                warnings.simplefilter("ignore", OptimizeWarning)
+                p, _ = curve_fit(model, s, x, p0=[amp, np.log(0.05), f_guess, ph, x.mean(), 0.0],
+                                 maxfev=20000)
         except RuntimeError:
             continue
         r = float(np.sqrt(np.mean((model(s, *p) - x) ** 2)))

@@ -79,13 +79,18 @@ class RecorderNode(Node):
                                 _NAMES["durability"].get(q.durability, "unknown")) for q in offers]
             self.bag.add_topic(topic, types[0], offered)
             self.subs[topic] = self.create_subscription(
-                message_class(types[0]), topic, lambda data, t=topic: self.on_message(t, data), qos, raw=True)
+                message_class(types[0]), topic, lambda data, info, t=topic: self.on_message(t, data, info),
+                qos, raw=True)
             changed = True
         if changed:
             self.publish_status()
 
-    def on_message(self, topic: str, data: bytes) -> None:
-        self.bag.write(topic, data, self.get_clock().now().nanoseconds)
+    def on_message(self, topic: str, data: bytes, info: dict | None = None) -> None:
+        # log time: the recorder's ROS (simulation) time at receipt; publish time: the
+        # publisher's source timestamp (system clock), as rosbag2 Jazzy's send_timestamp, so
+        # that a bag holds each command's wall-clock latency
+        now = self.get_clock().now().nanoseconds
+        self.bag.write(topic, data, now, info.get("source_timestamp", now) if info else now)
         if topic != self.status_topic:      # its own status (every 0.2 s) is not traffic to drain
             self.last_rx = time.monotonic()
         if topic == self.progress_topic:

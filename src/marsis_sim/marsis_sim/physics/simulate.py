@@ -33,6 +33,8 @@ class Trajectory:
     tip_deflection_body_m: np.ndarray     # (n+1) x booms x 3
     modal_coordinates: np.ndarray         # (n+1) x modes
     disturbance_nm: np.ndarray            # n x 3, torque on the bus over [t_k, t_k+1)
+    wheel_torque_saturated: np.ndarray    # (n+1) x N, as the wheel state message flags them
+    wheel_momentum_saturated: np.ndarray  # (n+1) x N
 
 
 def simulate(model: PlantModel, dt: float, n_steps: int, controller: Controller | None = None,
@@ -60,4 +62,5 @@ def simulate(model: PlantModel, dt: float, n_steps: int, controller: Controller 
         np.array([o.wheel_speed_rad_s for o in outs]),
         np.array([o.wheel_momentum_nms for o in outs]),
         np.array([o.boom_tip_deflection_body_m for o in outs]),
-        np.array([o.modal_coordinates for o in outs]), dist)
+        np.array([o.modal_coordinates for o in outs]), dist,
+        np.array([o.wheel_torque_saturated for o in outs]), np.array([o.wheel_momentum_saturated for o in outs]))

@@ -1,0 +1,207 @@
+"""The metrics of one run, from its bag or from an in-process trajectory (no ROS imports).
+
+Both sources become the same :class:`RunSeries`, so that a recorded run and the in-process
+simulation of the same run give the same numbers by construction of the inputs, not of the
+analysis. :func:`analyze` returns a plain dict (the JSON layout of ``marsis analyze``,
+documented in the README):
+
+    {"duration_s", "steps", "dt_s",
+     "disturbance": {"start_s", "end_s", "peak_nm"},
+     "axes":   {roll|pitch|yaw: {"peak_error_deg", "peak_error_arcsec", "settling_band_s",
+                                 "settling_p2p_s", "oscillation": {"frequency_hz", "damping",
+                                 "half_amplitude_s", "amplitude_deg", "rms_residual_deg"} | None}},
+     "wheels": {name: {"peak_speed_rpm", "peak_momentum_nms", "momentum_change_nms",
+                       "saturation_events": [{"kind", "start_s", "end_s", "duration_s", "ongoing"}]}},
+     "booms":  {name: {"peak_tip_deflection_m"}},
+     "realtime": {"command_latency_s": {"median", "p99", "max"}, "missing_commands"} | None,
+     "thresholds": {...}}
+
+Times are seconds since the start of the run; settling times are counted from the end of the
+disturbance (``nan``, written ``null`` in JSON, when the run ends unsettled).
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from ..physics.disturbance import stamp_parts
+from .metrics import ARCSEC_RAD, fit_damped_sine, settling_time, settling_time_p2p
+
+AXES = ("roll", "pitch", "yaw")
+RPM = 60.0 / (2 * np.pi)
+
+
+@dataclass(frozen=True)
+class Thresholds:
+    """What settling means, and where the oscillation fit starts."""
+
+    band_arcsec: float = 1.0             # |error| <= band about zero ("sub-arc-second")
+    p2p_deg: float = 0.002               # peak to peak over one period of the oscillation
+    fit_delay_s: float = 10.0            # the fit starts this long after the disturbance ends
+    min_amplitude_arcsec: float = 1e-3   # smaller oscillations are not fitted (None)
+
+
+@dataclass
+class RunSeries:
+    """Samples at the plant's steps (SI units; angles relative to LVLH, Z-X-Y sequence)."""
+
+    t_s: np.ndarray                          # n
+    euler_rad: np.ndarray                    # n x 3: roll, pitch, yaw
+    wheel_names: tuple
+    wheel_speed_rad_s: np.ndarray            # n x N
+    wheel_momentum_nms: np.ndarray           # n x N
+    torque_saturated: np.ndarray             # n x N bool
+    momentum_saturated: np.ndarray           # n x N bool
+    boom_names: tuple = ()
+    tip_deflection_body_m: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 3)))
+    disturbance_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))   # start of each held step
+    disturbance_nm: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    command_latency_s: np.ndarray | None = None   # per answered step (real-time runs)
+    missing_commands: int | None = None
+
+
+def series_from_bag(bag) -> RunSeries:
+    """The series of a :class:`~marsis_sim.bag.dataset.Bag` recorded by the launcher."""
+    from ..bag.reader import BagError
+    for topic in ("/marsis/attitude", "/marsis/wheels"):
+        if topic not in bag or not len(bag[topic]):
+            raise BagError(f"{bag.path}: no {topic} messages to analyse "
+                           f"(topics: {', '.join(sorted(bag.topics)) or 'none'})")
+    att, whl = bag["/marsis/attitude"], bag["/marsis/wheels"]
+    n = min(len(att), len(whl))
+    eul = np.column_stack([att["roll_rad"], att["pitch_rad"], att["yaw_rad"]])[:n]
+    s = RunSeries(att.t[:n], eul, tuple(whl["wheel_names"][0]), whl["speed_rad_s"][:n],
+                  whl["momentum_nms"][:n], whl["torque_saturated"][:n], whl["momentum_saturated"][:n])
+    if "/marsis/booms" in bag and len(bag["/marsis/booms"]):
+        b = bag["/marsis/booms"]
+        if b["tip_deflection_body_m.x"].ndim == 2 and b["tip_deflection_body_m.x"].shape[1]:
+            s.boom_names = tuple(b["boom_names"][0])
+            s.tip_deflection_body_m = b.vector("tip_deflection_body_m")[:n]
+    if "/marsis/disturbance" in bag and len(bag["/marsis/disturbance"]):
+        d = bag["/marsis/disturbance"]
+        s.disturbance_t_s, s.disturbance_nm = d.t, d.vector("torque_body_nm")
+    if "/marsis/wheel_cmd" in bag and loop_mode(bag.path) == "realtime":
+        s.command_latency_s, s.missing_commands = _latency(att, bag["/marsis/wheel_cmd"])
+    return s
+
+
+def loop_mode(bag_path) -> str | None:
+    """The plant's loop mode ('lockstep' or 'realtime') from the parameters the launcher
+    wrote beside the bag (``launch/plant.run.yaml``); None without them."""
+    import yaml
+    from pathlib import Path
+    p = Path(bag_path)
+    f = (p if p.is_dir() else p.parent) / "launch" / "plant.run.yaml"
+    try:
+        doc = yaml.safe_load(f.read_text())
+        return str(doc["plant"]["ros__parameters"]["loop"]["mode"])
+    except (OSError, KeyError, TypeError, yaml.YAMLError):
+        return None
+
+
+def _latency(att, cmd) -> tuple[np.ndarray, int]:
+    """Wall time from the plant publishing the state of step k to the controller publishing
+    its command for step k (the recorded publish times: the publishers' source timestamps)."""
+    pub = dict(zip(att.step.tolist(), att.publish_time_ns.tolist()))
+    lat = [(p - pub[k]) * 1e-9 for k, p in zip(cmd.step.tolist(), cmd.publish_time_ns.tolist()) if k in pub]
+    answered = set(cmd.step.tolist())
+    missing = sum(1 for k in att.step.tolist()[:-1] if k not in answered)
+    return np.array(lat), missing
+
+
+def series_from_trajectory(tr, wheel_names, boom_names=()) -> RunSeries:
+    """The series of an in-process :class:`~marsis_sim.physics.simulate.Trajectory`."""
+    # times as the messages stamp them, whole nanoseconds, so that both sources agree exactly
+    t_ns = np.array([sec * 1_000_000_000 + ns for sec, ns in map(stamp_parts, tr.t_s)], dtype=np.int64)
+    t = (t_ns - t_ns[0]) * 1e-9
+    return RunSeries(t, tr.euler_rad, tuple(wheel_names), tr.wheel_speed_rad_s,
+                     tr.wheel_momentum_nms, tr.wheel_torque_saturated, tr.wheel_momentum_saturated,
+                     tuple(boom_names), tr.tip_deflection_body_m, t[:tr.disturbance_nm.shape[0]],
+                     tr.disturbance_nm)
+
+
+def saturation_events(t: np.ndarray, flag: np.ndarray, kind: str) -> list[dict]:
+    """Each run of consecutive saturated samples: it starts at its first saturated sample and
+    ends at the first sample after it that is not saturated (``ongoing`` if none)."""
+    f = np.asarray(flag, dtype=bool)
+    edges = np.diff(np.concatenate([[False], f, [False]]).astype(np.int8))
+    starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
+    out = []
+    for a, b in zip(starts, ends):
+        ongoing = b >= t.size
+        t_end = float(t[-1] if ongoing else t[b])
+        out.append({"kind": kind, "start_s": float(t[a]), "end_s": t_end,
+                    "duration_s": t_end - float(t[a]), "ongoing": bool(ongoing)})
+    return out
+
+
+def disturbance_window(s: RunSeries) -> tuple[float, float, float]:
+    """(start, end, peak |torque|) of the disturbance; the end is the end of its last nonzero
+    held step (0, 0, 0 without one)."""
+    if s.disturbance_nm.size == 0:
+        return 0.0, 0.0, 0.0
+    mag = np.linalg.norm(s.disturbance_nm, axis=1)
+    on = np.nonzero(mag > 0)[0]
+    if on.size == 0:
+        return 0.0, 0.0, 0.0
+    ts = s.disturbance_t_s
+    if on[-1] + 1 < ts.size:
+        end = ts[on[-1] + 1]                      # the start of the first step after it
+    else:
+        end = ts[on[-1]] + (float(np.median(np.diff(ts))) if ts.size > 1 else 0.0)
+    return float(ts[on[0]]), float(end), float(mag.max())
+
+
+def _oscillation(t, x, t_from, th: Thresholds):
+    sel = t >= t_from
+    if sel.sum() < 20:
+        return None
+    y = x[sel]
+    if np.ptp(y) / 2 < th.min_amplitude_arcsec * ARCSEC_RAD:
+        return None
+    try:
+        fit = fit_damped_sine(t[sel], y)
+    except (ValueError, RuntimeError):
+        return None
+    return {"frequency_hz": fit.frequency_hz, "damping": fit.damping,
+            "half_amplitude_s": fit.half_amplitude_s, "amplitude_deg": float(np.rad2deg(fit.amplitude)),
+            "rms_residual_deg": float(np.rad2deg(fit.rms_residual))}
+
+
+def analyze(s: RunSeries, th: Thresholds = Thresholds()) -> dict:
+    """The metrics of one run (layout in the module docstring)."""
+    t = s.t_s
+    d0, d1, dpk = disturbance_window(s)
+    axes = {}
+    for i, ax in enumerate(AXES):
+        x = s.euler_rad[:, i]
+        osc = _oscillation(t, x, d1 + th.fit_delay_s, th)
+        period = 1.0 / osc["frequency_hz"] if osc and osc["frequency_hz"] > 0 else 10.0
+        peak = float(np.abs(x).max())
+        axes[ax] = {"peak_error_deg": float(np.rad2deg(peak)), "peak_error_arcsec": peak / ARCSEC_RAD,
+                    "settling_band_s": settling_time(t, x, d1, th.band_arcsec * ARCSEC_RAD, center=0.0),
+                    "settling_p2p_s": settling_time_p2p(t, x, d1, np.deg2rad(th.p2p_deg), period),
+                    "oscillation": osc}
+    wheels = {}
+    for j, name in enumerate(s.wheel_names):
+        h = s.wheel_momentum_nms[:, j]
+        wheels[name] = {"peak_speed_rpm": float(np.abs(s.wheel_speed_rad_s[:, j]).max() * RPM),
+                        "peak_momentum_nms": float(np.abs(h).max()),
+                        "momentum_change_nms": float(np.abs(h - h[0]).max()),
+                        "saturation_events": saturation_events(t, s.torque_saturated[:, j], "torque")
+                        + saturation_events(t, s.momentum_saturated[:, j], "momentum")}
+    booms = {}
+    if s.tip_deflection_body_m.size:
+        for j, name in enumerate(s.boom_names):
+            booms[name] = {"peak_tip_deflection_m": float(np.linalg.norm(s.tip_deflection_body_m[:, j], axis=1).max())}
+    rt = None
+    if s.command_latency_s is not None:
+        lat = s.command_latency_s
+        rt = {"command_latency_s": ({"median": float(np.median(lat)), "p99": float(np.percentile(lat, 99)),
+                                     "max": float(lat.max())} if lat.size else None),
+              "missing_commands": int(s.missing_commands or 0)}
+    return {"duration_s": float(t[-1] - t[0]) if t.size else 0.0, "steps": int(t.size - 1),
+            "dt_s": float(np.median(np.diff(t))) if t.size > 1 else 0.0,
+            "disturbance": {"start_s": d0, "end_s": d1, "peak_nm": dpk},
+            "axes": axes, "wheels": wheels, "booms": booms, "realtime": rt, "thresholds": asdict(th)}
