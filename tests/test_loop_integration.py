@@ -249,6 +249,16 @@ def test_recorded_run_equals_the_in_process_simulation_with_an_external_torque(t
     np.testing.assert_array_equal([[m.roll_rad, m.pitch_rad, m.yaw_rad] for m in msgs["/marsis/attitude"]],
                                   tr.euler_rad)
     np.testing.assert_array_equal([list(m.momentum_nms) for m in msgs["/marsis/wheels"]], tr.wheel_momentum_nms)
+    # issue #8: the recorded run analysed gives exactly the in-process run's metrics
+    from marsis_sim.analysis.run_metrics import analyze, series_from_bag, series_from_trajectory
+    from marsis_sim.bag.dataset import open_bag
+    bag = open_bag(res.bag_dir)
+    names = tuple(bag["/marsis/wheels"]["wheel_names"][0])
+    booms = tuple(bag["/marsis/booms"]["boom_names"][0])
+    recorded = analyze(series_from_bag(bag))
+    in_process = analyze(series_from_trajectory(tr, names, booms))
+    assert recorded["axes"]["pitch"]["peak_error_arcsec"] > 1.0 and len(recorded["booms"]) == 3
+    assert repr(recorded) == repr(in_process)
 
 
 def test_nan_command_is_rejected_with_a_clear_error(tmp_path):
@@ -323,6 +333,16 @@ def test_realtime_mode_paces_to_the_wall_clock(tmp_path):
     assert late + missing < N                                     # counted, and mostly on time
     att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
     assert [a.step for a in att] == list(range(N + 1))
+    # issue #8: the recorded wall-clock spacing paces the steps, and the command latency is in the bag
+    from marsis_sim.analysis.run_metrics import analyze, series_from_bag
+    from marsis_sim.bag.dataset import open_bag
+    bag = open_bag(res.bag_dir)
+    pub = bag["/marsis/attitude"].publish_time_ns * 1e-9
+    assert (pub[-1] - pub[0]) == pytest.approx(N * DT, abs=0.25)        # wall clock, not sim time
+    rt = analyze(series_from_bag(bag))["realtime"]
+    lat = rt["command_latency_s"]
+    assert 0.0 < lat["median"] <= lat["p99"] <= lat["max"] < DT, rt
+    assert rt["missing_commands"] == missing
 
 
 def test_recorder_picks_up_a_topic_that_appears_mid_run(tmp_path):

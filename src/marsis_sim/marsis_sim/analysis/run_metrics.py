@@ -101,8 +101,9 @@ def loop_mode(bag_path) -> str | None:
 
 
 def _latency(att, cmd) -> tuple[np.ndarray, int]:
-    """Wall time from the plant publishing the state of step k to the controller publishing
-    its command for step k (the recorded publish times: the publishers' source timestamps)."""
+    """Wall time from the state of step k to the command for step k, as the recorder received
+    them (the publish times it stores are its system-clock receive times): the controller's
+    answer time plus the transport once."""
     pub = dict(zip(att.step.tolist(), att.publish_time_ns.tolist()))
     lat = [(p - pub[k]) * 1e-9 for k, p in zip(cmd.step.tolist(), cmd.publish_time_ns.tolist()) if k in pub]
     answered = set(cmd.step.tolist())

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .reader import BagError, channels, decoded
+from .reader import BagError
 
 ATT, WHL = "/marsis/attitude", "/marsis/wheels"
 
@@ -47,20 +47,24 @@ def summarize(bag_dir: str | Path) -> RunSummary:
         incomplete = f"the recorder did not close it; recovered {n} messages, its last chunk is lost"
     elif Path(bag_dir).is_dir() and any(Path(bag_dir).glob("*.mcap.damaged")):
         incomplete = "recovered from a recorder that did not close it; its last chunk is lost"
-    msgs = decoded(bag_dir, topics=[ATT, WHL])
-    att = msgs.get(ATT, [])
-    if not att:
+    from .dataset import open_bag
+    bag = open_bag(bag_dir)
+    if ATT not in bag or not len(bag[ATT]):
         raise BagError(f"{bag_dir}: no {ATT} messages to summarise "
-                       f"(topics: {', '.join(sorted(channels(bag_dir))) or 'none'})")
-    t = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in att])
-    eul = np.array([[m.roll_rad, m.pitch_rad, m.yaw_rad] for m in att])
-    peak = np.rad2deg(np.max(np.abs(eul), axis=0))
-    h = np.array([list(m.momentum_nms) for m in msgs.get(WHL, [])]) if msgs.get(WHL) else np.zeros((1, 1))
-    i = int(np.argmax(np.max(np.abs(h), axis=0)))
-    names = list(msgs[WHL][0].wheel_names) if msgs.get(WHL) else ["-"]
+                       f"(topics: {', '.join(sorted(bag.topics)) or 'none'})")
+    if bag.damage and not incomplete:
+        incomplete = bag.damage
+    att = bag[ATT]
+    peak = np.rad2deg(np.max(np.abs(np.column_stack([att["roll_rad"], att["pitch_rad"], att["yaw_rad"]])), axis=0))
+    if WHL in bag and len(bag[WHL]):
+        h, names = np.abs(bag[WHL]["momentum_nms"]), list(bag[WHL]["wheel_names"][0])
+    else:
+        h, names = np.zeros((1, 1)), ["-"]
+    i = int(np.argmax(np.max(h, axis=0)))
+    t = att.t
     return RunSummary(Path(bag_dir), float(t[-1] - t[0]), len(att) - 1,
                       {"roll": peak[0], "pitch": peak[1], "yaw": peak[2]},
-                      float(np.max(np.abs(h))), names[i] if i < len(names) else str(i), incomplete,
+                      float(h.max()), names[i] if i < len(names) else str(i), incomplete,
                       stats.text() if (stats := loop_stats(bag_dir)) else "")
 
 

@@ -79,18 +79,18 @@ class RecorderNode(Node):
                                 _NAMES["durability"].get(q.durability, "unknown")) for q in offers]
             self.bag.add_topic(topic, types[0], offered)
             self.subs[topic] = self.create_subscription(
-                message_class(types[0]), topic, lambda data, info, t=topic: self.on_message(t, data, info),
-                qos, raw=True)
+                message_class(types[0]), topic, lambda data, t=topic: self.on_message(t, data), qos, raw=True)
             changed = True
         if changed:
             self.publish_status()
 
-    def on_message(self, topic: str, data: bytes, info: dict | None = None) -> None:
-        # log time: the recorder's ROS (simulation) time at receipt; publish time: the
-        # publisher's source timestamp (system clock), as rosbag2 Jazzy's send_timestamp, so
-        # that a bag holds each command's wall-clock latency
-        now = self.get_clock().now().nanoseconds
-        self.bag.write(topic, data, now, info.get("source_timestamp", now) if info else now)
+    def on_message(self, topic: str, data: bytes) -> None:
+        # log time: the recorder's ROS (simulation) time at receipt. Publish time: rosbag2
+        # Jazzy stores the publisher's source timestamp; this rclpy's EventsExecutor cannot
+        # hand out the message info with a raw subscription ("null argument to internal
+        # routine"), so it is the recorder's system-clock receive time, which keeps the
+        # wall-clock spacing of the messages (command latency, real-time pacing) in the bag
+        self.bag.write(topic, data, self.get_clock().now().nanoseconds, time.time_ns())
         if topic != self.status_topic:      # its own status (every 0.2 s) is not traffic to drain
             self.last_rx = time.monotonic()
         if topic == self.progress_topic:
