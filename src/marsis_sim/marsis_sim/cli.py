@@ -5,7 +5,9 @@
     marsis summary BAG                                         summary of a recorded bag
     marsis info BAG                                            what ros2 bag info prints
     marsis analyze BAG [BAG ...] [--json FILE]                 metrics of each run
+    marsis plot BAG [BAG ...] [--out DIR] [--field /T.F]       figures (paper Figures 2-8 and more)
     marsis export BAG --csv DIR                                one CSV per topic
+    marsis play BAG [--rate R] [--start S] [--duration D] [--topics T ...] [--loop]
     marsis modes [--json FILE] [--params FILE]                 boom and vehicle modes beside Tables 1-4
     marsis calibrate [--set S] [--out FILE]                    fit the booms to Table 2
     marsis audit [--json FILE]                                 the paper-consistency audit
@@ -99,6 +101,10 @@ def main(argv=None) -> int:
     p.set_defaults(fn=cmd_info)
     from .analysis.analyze_cli import add_parser as add_analyze
     add_analyze(sub)
+    from .analysis.plots import add_parser as add_plot
+    add_plot(sub)
+    from .nodes.player_node import add_parser as add_play
+    add_play(sub)
     p = sub.add_parser("export", help="one CSV per topic with flattened field names")
     p.add_argument("bag")
     p.add_argument("--csv", required=True, metavar="DIR", help="directory for the CSV files")

@@ -47,6 +47,13 @@ def to_array(v: Vector3) -> np.ndarray:
     return np.array([v.x, v.y, v.z])
 
 
+def message_class(type_name: str):
+    """The Python class of ``pkg/msg/Type`` (ImportError or AttributeError if not installed)."""
+    import importlib
+    pkg, ns, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{ns}"), name)
+
+
 def make_executor():
     """The executor of every MARSIS node: rclpy's C++ EventsExecutor (far less overhead per
     callback than the Python SingleThreadedExecutor), or the latter if

@@ -10,7 +10,6 @@ SIGTERM it drains what is still in flight, then closes the bag and writes metada
 """
 from __future__ import annotations
 
-import importlib
 import re
 import time
 
@@ -21,18 +20,13 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from ..bag.writer import BagWriter, qos_dict
 from ..params import require
-from .common import LATCHED_QOS, node_params, run
+from .common import LATCHED_QOS, message_class, node_params, run
 
 _NAMES = {
     "history": {HistoryPolicy.KEEP_LAST: "keep_last", HistoryPolicy.KEEP_ALL: "keep_all"},
     "reliability": {ReliabilityPolicy.RELIABLE: "reliable", ReliabilityPolicy.BEST_EFFORT: "best_effort"},
     "durability": {DurabilityPolicy.VOLATILE: "volatile", DurabilityPolicy.TRANSIENT_LOCAL: "transient_local"},
 }
-
-
-def message_class(type_name: str):
-    pkg, ns, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{ns}"), name)
 
 
 class RecorderNode(Node):
