@@ -82,3 +82,33 @@ def test_types_without_a_msg_file_fall_back_as_rosbag2_does(tmp_path):
     assert schemas["std_srvs/srv/Empty_Event"].encoding == "" and schemas["std_srvs/srv/Empty_Event"].data == b""
     assert schemas["std_msgs/msg/String"].encoding == "ros2msg"
     assert sum(summary.statistics.channel_message_counts.values()) == 3
+
+
+@pytest.mark.parametrize("cmd", [["info"], ["analyze"], ["export", "--csv", "OUT"], ["plot", "--out", "OUT"],
+                                 ["play"], ["summary"]])
+@pytest.mark.parametrize("target, message", [
+    ("missing", "no such bag"), ("text", "not a bag"), ("garbage", "not an MCAP file"),
+])
+def test_every_bag_command_fails_with_one_line(tmp_path, cmd, target, message):
+    """Issue #8: a missing, a non-bag and an unreadable bag: exit 2 and one line, never a traceback."""
+    (tmp_path / "notes.txt").write_text("hi")
+    (tmp_path / "junk.mcap").write_bytes(b"this is not mcap at all")
+    bag = {"missing": tmp_path / "nope", "text": tmp_path / "notes.txt", "garbage": tmp_path / "junk.mcap"}[target]
+    args = [cmd[0], str(bag)] + [str(tmp_path / "out") if a == "OUT" else a for a in cmd[1:]]
+    r = marsis(*args)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and message in lines[0], r.stderr
+
+
+def test_analyze_needs_the_run_topics_and_export_writes_flat_columns(tmp_path):
+    import csv
+    d = chatter_bag(tmp_path / "chatter")
+    r = marsis("analyze", str(d))
+    assert r.returncode == 2 and "no /marsis/attitude messages to analyse (topics: /chatter)" in r.stderr
+    r = marsis("export", str(d), "--csv", str(tmp_path / "csv"))
+    assert r.returncode == 0, r.stderr
+    rows = list(csv.reader(open(tmp_path / "csv" / "chatter.csv")))
+    assert rows[0] == ["log_time_ns", "t_s", "data"] and rows[3] == ["2000000", "0.002", "hello 2"]
+    r = marsis("info", str(d))
+    assert r.returncode == 0 and "Topic: /chatter | Type: std_msgs/msg/String | Count: 10 | Serialization Format: cdr" \
+        in r.stdout and "Messages:          10" in r.stdout

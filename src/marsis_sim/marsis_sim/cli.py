@@ -7,6 +7,7 @@
     marsis analyze BAG [BAG ...] [--json FILE]                 metrics of each run
     marsis plot BAG [BAG ...] [--out DIR] [--field /T.F]       figures (paper Figures 2-8 and more)
     marsis export BAG --csv DIR                                one CSV per topic
+    marsis report [--out DIR] [--rerun]                        the paper beside the project (Markdown)
     marsis play BAG [--rate R] [--start S] [--duration D] [--topics T ...] [--loop]
     marsis modes [--json FILE] [--params FILE]                 boom and vehicle modes beside Tables 1-4
     marsis calibrate [--set S] [--out FILE]                    fit the booms to Table 2
@@ -105,6 +106,8 @@ def main(argv=None) -> int:
     add_plot(sub)
     from .nodes.player_node import add_parser as add_play
     add_play(sub)
+    from .analysis.report import add_parser as add_report
+    add_report(sub)
     p = sub.add_parser("export", help="one CSV per topic with flattened field names")
     p.add_argument("bag")
     p.add_argument("--csv", required=True, metavar="DIR", help="directory for the CSV files")
@@ -130,7 +133,7 @@ def main(argv=None) -> int:
     from .bag.reader import BagError
     try:
         return a.fn(a)
-    except (ParameterError, BagError, FileNotFoundError, FileExistsError) as exc:
+    except (ParameterError, BagError, FileNotFoundError, FileExistsError, RuntimeError) as exc:
         if a.debug:
             raise
         print(f"marsis: error: {exc}", file=sys.stderr)

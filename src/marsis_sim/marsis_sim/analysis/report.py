@@ -1,0 +1,241 @@
+"""``marsis report [--out DIR] [--rerun]``: the paper beside the project, in one Markdown file.
+
+It runs the paper's four scenarios as ROS runs (nodes as processes, progress shown), or
+reuses their bags from an earlier report in the same directory, analyses the bags
+(:mod:`.run_metrics`), draws the figures (:mod:`.plots`) and adds the model-side numbers of
+``marsis audit`` (modes, closed-loop poles, bounds). Every published number (Tables 1-4 and
+the numbers in the text, from ``ros_ws/config/paper_reference.yaml``) gets a row: the paper's
+value, the project's, the difference, the verdict, and why where they disagree.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..params import config_dir, node_parameters
+from ..physics.structure import analytic
+from ..physics.structure.report import reference
+from .audit import audit
+from .plots import plot_runs
+from .run_metrics import Thresholds, analyze, series_from_bag
+
+SCENARIOS = ("paper_open_loop_flex_2pct", "paper_closed_loop_flex_2pct", "paper_closed_loop_flex_5pct",
+             "paper_closed_loop_rigid")
+AGREE, CLOSE = 0.02, 0.10          # relative difference of an 'agrees' and a 'close' verdict
+
+
+@dataclass
+class Line:
+    section: str
+    item: str
+    paper: float | None
+    unit: str
+    ours: float | None
+    why: str = ""
+    replica: float | None = None   # the labelled paper_replica set, where the audit has it
+    tol: float = AGREE            # what 'agrees' means for this row (relative, or absolute for target 0)
+
+    def verdict(self) -> str:
+        if self.ours is None or (isinstance(self.ours, float) and math.isnan(self.ours)):
+            return "not reached"
+        if self.paper is None:
+            return "no published value"
+        if self.paper == 0:
+            d = abs(self.ours)
+            return "agrees" if d <= self.tol else ("close" if d <= 5 * self.tol else "differs")
+        d = abs(self.ours / self.paper - 1)
+        return "agrees" if d <= self.tol else ("close" if d <= CLOSE else "differs")
+
+    def difference(self) -> str:
+        if self.ours is None or self.paper in (None, 0) or (isinstance(self.ours, float) and math.isnan(self.ours)):
+            return ""
+        return f"{100 * (self.ours / self.paper - 1):+.2f} %"
+
+
+def _fmt(x) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, float) and math.isnan(x):
+        return "n/a"
+    return f"{x:.5g}"
+
+
+def run_or_reuse(out: Path, rerun: bool, show_progress: bool = True) -> dict[str, Path]:
+    from ..launch import Scenario, run_scenario
+    bags = {}
+    scen_dir = config_dir().parent / "scenarios"
+    for name in SCENARIOS:
+        d = out / "bags" / name
+        if not rerun and (d / "metadata.yaml").is_file():
+            print(f"report: reusing {d}")
+            bags[name] = d
+            continue
+        if d.exists():
+            import shutil
+            shutil.rmtree(d)
+        print(f"report: running {name}")
+        res = run_scenario(Scenario.load(scen_dir / f"{name}.yaml", out / "bags"), show_progress=show_progress)
+        if res.code != 0:
+            raise RuntimeError(f"scenario {name} failed ({res.message}); its logs are in {res.bag_dir / 'launch'}")
+        bags[name] = res.bag_dir
+    return bags
+
+
+def lines_from(aud: dict, runs: dict[str, dict]) -> list[Line]:
+    ref = reference()
+    out: list[Line] = []
+    cf, ff = analytic.clamped_free(4), analytic.free_free(4)
+    for j in range(4):
+        out.append(Line("Table 1", f"fixed-free mode coefficient a_{j + 1}", ref["table1_mode_coefficients"]["fixed_free"][j],
+                        "-", float(cf[j]), tol=1e-4))
+        out.append(Line("Table 1", f"free-free mode coefficient a_{j + 1}", ref["table1_mode_coefficients"]["free_free"][j],
+                        "-", float(ff[j]), tol=1e-4))
+    g = node_parameters(config_dir() / "adcs.yaml", "adcs")["gains"]
+    for ax in ("roll", "pitch", "yaw"):
+        for k in ("kp_nm_per_rad", "kd_nms_per_rad"):
+            out.append(Line("Table 3", f"{ax} {k}", ref["table3_control_gains"][ax][k],
+                            "N m/rad" if k.startswith("kp") else "N m s/rad", float(g[ax][k]), tol=1e-9))
+    b = aud["bounds"]
+    for r in aud["rows"]:
+        if not r["item"].startswith("Table"):
+            continue
+        sec = r["item"].split(" ")[0] + " " + r["item"].split(" ")[1]
+        target0 = r["paper"] == 0.0 and r["unit"] == "%"
+        out.append(Line(sec, r["item"], r["paper"], r["unit"], r["values"].get("physical"),
+                        _why(r["item"], r.get("note", ""), b), tol=1.0 if target0 else AGREE,
+                        replica=r["values"].get("paper_replica")))
+    pub = ref["published_results"]
+    out.append(Line("Text", "tested 20 m boom, first mode (measured)", pub["tested_boom_first_mode_hz"], "Hz",
+                    _first_dipole_mode(), "the boom model is calibrated to Table 2's dipole column, whose first "
+                    "mode (0.074665 Hz) is this measurement"))
+    o = runs["paper_open_loop_flex_2pct"]["axes"]["pitch"]
+    audit_open = aud["runs"]["physical"]["open_2pct"]
+    out.append(Line("Text", "open loop: bus oscillation (2 %)", pub["open_loop"]["bus_oscillation_hz"], "Hz",
+                    (o["oscillation"] or {}).get("frequency_hz"), "recorded run, damped-sine fit from 3 s after the "
+                    "doublet; measured with the loops open, so it outranks the paper's model"))
+    settle = o["settling_p2p_s"]
+    out.append(Line("Text", "open loop: settling to 0.002 deg p-p (2 %)",
+                    pub["open_loop"]["settling_to_0p002deg_peak_to_peak_s_2pct_damping"], "s",
+                    settle if not math.isnan(settle) else audit_open["settling_0p002deg_p2p_s"],
+                    "the recorded 100 s run ends before it settles; the value is the fitted envelope's "
+                    "(marsis audit)" if math.isnan(settle) else "recorded run"))
+    for z, name in ((2, "paper_closed_loop_flex_2pct"), (5, "paper_closed_loop_flex_5pct")):
+        m = runs[name]
+        p = m["axes"]["pitch"]
+        osc = p["oscillation"] or {}
+        c = pub["closed_loop"]
+        out += [
+            Line("Text", f"closed loop {z} %: peak pitch", c["peak_pitch_deg"], "deg", p["peak_error_deg"],
+                 "the doublet's 1.98 N m s over the vehicle's pitch inertia; the paper's figure is read off a plot"),
+            Line("Text", f"closed loop {z} %: settling to 1 arcsec after the input", c["settling_after_input_end_s"], "s",
+                 p["settling_band_s"], "the Table 3 gains give a closed-loop pitch pole near 0.05 Hz with damping "
+                 "~0.36 (marsis audit): 1 arcsec from 0.1 deg takes several of its time constants"),
+            Line("Text", f"closed loop {z} %: residual oscillation", c["residual_oscillation_hz"], "Hz",
+                 osc.get("frequency_hz"), "damped-sine fit from 10 s after the input: the closed-loop pitch pole, "
+                 "no 0.125 Hz mode exists in Table 4's closed-loop column"),
+            Line("Text", f"closed loop {z} %: half-amplitude decay", c["half_amplitude_decay_s"][f"damping_0p0{z}"], "s",
+                 osc.get("half_amplitude_s"), "of the fitted residual"),
+        ]
+    w = runs["paper_closed_loop_flex_2pct"]["wheels"]["pitch"]
+    out += [
+        Line("Text", "closed loop 2 %: pitch wheel peak speed", pub["closed_loop"]["pitch_wheel_peak_speed_rpm"], "rpm",
+             w["peak_speed_rpm"], "475 rpm x 0.2 kg m^2 = 9.95 N m s, six times the 1.66 N m s the text also "
+                                  "states: the two cannot both hold"),
+        Line("Text", "closed loop 2 %: pitch wheel momentum change", pub["closed_loop"]["pitch_wheel_momentum_change_nms"],
+             "N m s", w["momentum_change_nms"], "the doublet's first pulse alone is 0.33 N m x 6 s = 1.98 N m s"),
+    ]
+    return out
+
+
+def _why(item: str, note: str, b: dict) -> str:
+    """Why a model-side row of Tables 2 and 4 disagrees (the bounds are ``marsis audit``'s)."""
+    if "column, RMS" in item:
+        why = ("the converged 13-segment chain fitted to the column (marsis calibrate) cannot follow its "
+               "higher modes; the paper_replica set (one lumped element per segment) does")
+    elif "integrated mode 1" in item and item[-2:] in ("10", "11", "12", "13") or "open-loop pole" in item:
+        why = ("the physical set keeps the measured 0.0746 Hz boom and 0.0835 Hz bus modes, which outrank the "
+               f"model's; the paper's values need a {b['bus_mass_for_12pct_symmetric_rise_kg']:.2f} kg bus")
+    elif "integrated" in item:
+        why = ("no boom mode of Table 2 lies near it, and with a bus of Mars Express's mass the vehicle's "
+               "modes stay near the booms' own (the paper_replica column shows how far tuning goes)")
+    elif "closed-loop pole" in item:
+        why = ("Table 3's gains with the vehicle's inertia (the dipoles alone "
+               f"{b['boom_inertia_about_yaw_kgm2']:.0f} kg m^2) give slow rigid closed-loop poles; 1.44 Hz and "
+               f"4.2351 Hz as real poles need J = {b['inertia_for_real_pole_1p44hz_pitch_gains_kgm2']:.1f} and "
+               f"{b['inertia_for_real_pole_4p2351hz_yaw_gains_kgm2']:.2f} kg m^2")
+    else:
+        why = ""
+    return "; ".join(x for x in (why, note) if x)
+
+
+def _first_dipole_mode() -> float:
+    from ..physics.structure.report import load_booms, solve
+    return float(solve(load_booms())["dipole"].frequencies_hz[0])
+
+
+def markdown(lines: list[Line], figures: list[Path], out: Path, bags: dict[str, Path], aud: dict) -> str:
+    n = {v: sum(1 for ln in lines if ln.verdict() == v) for v in ("agrees", "close", "differs", "not reached")}
+    md = ["# MARSIS: the paper beside the project", "",
+          "Generated by `marsis report`. Paper: *Multibody Dynamics Modeling of Segmented Booms of the Mars "
+          "Express Spacecraft* (AAS/AIAA 03-0156). Project values: the `physical` parameter set; model-side "
+          "numbers from `marsis audit`, time-domain numbers from the recorded ROS runs below. The last "
+          "column is the labelled `paper_replica` set (tuned on purpose to the paper's tables) where the "
+          "audit computes it.", "",
+          f"Verdicts ({len(lines)} numbers): {n['agrees']} agree (within {100 * AGREE:g} % unless a row says "
+          f"otherwise), {n['close']} close (within {100 * CLOSE:g} %), {n['differs']} differ, "
+          f"{n['not reached']} not reached in the run.", "",
+          "Runs: " + ", ".join(f"`{k}` ({Path(v).relative_to(out) if Path(v).is_relative_to(out) else v})"
+                               for k, v in bags.items()), ""]
+    section = None
+    for ln in lines:
+        if ln.section != section:
+            section = ln.section
+            md += ["", f"## {section}", "", "| item | paper | project (physical) | unit | difference | verdict "
+                   "| why | paper_replica set |", "|---|---|---|---|---|---|---|---|"]
+        md.append(f"| {ln.item} | {_fmt(ln.paper)} | {_fmt(ln.ours)} | {ln.unit} | {ln.difference()} | "
+                  f"{ln.verdict()} | {ln.why if ln.verdict() != 'agrees' else ''} | {_fmt(ln.replica)} |")
+    b = aud["bounds"]
+    md += ["", "## Bounds: why some numbers cannot be met by physical parameters", "",
+           f"- Bus mass that lifts the symmetric dipole pair 12 % above its cantilever value: "
+           f"{b['bus_mass_for_12pct_symmetric_rise_kg']:.2f} kg (Mars Express: about 1000 kg).",
+           f"- The two dipoles alone carry {b['boom_inertia_about_yaw_kgm2']:.1f} kg m^2 about yaw; the paper's "
+           f"gains and pole imply {b['paper_yaw_inertia_kgm2']:.2f} kg m^2 for the whole vehicle.",
+           f"- Wheel: 1.66 N m s = {b['wheel_rpm_for_1p66nms']:.1f} rpm; 475 rpm = {b['wheel_nms_for_475rpm']:.2f} N m s.",
+           "", "## Figures", ""]
+    for f in figures:
+        md += [f"![{f.stem}]({f.relative_to(out)})", ""]
+    return "\n".join(md)
+
+
+def write_report(out: str | Path, rerun: bool = False, show_progress: bool = True) -> Path:
+    out = Path(out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    bags = run_or_reuse(out, rerun, show_progress)
+    runs = {}
+    for name, d in bags.items():
+        th = Thresholds(fit_delay_s=3.0) if "open_loop" in name else Thresholds()
+        from ..bag.dataset import open_bag
+        runs[name] = analyze(series_from_bag(open_bag(d)), th)
+    print("report: model-side numbers (marsis audit)")
+    aud = audit()
+    figures = plot_runs([bags[n] for n in SCENARIOS[:3]], out / "figures")
+    lines = lines_from(aud, runs)
+    f = out / "report.md"
+    f.write_text(markdown(lines, figures, out, bags, aud))
+    return f
+
+
+def cmd_report(a) -> int:
+    f = write_report(a.out, a.rerun, not a.quiet)
+    print(f"wrote {f}")
+    return 0
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("report", help="run (or reuse) the paper's scenarios; one Markdown report beside the paper")
+    p.add_argument("--out", default="report", help="directory of the report, its bags and figures (default ./report)")
+    p.add_argument("--rerun", action="store_true", help="run the scenarios again even if their bags are there")
+    p.add_argument("--quiet", action="store_true", help="no progress lines while the runs step")
+    p.set_defaults(fn=cmd_report)
+

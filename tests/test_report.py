@@ -1,0 +1,54 @@
+"""``marsis report`` (issue #8): the paper's scenarios run as ROS runs, analysed from their
+bags, every published number in one Markdown table with a verdict; a second report reuses
+the bags."""
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from conftest import CONFIG, marsis_cli
+
+pytestmark = pytest.mark.integration
+
+
+def rows(md: str) -> dict[str, list[str]]:
+    out = {}
+    for line in md.splitlines():
+        if line.startswith("| ") and not line.startswith("| item") and not line.startswith("|---"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            out[cells[0]] = cells
+    return out
+
+
+def test_report_holds_every_published_number_with_a_verdict(tmp_path):
+    import yaml
+    r = marsis_cli("report", "--out", str(tmp_path), "--quiet", timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    md = (tmp_path / "report.md").read_text()
+    table = rows(md)
+    ref = yaml.safe_load((CONFIG / "paper_reference.yaml").read_text())
+    # every Table 2 integrated flexible mode, every Table 4 entry, the text's numbers
+    assert sum(1 for k in table if k.startswith("Table 2 integrated mode")) == 20
+    assert sum(1 for k in table if k.startswith("Table 4 closed-loop pole, mode")) == len(ref["table4"]["mode"])
+    assert len([k for k in table if k.startswith(("fixed-free", "free-free"))]) == 8
+    assert len([k for k in table if k.endswith(("kp_nm_per_rad", "kd_nms_per_rad"))]) == 6
+    for k, cells in table.items():
+        assert cells[5] in ("agrees", "close", "differs", "not reached", "no published value"), (k, cells)
+        if cells[5] == "differs":
+            assert cells[6], f"{k}: differs without a why"
+    # the measured values the project keeps
+    bus = table["open loop: bus oscillation (2 %)"]
+    assert bus[1] == "0.0835" and abs(float(bus[2]) / 0.0835 - 1) < 0.02 and bus[5] == "agrees"
+    assert table["tested 20 m boom, first mode (measured)"][5] == "agrees"
+    assert table["pitch kp_nm_per_rad"][2] == "170.28" and table["pitch kp_nm_per_rad"][5] == "agrees"
+    # the 475 rpm / 1.66 N m s contradiction is said
+    assert "cannot both hold" in table["closed loop 2 %: pitch wheel peak speed"][6]
+    m = re.search(r"Verdicts \((\d+) numbers\): (\d+) agree", md)
+    assert m and int(m[1]) == len(table) and int(m[2]) > 10
+    for fig in re.findall(r"\]\((figures/[^)]+\.png)\)", md):
+        assert (tmp_path / fig).stat().st_size > 10_000
+    assert "figures/fig_pitch.png" in md
+    # a second report reuses the four bags
+    r = marsis_cli("report", "--out", str(tmp_path), "--quiet", timeout=600)
+    assert r.returncode == 0 and r.stdout.count("report: reusing") == 4, r.stdout
