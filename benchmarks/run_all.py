@@ -6,6 +6,7 @@
    10 Hz (step 0.1 s) with the flexible and the rigid plant, and at 100 Hz (flexible), on the
    paper's closed-loop scenario.
 3. The flexible vehicle in process (no ROS) beside the rigid one, and one eigen-solution.
+4. Bags: loading a 100 Hz, 100 s bag into numpy beside the raw MCAP read; playback timing.
 Prints sim seconds per wall second, steps per second, the loop's step rate as a fraction
 of the ping-pong round-trip rate, and the run's fixed cost (the launcher's wall time less the
 plant's stepping time: start to the first step plus the last step to exit). Also the pure-library costs that bound the loop, and the
@@ -88,7 +89,7 @@ def library_costs() -> dict:
 
 
 def main():
-    from benchmarks import structure, vehicle
+    from benchmarks import bags, structure, vehicle
     print("MARSIS benchmarks (one run, side by side; machine load affects all alike)")
     print("Boom eigen-solution cost vs mesh:")
     structure.main(ROOT)
@@ -106,6 +107,9 @@ def main():
         print(f"  loop {int(round(1 / step_s)):>3} Hz, {kind:<8}, full system: {rate:8.1f} steps/s, "
               f"{rt:7.2f} x real time, {rate / pp:5.2f} of ping-pong; fixed start + shutdown "
               f"{fixed:5.2f} s")
+    print("Bags (issue #8):")
+    with tempfile.TemporaryDirectory() as tmp:
+        bags.main(Path(tmp))
 
 
 if __name__ == "__main__":
