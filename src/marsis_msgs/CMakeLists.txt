@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/OrbitState.msg"
   "msg/AdcsStatus.msg"
   "msg/RecorderStatus.msg"
+  "msg/Event.msg"
   DEPENDENCIES std_msgs geometry_msgs builtin_interfaces
 )
 

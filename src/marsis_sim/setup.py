@@ -16,6 +16,7 @@ setup(
             "plant = marsis_sim.nodes.plant_node:main",
             "disturbance = marsis_sim.nodes.disturbance_node:main",
             "recorder = marsis_sim.nodes.recorder_node:main",
+            "faults = marsis_sim.nodes.fault_node:main",
             "marsis = marsis_sim.cli:main",
         ],
     },

@@ -39,8 +39,11 @@ MODULES = {
     "disturbance": "marsis_sim.nodes.disturbance_node",
     "recorder": "marsis_sim.nodes.recorder_node",
     "adcs": "marsis_adcs.adcs_node",
+    "faults": "marsis_sim.nodes.fault_node",
 }
-START_ORDER = ("recorder", "plant", "disturbance", "adcs")
+START_ORDER = ("recorder", "plant", "faults", "disturbance", "adcs")
+#: with faults, the plant's truth and command topics move and the fault node bridges them
+TRUTH_ATTITUDE, PLANT_COMMAND = "/marsis/truth/attitude", "/marsis/faults/wheel_cmd"
 
 
 @dataclass
@@ -53,7 +56,7 @@ class NodeSpec:
 
 DOMAIN_IDS = (0, 101)           # the range ROS 2 recommends on Linux (Fast DDS ports)
 SCENARIO_KEYS = ("name", "duration_s", "step_s", "mode", "out_dir", "params_dir", "nodes",
-                 "required_inputs", "domain_id", "wall_timeout_s")
+                 "required_inputs", "domain_id", "wall_timeout_s", "faults")
 NODE_KEYS = ("params", "overrides", "command")
 
 
@@ -99,6 +102,7 @@ class Scenario:
     wall_timeout_s: float
     domain_id: int | None
     required_inputs: list[str] | None = None   # None: command if an adcs/controller node runs
+    faults: dict | None = None                 # the fault injection of issue #9 (sil/faults.py)
 
     @classmethod
     def load(cls, path: str | Path, out_dir: str | Path | None = None) -> "Scenario":
@@ -151,10 +155,24 @@ class Scenario:
         if duration <= 0 or abs(n_steps * step - duration) > 1e-9 * max(duration, 1.0):
             raise ParameterError(f"{path}: 'duration_s' = {duration} must be a positive whole number of "
                                  f"steps of step_s = {step} (e.g. {max(n_steps, 1) * step:g})")
+        faults = d.get("faults")
+        if faults is not None:
+            from .sil.faults import FaultPlan
+            from .physics.wheel_failure import KINDS
+            try:
+                FaultPlan.from_dict(faults)
+            except ParameterError as exc:
+                raise ParameterError(f"{path}: {exc}") from None
+            wf = faults.get("wheel_failure")
+            if wf is not None and (not isinstance(wf, dict) or set(wf) != {"wheel", "from_s", "kind"}
+                                   or wf["kind"] not in KINDS):
+                raise ParameterError(f"{path}: faults.wheel_failure = {wf!r}: allowed {{wheel: NAME, from_s: "
+                                     f"SECONDS, kind: {' | '.join(KINDS)}}}")
         return cls(require(d, "name", kind=str), duration,
                    step, mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
-                   None if dom is None else int(require(d, "domain_id", *DOMAIN_IDS, kind=int)), req)
+                   None if dom is None else int(require(d, "domain_id", *DOMAIN_IDS, kind=int)), req,
+                   faults or None)
 
 
 class DomainLock:
@@ -290,20 +308,23 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         "adcs": {"use_sim_time": False},
         "disturbance": {"use_sim_time": False},
     }
+    nodes = dict(sc.nodes)
+    if sc.faults:
+        _insert_faults(sc, nodes, node_run)
     env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get(
         "ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"), PYTHONUNBUFFERED="1",
         _ROS_WHEELS_BOOTSTRAP_COMPLETE=os.environ.get("_ROS_WHEELS_BOOTSTRAP_COMPLETE", "1"))
     say = (lambda *a: None) if quiet else (lambda *a: print("[marsis launch]", *a, flush=True))
     procs: dict[str, subprocess.Popen] = {}
     logs = {}
-    order = [n for n in START_ORDER if n in sc.nodes] + [n for n in sc.nodes if n not in START_ORDER]
+    order = [n for n in START_ORDER if n in nodes] + [n for n in nodes if n not in START_ORDER]
     t0 = time.monotonic()
     code, message = 0, ""
     previous = _set_stop_handlers(_raise_interrupted)
     progress = None
     try:
         for name in order:
-            spec = sc.nodes[name]
+            spec = nodes[name]
             node_p = deep_update(copy.deepcopy(node_run.get(name, {"use_sim_time": True})),
                                  spec.overrides)
             params = {name: {"ros__parameters": node_p}}
@@ -365,6 +386,26 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
                 say(f"--- last lines of {n}.log ---\n" + "\n".join(tail))
         say(f"ERROR: {message}; bag kept at {bag_dir}")
     return RunResult(code, bag_dir, message, time.monotonic() - t0)
+
+
+def _insert_faults(sc: Scenario, nodes: dict, node_run: dict) -> None:
+    """Put the fault node between the flight software and the plant: the plant publishes its
+    truth attitude on TRUTH_ATTITUDE and takes commands from PLANT_COMMAND; the controller
+    keeps the standard topics; the recorder counts the truth for flow control."""
+    f = dict(sc.faults)
+    wf = f.pop("wheel_failure", None)
+    import json      # as one JSON string: ROS parameters have no empty lists, and read nan as a float
+    nodes["faults"] = NodeSpec("faults", [sys.executable, "-m", MODULES["faults"]], [],
+                               {"faults_json": json.dumps(f), "loop_mode": sc.mode})
+    node_run["faults"] = {"use_sim_time": False}
+    plant = node_run["plant"]
+    plant["topics"] = {"attitude": TRUTH_ATTITUDE, "command": PLANT_COMMAND}
+    if wf:
+        plant["plant"] = {"wheel_failure": wf}
+    node_run["recorder"]["progress_topic"] = TRUTH_ATTITUDE
+    for name in ("adcs", "controller", "disturbance"):
+        if name in nodes:
+            node_run.setdefault(name, {})
 
 
 def _exit_words(rc: int) -> str:

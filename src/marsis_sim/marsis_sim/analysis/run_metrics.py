@@ -14,6 +14,7 @@ documented in the README):
                        "saturation_events": [{"kind", "start_s", "end_s", "duration_s", "ongoing"}]}},
      "booms":  {name: {"peak_tip_deflection_m"}},
      "realtime": {"command_latency_s": {"median", "p99", "max"}, "missing_commands"} | None,
+     "events": [{"step", "t_s", "severity", "source", "code", "text"}],
      "thresholds": {...}}
 
 Times are seconds since the start of the run; settling times are counted from the end of the
@@ -59,16 +60,17 @@ class RunSeries:
     disturbance_nm: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     command_latency_s: np.ndarray | None = None   # per answered step (real-time runs)
     missing_commands: int | None = None
+    events: list = field(default_factory=list)     # the run's Event messages, as dicts
 
 
 def series_from_bag(bag) -> RunSeries:
     """The series of a :class:`~marsis_sim.bag.dataset.Bag` recorded by the launcher."""
     from ..bag.reader import BagError
-    for topic in ("/marsis/attitude", "/marsis/wheels"):
+    for topic in (bag.attitude_topic, "/marsis/wheels"):
         if topic not in bag or not len(bag[topic]):
             raise BagError(f"{bag.path}: no {topic} messages to analyse "
                            f"(topics: {', '.join(sorted(bag.topics)) or 'none'})")
-    att, whl = bag["/marsis/attitude"], bag["/marsis/wheels"]
+    att, whl = bag[bag.attitude_topic], bag["/marsis/wheels"]
     n = min(len(att), len(whl))
     eul = np.column_stack([att["roll_rad"], att["pitch_rad"], att["yaw_rad"]])[:n]
     s = RunSeries(att.t[:n], eul, tuple(whl["wheel_names"][0]), whl["speed_rad_s"][:n],
@@ -81,6 +83,11 @@ def series_from_bag(bag) -> RunSeries:
     if "/marsis/disturbance" in bag and len(bag["/marsis/disturbance"]):
         d = bag["/marsis/disturbance"]
         s.disturbance_t_s, s.disturbance_nm = d.t, d.vector("torque_body_nm")
+    if "/marsis/events" in bag and len(bag["/marsis/events"]):
+        e = bag["/marsis/events"]
+        s.events = [{"step": int(k), "t_s": float(t), "severity": ("info", "warn", "error")[min(int(sv), 2)],
+                     "source": src, "code": c, "text": x}
+                    for k, t, sv, src, c, x in zip(e.step, e.t, e["severity"], e["source"], e["code"], e["text"])]
     if "/marsis/wheel_cmd" in bag and loop_mode(bag.path) == "realtime":
         s.command_latency_s, s.missing_commands = _latency(att, bag["/marsis/wheel_cmd"])
     return s
@@ -205,4 +212,5 @@ def analyze(s: RunSeries, th: Thresholds = Thresholds()) -> dict:
     return {"duration_s": float(t[-1] - t[0]) if t.size else 0.0, "steps": int(t.size - 1),
             "dt_s": float(np.median(np.diff(t))) if t.size > 1 else 0.0,
             "disturbance": {"start_s": d0, "end_s": d1, "peak_nm": dpk},
-            "axes": axes, "wheels": wheels, "booms": booms, "realtime": rt, "thresholds": asdict(th)}
+            "axes": axes, "wheels": wheels, "booms": booms, "realtime": rt, "events": s.events,
+            "thresholds": asdict(th)}

@@ -120,6 +120,13 @@ class Bag:
             self._cid[ch.topic] = cid
 
     @property
+    def attitude_topic(self) -> str:
+        """The truth attitude: ``/marsis/truth/attitude`` in a run with faults (where
+        ``/marsis/attitude`` is what the controller saw), else ``/marsis/attitude``."""
+        t = self.topics.get("/marsis/truth/attitude")
+        return t.name if t is not None and t.count else "/marsis/attitude"
+
+    @property
     def duration_s(self) -> float:
         return (self.end_ns - self.start_ns) * 1e-9
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from .reader import BagError
 
-ATT, WHL = "/marsis/attitude", "/marsis/wheels"
+WHL = "/marsis/wheels"
 
 
 @dataclass
@@ -49,6 +49,7 @@ def summarize(bag_dir: str | Path) -> RunSummary:
         incomplete = "recovered from a recorder that did not close it; its last chunk is lost"
     from .dataset import open_bag
     bag = open_bag(bag_dir)
+    ATT = bag.attitude_topic
     if ATT not in bag or not len(bag[ATT]):
         raise BagError(f"{bag_dir}: no {ATT} messages to summarise "
                        f"(topics: {', '.join(sorted(bag.topics)) or 'none'})")

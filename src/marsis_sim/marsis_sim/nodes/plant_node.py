@@ -10,13 +10,21 @@ have subscribed to every topic before step 0 and never runs more than
 
 Real-time mode: a wall-clock timer steps the model every ``step_s``; the last command is
 held, and late and missing commands are counted.
+
+Commands (docs/controller_interface.md): a command with no torques at all is "no command for
+this step" (missing). A missing command holds the last valid one; after
+``loop.watchdog_missed_commands`` missing in a row the watchdog commands zero until a valid
+command comes. An invalid command (wrong size, not finite, beyond
+``loop.command_reject_above_nm``) gets ``loop.invalid_command``: ``stop`` the run (exit 4),
+command ``zero``, or ``hold`` the last valid command. Every rejection, watchdog action and the
+wheel failure is an ``Event`` on ``topics.events``.
 """
 from __future__ import annotations
 
 import time
 
 import numpy as np
-from marsis_msgs.msg import (AttitudeState, BoomState, DisturbanceTorque, OrbitState,
+from marsis_msgs.msg import (AttitudeState, BoomState, DisturbanceTorque, Event, OrbitState,
                              RecorderStatus, WheelState, WheelTorqueCommand)
 from geometry_msgs.msg import Point
 from rclpy.node import Node
@@ -27,6 +35,7 @@ from ..physics.plant_model import PlantModel, PlantOutputs
 from .common import DATA_QOS, LATCHED_QOS, node_params, quat, run, stamp, to_array, vec3
 
 INPUT_NAMES = ("command", "disturbance")
+INVALID_POLICIES = ("stop", "zero", "hold")
 IGNORED_TOPICS = ("/rosout", "/parameter_events")
 
 
@@ -49,6 +58,12 @@ class PlantNode(Node):
                 raise ParameterError(f"parameter 'loop.required_inputs' has {r!r}: allowed {INPUT_NAMES}")
         self.required = tuple(req)
         self.timeout_s = require(p, "loop.input_timeout_s", 0.01, 1e5, default=10.0)
+        self.invalid_policy = require(p, "loop.invalid_command", kind=str, default="stop")
+        if self.invalid_policy not in INVALID_POLICIES:
+            raise ParameterError(f"parameter 'loop.invalid_command' = {self.invalid_policy!r}: "
+                                 f"allowed {', '.join(INVALID_POLICIES)}")
+        self.reject_above = require(p, "loop.command_reject_above_nm", 1e-6, 1e9, default=100.0)
+        self.watchdog_n = require(p, "loop.watchdog_missed_commands", 1, 1000000, kind=int, default=5)
         self.start_timeout_s = require(p, "loop.start_timeout_s", 0.1, 1e5, default=60.0)
         self.settle_s = require(p, "loop.start_settle_s", 0.0, 60.0, default=0.3)
         self.wait_recorder = require(p, "loop.wait_for_recorder", kind=bool, default=False)
@@ -61,12 +76,19 @@ class PlantNode(Node):
         self.topic["command"] = tp("command", "/marsis/wheel_cmd")
         self.topic["disturbance"] = tp("disturbance", "/marsis/disturbance")
         self.topic["recorder_status"] = tp("recorder_status", "/marsis/recorder/status")
+        self.topic["events"] = tp("events", "/marsis/events")
 
         self.pub_clock = self.create_publisher(Clock, "/clock", DATA_QOS)
         self.pub_att = self.create_publisher(AttitudeState, self.topic["attitude"], DATA_QOS)
         self.pub_whl = self.create_publisher(WheelState, self.topic["wheels"], DATA_QOS)
         self.pub_orb = self.create_publisher(OrbitState, self.topic["orbit"], DATA_QOS)
         self.pub_boom = self.create_publisher(BoomState, self.topic["booms"], DATA_QOS)
+        self.pub_event = self.create_publisher(Event, self.topic["events"], DATA_QOS)
+        self.last_valid = np.zeros(self.model.n_wheels)
+        self.missed_in_row = 0
+        self.watchdog_on = False
+        self.failure_told = False
+        self.rt_applied_step = -1
         self.subs = {
             "command": self.create_subscription(WheelTorqueCommand, self.topic["command"],
                                                 lambda m: self.on_input("command", m), DATA_QOS),
@@ -120,7 +142,7 @@ class PlantNode(Node):
         d_wheels = d_ext = None
         cmd = self.pending["command"].pop(k, None) if "command" in self.required else None
         if cmd is not None:
-            u = self.check_command(cmd)
+            u = self.command_torque(cmd, k)
         dist = self.pending["disturbance"].pop(k, None) if "disturbance" in self.required else None
         if dist is not None:
             d_wheels, d_ext = self.check_disturbance(dist)
@@ -135,7 +157,50 @@ class PlantNode(Node):
             raise ValueError(f"{self.topic['command']} step {cmd.step}: motor_torque_nm is not "
                              f"finite: {list(u)} (allowed: finite values; the plant clips to "
                              f"+/-{self.model.wheels.max_torque_nm} N m)")
+        if np.any(np.abs(u) > self.reject_above):
+            raise ValueError(f"{self.topic['command']} step {cmd.step}: motor_torque_nm {list(u)} is out of "
+                             f"range (allowed: |torque| <= loop.command_reject_above_nm = {self.reject_above:g} "
+                             f"N m; the plant clips to +/-{self.model.wheels.max_torque_nm} N m)")
         return u
+
+    def command_torque(self, cmd: WheelTorqueCommand | None, k: int) -> np.ndarray:
+        """The motor torques applied at step k for this command (None or empty: missing),
+        after the missing-command watchdog and the invalid-command policy."""
+        if cmd is None or len(cmd.motor_torque_nm) == 0:
+            self.missed_in_row += 1
+            if self.missed_in_row >= self.watchdog_n:
+                if not self.watchdog_on:
+                    self.watchdog_on = True
+                    self.event(k, Event.WARN, "watchdog_zero", f"{self.missed_in_row} commands missing in a "
+                               f"row (loop.watchdog_missed_commands = {self.watchdog_n}): wheel torques zeroed")
+                return np.zeros(self.model.n_wheels)
+            return self.last_valid
+        try:
+            u = self.check_command(cmd)
+        except ValueError as exc:
+            if self.invalid_policy == "stop":
+                raise
+            self.event(k, Event.WARN, "invalid_command", f"{exc}; loop.invalid_command = {self.invalid_policy}: "
+                       + ("zero torque" if self.invalid_policy == "zero" else "last valid command held"))
+            return np.zeros(self.model.n_wheels) if self.invalid_policy == "zero" else self.last_valid
+        self.missed_in_row = 0
+        if self.watchdog_on:
+            self.watchdog_on = False
+            self.event(k, Event.INFO, "watchdog_recovered", "a valid command again: the watchdog releases")
+        self.last_valid = u
+        return u
+
+    def event(self, k: int, severity: int, code: str, text: str) -> None:
+        e = Event(step=k, severity=severity, source="plant", code=code, text=text)
+        e.header.stamp = stamp(self.model.t)
+        self.pub_event.publish(e)
+        log, line = self.get_logger(), f"event {code} at step {k}: {text}"
+        if severity == Event.ERROR:        # rclpy: one severity per call site
+            log.error(line)
+        elif severity == Event.WARN:
+            log.warn(line)
+        else:
+            log.info(line)
 
     def check_disturbance(self, d: DisturbanceTorque):
         tau = to_array(d.torque_body_nm)
@@ -168,6 +233,11 @@ class PlantNode(Node):
         if self.k >= self.n_steps:
             self.end_of_run()
             return
+        wf = self.model.wheel_failure
+        if wf is not None and not self.failure_told and wf.active(self.model.t):
+            self.failure_told = True
+            self.event(self.k, Event.WARN, "wheel_failure", f"wheel {wf.name} failed ({wf.kind}) at "
+                       f"t = {wf.from_s:g} s")
         self.model.step(self.dt, u, d_wheels, d_external)
         self.k += 1
         self.publish_state()
@@ -181,6 +251,7 @@ class PlantNode(Node):
                                    f"{self.k / max(wall, 1e-9):.0f} steps/s{lag}")
 
     def reject(self, exc: Exception) -> None:
+        self.event(self.k, Event.ERROR, "invalid_command", f"{exc}; loop.invalid_command = stop: the run stops")
         self.get_logger().error(f"rejected input, stopping the run: {exc}")
         self.finish(4)
 
@@ -308,12 +379,16 @@ class PlantNode(Node):
         try:
             cmd = self.latest["command"]
             if "command" in self.required:
+                fresh = cmd is not None and cmd.step > self.rt_applied_step
                 if cmd is None:
                     self.stats["missing"] += 1
-                else:
-                    if cmd.step != k:
-                        self.stats["late"] += 1
-                    u = self.check_command(cmd)
+                elif cmd.step != k:
+                    self.stats["late"] += 1
+                # the freshest command not yet applied (late ones too); none new: missing, and
+                # the watchdog counts it
+                u = self.command_torque(cmd if fresh else None, k)
+                if fresh:
+                    self.rt_applied_step = cmd.step
             dist = self.latest["disturbance"]
             if "disturbance" in self.required and dist is not None:
                 dw, de = self.check_disturbance(dist)

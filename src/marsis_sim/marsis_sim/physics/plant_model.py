@@ -23,6 +23,7 @@ from .frames import dcm, euler_zxy, from_euler_zxy, qmul
 from .orbit import KeplerOrbit, OrbitParams, OrbitSample, gravity_gradient_torque_q
 from .solar import SolarPressure
 from .spacecraft import RigidSpacecraft, SpacecraftParams, WheelLimitReport
+from .wheel_failure import WheelFailure
 
 MODELS = ("flexible", "rigid")
 
@@ -99,6 +100,7 @@ class PlantModel:
         self.last_limits = WheelLimitReport(np.zeros(n), np.zeros(n, bool), np.zeros(n, bool))
         self._tau_dist = (0.0, 0.0, 0.0)
         self._no_booms = ((), np.zeros((0, 3)), np.zeros(0), np.zeros(0))
+        self.wheel_failure = WheelFailure.from_dict(params, self.wheels.names)
 
     @property
     def n_wheels(self) -> int:
@@ -140,6 +142,12 @@ class PlantModel:
         if disturbance_wheels_body_nm is not None:
             u -= self.A_pinv @ np.asarray(disturbance_wheels_body_nm, dtype=float)
         self.last_limits = self.sc.apply_wheel_limits(self.x, u, dt)
+        if self.wheel_failure is not None and self.wheel_failure.active(self.t):
+            lim = self.last_limits
+            h_rel = self.wheels.spin_inertia_kgm2 * self.sc.wheel_speed_rad_s(self.x)
+            applied = self.wheel_failure.torques(lim.applied_nm, h_rel, dt)
+            applied.flags.writeable = False
+            self.last_limits = WheelLimitReport(applied, lim.torque_saturated, lim.momentum_saturated)
         self._tau_dist = (0.0, 0.0, 0.0) if disturbance_external_body_nm is None else \
             tuple(np.asarray(disturbance_external_body_nm, dtype=float).reshape(3).tolist())
         h = dt / self.substeps

@@ -1,0 +1,1 @@
+"""Software-in-the-loop controller testing: faults, requirements and verdicts, the harness."""
