@@ -5,6 +5,7 @@ setup(
     name=package_name,
     version="0.1.0",
     packages=find_packages(exclude=["test"]),
+    py_modules=["marsis_sil_pytest"],
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
@@ -19,5 +20,7 @@ setup(
             "faults = marsis_sim.nodes.fault_node:main",
             "marsis = marsis_sim.cli:main",
         ],
+        # the SIL harness as a pytest plugin: the `marsis_sil` fixture (issue #9)
+        "pytest11": ["marsis_sil = marsis_sil_pytest"],
     },
 )

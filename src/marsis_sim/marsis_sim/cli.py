@@ -8,6 +8,7 @@
     marsis plot BAG [BAG ...] [--out DIR] [--field /T.F]       figures (paper Figures 2-8 and more)
     marsis export BAG --csv DIR                                one CSV per topic
     marsis report [--out DIR] [--rerun]                        the paper beside the project (Markdown)
+    marsis sil [--controller CMD] [--scenario S] [--requirements R] [--faults F]   SIL verdict
     marsis play BAG [--rate R] [--start S] [--duration D] [--topics T ...] [--loop]
     marsis modes [--json FILE] [--params FILE]                 boom and vehicle modes beside Tables 1-4
     marsis calibrate [--set S] [--out FILE]                    fit the booms to Table 2
@@ -108,6 +109,8 @@ def main(argv=None) -> int:
     add_play(sub)
     from .analysis.report import add_parser as add_report
     add_report(sub)
+    from .sil.harness import add_parser as add_sil
+    add_sil(sub)
     p = sub.add_parser("export", help="one CSV per topic with flattened field names")
     p.add_argument("bag")
     p.add_argument("--csv", required=True, metavar="DIR", help="directory for the CSV files")

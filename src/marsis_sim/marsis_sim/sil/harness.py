@@ -1,0 +1,175 @@
+"""The software-in-the-loop harness: a user's controller against the plant, judged from the bag.
+
+:func:`run_sil` takes a scenario (default: the paper's closed loop), puts the user's
+controller command in place of the shipped flight software (``adcs``), adds the faults, runs
+it with every node as its own process, analyses the recorded bag and checks the
+requirements. The bag is kept in every case. Exit codes (``SilResult.code``, and ``marsis
+sil``'s): 0 every requirement passed, 1 one failed, 2 bad input (raised as ParameterError
+before anything starts), 3 the controller crashed, 4 the controller stopped answering, 5 the
+run failed for another reason.
+"""
+from __future__ import annotations
+
+import re
+import shlex
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from ..params import ParameterError, config_dir, deep_update, load_yaml, node_parameters
+from .requirements import Verdict, evaluate, load_requirements, thresholds
+
+PASS, FAIL, CRASHED, STOPPED_ANSWERING, RUN_FAILED = 0, 1, 3, 4, 5
+DEFAULT_SCENARIO = "paper_closed_loop_flex_2pct.yaml"
+
+
+@dataclass
+class SilResult:
+    code: int
+    message: str
+    bag_dir: Path
+    verdicts: list[Verdict] = field(default_factory=list)
+    metrics: dict | None = None
+    wall_s: float = 0.0
+
+    @property
+    def passed(self) -> bool:
+        return self.code == PASS
+
+    def failed(self) -> list[Verdict]:
+        return [v for v in self.verdicts if not v.passed]
+
+    def table(self) -> str:
+        head = {PASS: "PASS: every requirement met", FAIL: f"FAIL: {len(self.failed())} of "
+                f"{len(self.verdicts)} requirements not met", CRASHED: "ERROR: the controller crashed",
+                STOPPED_ANSWERING: "ERROR: the controller stopped answering",
+                RUN_FAILED: "ERROR: the run failed"}[self.code]
+        lines = [f"MARSIS SIL verdict: {head}" + (f" ({self.message})" if self.message else "")]
+        lines += [f"  {v.line()}" for v in self.verdicts]
+        lines.append(f"  bag: {self.bag_dir}")
+        return "\n".join(lines)
+
+
+def scenario_path(s: str | Path | None) -> Path:
+    p = Path(s) if s else config_dir().parent / "scenarios" / DEFAULT_SCENARIO
+    if not p.is_file() and (config_dir().parent / "scenarios" / str(p)).is_file():
+        p = config_dir().parent / "scenarios" / str(p)
+    if not p.is_file():
+        raise ParameterError(f"{p}: no such scenario file")
+    return p.resolve()
+
+
+def sil_scenario(scenario: Path, controller, faults: dict | None, out_dir: Path) -> Path:
+    """The scenario file of a SIL run: the controller in place of ``adcs``, the faults added."""
+    d = load_yaml(scenario)
+    if not isinstance(d, dict) or not isinstance(d.get("nodes"), dict):
+        raise ParameterError(f"{scenario}: not a scenario (no 'nodes' mapping)")
+    d["params_dir"] = str((scenario.parent / d.get("params_dir", "../config")).resolve())
+    if controller is not None:
+        cmd = shlex.split(controller) if isinstance(controller, str) else [str(c) for c in controller]
+        if not cmd:
+            raise ParameterError("--controller: an empty command")
+        d["nodes"].pop("adcs", None)
+        d["nodes"]["controller"] = {"command": cmd}
+    elif "adcs" not in d["nodes"] and "controller" not in d["nodes"]:
+        raise ParameterError(f"{scenario}: no controller given and the scenario runs none (an open-loop scenario)")
+    if faults:
+        d["faults"] = deep_update(dict(d.get("faults") or {}), faults)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    f = out_dir / f"{d.get('name', 'sil')}.sil.yaml"
+    f.write_text(yaml.safe_dump(d, sort_keys=False))
+    return f
+
+
+def load_faults(faults) -> dict | None:
+    """A faults mapping, or the ``faults:`` of a YAML file (or the whole file)."""
+    if faults is None or isinstance(faults, dict):
+        return faults
+    doc = load_yaml(Path(faults))
+    if not isinstance(doc, dict):
+        raise ParameterError(f"{faults}: a faults file holds a mapping (optionally under 'faults:')")
+    return doc.get("faults", doc)
+
+
+def wheel_capacity_nms(sc) -> float:
+    p: dict = {}
+    for f in sc.nodes["plant"].params:
+        deep_update(p, node_parameters(f, "plant"))
+    deep_update(p, sc.nodes["plant"].overrides)
+    try:
+        return float(p["wheels"]["max_momentum_nms"])
+    except (KeyError, TypeError):
+        raise ParameterError("the plant's parameters name no wheels.max_momentum_nms") from None
+
+
+def _controller_node(sc) -> str:
+    return "controller" if "controller" in sc.nodes else "adcs"
+
+
+def classify(res, sc) -> tuple[int, str]:
+    """The SIL code of a finished launcher run, and why."""
+    if res.code == 0:
+        return PASS, ""
+    ctrl = _controller_node(sc)
+    if re.search(rf"node '{ctrl}' (exited|was killed)", res.message):
+        return CRASHED, res.message
+    log = (res.bag_dir / "launch" / "plant.log")
+    text = log.read_text(errors="replace") if log.is_file() else ""
+    m = re.search(r"input timeout after [\d.]+ s: (no message on [^;]*wheel_cmd[^;]*)", text)
+    if m:
+        return STOPPED_ANSWERING, m.group(1)
+    if "rejected input, stopping the run" in text:
+        return FAIL, "the plant stopped the run on an invalid command"
+    return RUN_FAILED, res.message
+
+
+def run_sil(controller=None, scenario=None, requirements=None, faults=None, out_dir=None,
+            quiet: bool = True, domain_id: int | None = None) -> SilResult:
+    """Run a controller command (None: the shipped flight software) against a scenario and
+    judge it by ``requirements``; ParameterError for bad input before anything starts."""
+    from ..analysis.run_metrics import analyze, series_from_bag
+    from ..bag.dataset import open_bag
+    from ..bag.reader import BagError
+    from ..launch import Scenario, run_scenario
+    req = load_requirements(requirements)
+    scen = scenario_path(scenario)
+    out = Path(out_dir) if out_dir else Path.cwd() / "bags"
+    f = sil_scenario(scen, controller, load_faults(faults), out / "sil_scenarios")
+    sc = Scenario.load(f, out)
+    cap = wheel_capacity_nms(sc)
+    res = run_scenario(sc, domain_id, quiet=quiet, show_progress=not quiet)
+    code, why = classify(res, sc)
+    result = SilResult(code, why, res.bag_dir, wall_s=res.wall_s)
+    if code in (PASS, FAIL):
+        try:
+            result.metrics = analyze(series_from_bag(open_bag(res.bag_dir)), thresholds(req))
+        except BagError as exc:
+            return SilResult(RUN_FAILED, str(exc), res.bag_dir, wall_s=res.wall_s)
+        result.verdicts = evaluate(req, result.metrics, cap)
+        if code == PASS and result.failed():
+            result.code = FAIL
+    return result
+
+
+def cmd_sil(a) -> int:
+    import json
+    r = run_sil(a.controller, a.scenario, a.requirements, a.faults, a.out, quiet=a.quiet)
+    print(r.table())
+    if a.json:
+        Path(a.json).write_text(json.dumps({"code": r.code, "message": r.message, "bag": str(r.bag_dir),
+                                            "verdicts": [v.__dict__ for v in r.verdicts]}, indent=1, default=str))
+    return r.code
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("sil", help="test a controller against the plant: requirements, faults, a verdict")
+    p.add_argument("--controller", help="the controller's command line (default: the shipped marsis_adcs); "
+                                        "it gets --ros-args ... appended, see docs/controller_interface.md")
+    p.add_argument("--scenario", help=f"scenario file (default: {DEFAULT_SCENARIO})")
+    p.add_argument("--requirements", help="requirements file (default: ros_ws/requirements/paper_closed_loop.yaml)")
+    p.add_argument("--faults", help="faults file (a 'faults:' mapping, see README)")
+    p.add_argument("--out", help="directory for the bag (default: ./bags)")
+    p.add_argument("--json", help="also write the verdict here")
+    p.add_argument("--quiet", action="store_true", help="no launcher output")
+    p.set_defaults(fn=cmd_sil)

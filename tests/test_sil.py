@@ -1,0 +1,87 @@
+"""The SIL harness (issue #9): the shipped ADCS and the template controller pass the paper's
+closed-loop requirements through the pytest fixture and through `marsis sil`; broken, crashing
+and silent controllers are told apart, and the bag is kept in every case."""
+from __future__ import annotations
+
+import json
+import sys
+
+import pytest
+import yaml
+
+from conftest import ROOT, SCENARIOS, marsis_cli
+
+pytestmark = pytest.mark.integration
+TEMPLATE = f"{sys.executable} {ROOT / 'examples/pd_controller/pd_controller.py'}"
+QUITTER = f"{sys.executable} {ROOT / 'tests/helpers/quitting_controller.py'}"
+
+
+def gains_file(tmp_path, kp_scale=1.0, kd_scale=1.0):
+    g = yaml.safe_load((ROOT / "examples/pd_controller/gains.yaml").read_text())
+    f = tmp_path / f"gains_{kp_scale}_{kd_scale}.yaml"
+    f.write_text(yaml.safe_dump({"kp_nm_per_rad": [kp_scale * x for x in g["kp_nm_per_rad"]],
+                                 "kd_nms_per_rad": [kd_scale * x for x in g["kd_nms_per_rad"]]}))
+    return f
+
+
+def short_scenario(tmp_path, duration_s=20.0, input_timeout_s=3.0):
+    d = yaml.safe_load((SCENARIOS / "paper_closed_loop_flex_2pct.yaml").read_text())
+    d.update(name="short", duration_s=duration_s, params_dir=str(ROOT / "ros_ws/config"))
+    d["nodes"]["plant"]["overrides"] = {"loop": {"input_timeout_s": input_timeout_s}}
+    f = tmp_path / "short.yaml"
+    f.write_text(yaml.safe_dump(d))
+    return f
+
+
+@pytest.mark.parametrize("controller", [None, TEMPLATE], ids=["shipped_adcs", "template"])
+def test_passes_the_paper_requirements_through_the_fixture(marsis_sil, controller):
+    r = marsis_sil(controller)
+    assert r.passed, r.table()
+    names = [v.requirement for v in r.verdicts]
+    assert "peak pointing error, pitch" in names and "settling of pitch to 0.002 deg" in names
+    assert len(names) == 10 and all(v.passed for v in r.verdicts)
+    assert 0.09 < r.metrics["axes"]["pitch"]["peak_error_deg"] < 0.11
+    assert (r.bag_dir / "metadata.yaml").is_file()
+
+
+@pytest.mark.parametrize("controller", [None, TEMPLATE], ids=["shipped_adcs", "template"])
+def test_passes_through_marsis_sil(tmp_path, controller):
+    args = ["sil", "--out", str(tmp_path), "--quiet", "--json", str(tmp_path / "v.json")]
+    r = marsis_cli(*args, *(["--controller", controller] if controller else []), timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert r.stdout.startswith("MARSIS SIL verdict: PASS") and r.stdout.count("  PASS  ") == 10
+    v = json.loads((tmp_path / "v.json").read_text())
+    assert v["code"] == 0 and len(v["verdicts"]) == 10
+
+
+@pytest.mark.parametrize("kp, kd, failing, shown", [
+    (1.0, -1.0, "peak pointing error, pitch", "limit 0.2 deg"),           # derivative sign flipped
+    (10.0, 10.0, "damping of the pitch oscillation", "limit 0.1"),        # ten times the gains
+])
+def test_a_broken_controller_fails_naming_requirement_value_and_limit(tmp_path, kp, kd, failing, shown):
+    ctrl = f"{TEMPLATE} --gains {gains_file(tmp_path, kp, kd)}"
+    r = marsis_cli("sil", "--controller", ctrl, "--out", str(tmp_path), "--quiet", timeout=300)
+    assert r.returncode == 1, r.stdout + r.stderr
+    line = next(ln for ln in r.stdout.splitlines() if failing in ln)
+    assert line.strip().startswith("FAIL") and "measured" in line and shown in line, line
+
+
+@pytest.mark.parametrize("then, code, words", [("exit", 3, "the controller crashed"),
+                                               ("hang", 4, "the controller stopped answering")])
+def test_crashing_and_silent_controllers_are_told_apart(tmp_path, marsis_sil, then, code, words):
+    r = marsis_sil(f"{QUITTER} --after 30 --then {then}", scenario=short_scenario(tmp_path))
+    assert r.code == code, r.table()
+    assert words in r.table() and (r.bag_dir / "metadata.yaml").is_file()          # the bag is kept
+    if then == "hang":
+        assert "no message on /marsis/wheel_cmd for step 30" in r.message
+    else:
+        assert "exited with status 7" in r.message
+
+
+def test_bad_requirements_fail_before_anything_starts(tmp_path):
+    f = tmp_path / "req.yaml"
+    f.write_text("requirements:\n  max_pointing_error_deg: {pitch: 0.2}\n  setling: {axis: pitch}\n")
+    r = marsis_cli("sil", "--requirements", str(f), "--out", str(tmp_path / "out"))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
+    assert "req.yaml:3: unknown key 'requirements.setling': did you mean 'requirements.settling'?" in r.stderr
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").glob("*/metadata.yaml"))
