@@ -7,6 +7,7 @@
    paper's closed-loop scenario.
 3. The flexible vehicle in process (no ROS) beside the rigid one, and one eigen-solution.
 4. Bags: loading a 100 Hz, 100 s bag into numpy beside the raw MCAP read; playback timing.
+5. SIL: a `marsis sil` run beside a plain launch of the same scenario.
 Prints sim seconds per wall second, steps per second, the loop's step rate as a fraction
 of the ping-pong round-trip rate, and the run's fixed cost (the launcher's wall time less the
 plant's stepping time: start to the first step plus the last step to exit). Also the pure-library costs that bound the loop, and the
@@ -89,7 +90,7 @@ def library_costs() -> dict:
 
 
 def main():
-    from benchmarks import bags, structure, vehicle
+    from benchmarks import bags, sil, structure, vehicle
     print("MARSIS benchmarks (one run, side by side; machine load affects all alike)")
     print("Boom eigen-solution cost vs mesh:")
     structure.main(ROOT)
@@ -110,6 +111,8 @@ def main():
     print("Bags (issue #8):")
     with tempfile.TemporaryDirectory() as tmp:
         bags.main(Path(tmp))
+    print("SIL (issue #9):")
+    sil.main()
 
 
 if __name__ == "__main__":

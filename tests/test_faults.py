@@ -132,3 +132,22 @@ def test_bad_faults_fail_pre_flight_with_one_line(tmp_path):
         f = scenario(tmp_path, "bad", faults=faults)
         r = marsis_cli("check", str(f))
         assert r.returncode == 2 and r.stderr.count("\n") == 1 and message in r.stderr, r.stderr
+
+
+def test_realtime_watchdog_zeroes_the_wheels_of_a_silent_controller(tmp_path):
+    """Real time: the controller answers steps 0-29, then falls silent; after 3 ticks without a
+    fresh command the watchdog zeroes the wheel torques, says so in the bag, and the run goes
+    on to its end (in real time nothing waits for the controller)."""
+    ov = {"plant": {"loop": {"watchdog_missed_commands": 3, "start_timeout_s": 60.0}}}
+    res = launch(scenario(tmp_path, "rt_wd", adcs=False, controller=["--after", "30", "--then", "hang",
+                                                                        "--torque", "0.01"],
+                          overrides=ov, mode="realtime"), tmp_path)
+    assert res.code == 0, res.message
+    from marsis_sim.bag.dataset import open_bag
+    bag = open_bag(res.bag_dir)
+    zero = [k for k, c, _ in events(bag, "watchdog_zero")]
+    assert len(zero) == 1 and 31 <= zero[0] <= 40, events(bag)
+    u = applied(bag)
+    assert u[zero[0] - 1][2] == pytest.approx(0.01)                            # held until then
+    assert all(abs(u[k][2]) < 1e-15 for k in range(zero[0], N))                # zero after
+    assert events(bag, "watchdog_recovered") == []

@@ -18,6 +18,7 @@ ap = argparse.ArgumentParser()
 ap.add_argument("--after", type=int, default=50)
 ap.add_argument("--then", choices=["hang", "exit", "nan", "wrong_step", "continue"], default="hang")
 ap.add_argument("--late-topic", action="store_true", help="publish /late_topic from step --after on")
+ap.add_argument("--torque", type=float, default=0.0, help="the pitch-wheel torque of its normal answers [N m]")
 args, ros_args = ap.parse_known_args()
 
 rclpy.init(args=ros_args)
@@ -43,7 +44,7 @@ def on_state(m: AttitudeState):
             return
         pub.publish(WheelTorqueCommand(header=m.header, step=m.step, motor_torque_nm=[0.0, float("nan"), 0.0]))
         return
-    pub.publish(WheelTorqueCommand(header=m.header, step=m.step, motor_torque_nm=[0.0, 0.0, 0.0]))
+    pub.publish(WheelTorqueCommand(header=m.header, step=m.step, motor_torque_nm=[0.0, 0.0, args.torque]))
 
 
 node.create_subscription(AttitudeState, "/marsis/attitude", on_state, qos)
