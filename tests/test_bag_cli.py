@@ -112,3 +112,30 @@ def test_analyze_needs_the_run_topics_and_export_writes_flat_columns(tmp_path):
     r = marsis("info", str(d))
     assert r.returncode == 0 and "Topic: /chatter | Type: std_msgs/msg/String | Count: 10 | Serialization Format: cdr" \
         in r.stdout and "Messages:          10" in r.stdout
+
+
+def test_the_mcap_holds_the_rosbag2_metadata_record_at_open_and_at_close(tmp_path):
+    """rosbag2's MCAP plugin writes a Metadata record named 'rosbag2' (ROS_DISTRO and the
+    serialized bag metadata) after opening and again before closing; readers take the last,
+    so that a bare .mcap is self-contained."""
+    import yaml
+    from mcap.reader import make_reader
+    d = chatter_bag(tmp_path / "chatter")
+    with open(d / "chatter_0.mcap", "rb") as f:
+        recs = [m for m in make_reader(f).iter_metadata() if m.name == "rosbag2"]
+    assert len(recs) == 2 and all(r.metadata["ROS_DISTRO"] == "jazzy" for r in recs)
+    first = yaml.safe_load(recs[0].metadata["serialized_metadata"])["rosbag2_bagfile_information"]
+    last = yaml.safe_load(recs[-1].metadata["serialized_metadata"])["rosbag2_bagfile_information"]
+    assert first["message_count"] == 0 and last["message_count"] == 10
+    on_disk = yaml.safe_load((d / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert last == on_disk
+    from marsis_sim.bag.dataset import open_bag
+    assert "serialized_metadata" in open_bag(d / "chatter_0.mcap").metadata_records["rosbag2"]
+
+
+def test_offered_qos_durations_are_written_as_offered():
+    from marsis_sim.bag.writer import INFINITE, qos_dict
+    q = qos_dict("unknown", 0, "reliable", "transient_local", "automatic", 9223372036854775807,
+                 10_000_000_000, 2_500_000_000)
+    assert q["deadline"] == INFINITE and q["lifespan"] == {"sec": 10, "nsec": 0}
+    assert q["liveliness_lease_duration"] == {"sec": 2, "nsec": 500_000_000}

@@ -77,6 +77,10 @@ def test_bag_layout_and_rosbag2_metadata(closed_loop_runs):
         assert text.count("\n" + "=" * 80 + "\n" + dep + "\n") == 1, dep
     qos = yaml.safe_load(att["metadata"]["offered_qos_profiles"])
     assert qos[0]["reliability"] == "reliable" and qos[0]["durability"] == "volatile"
+    # copied from the discovered offers: /rosout offers a 10 s lifespan (issue #7, point 9)
+    rosout = yaml.safe_load(ch["/rosout"]["metadata"]["offered_qos_profiles"])
+    assert rosout and all(q["lifespan"] == {"sec": 10, "nsec": 0} for q in rosout), rosout
+    assert qos[0]["lifespan"] == {"sec": 9223372036, "nsec": 854775807}
     assert att["metadata"]["topic_type_hash"].startswith("RIHS01_")
     tmeta = {t["topic_metadata"]["name"]: t["topic_metadata"] for t in meta["topics_with_message_count"]}
     assert tmeta["/marsis/attitude"]["type_description_hash"] == att["metadata"]["topic_type_hash"]

@@ -17,15 +17,25 @@ from mcap.writer import CompressionType, Writer
 
 from .msgdefs import schema_for, type_hash
 
+INFINITE_NS = 9223372036854775807          # RMW_DURATION_INFINITE
 INFINITE = {"sec": 9223372036, "nsec": 854775807}
 
 
+def duration_dict(ns: int | None) -> dict:
+    """A QoS duration as rosbag2 writes it: ``{sec, nsec}``; infinite is RMW's INT64_MAX ns."""
+    if ns is None or ns >= INFINITE_NS or ns < 0:
+        return dict(INFINITE)
+    return {"sec": int(ns // 1_000_000_000), "nsec": int(ns % 1_000_000_000)}
+
+
 def qos_dict(history: str, depth: int, reliability: str, durability: str,
-             liveliness: str = "automatic") -> dict:
-    """One offered QoS profile as rosbag2 version 9 writes it (string policies)."""
+             liveliness: str = "automatic", deadline_ns: int | None = None, lifespan_ns: int | None = None,
+             lease_ns: int | None = None) -> dict:
+    """One offered QoS profile as rosbag2 version 9 writes it (string policies, durations as
+    ``{sec, nsec}``), from the values a discovered publisher offers."""
     return {"history": history, "depth": int(depth), "reliability": reliability,
-            "durability": durability, "deadline": dict(INFINITE), "lifespan": dict(INFINITE),
-            "liveliness": liveliness, "liveliness_lease_duration": dict(INFINITE),
+            "durability": durability, "deadline": duration_dict(deadline_ns), "lifespan": duration_dict(lifespan_ns),
+            "liveliness": liveliness, "liveliness_lease_duration": duration_dict(lease_ns),
             "avoid_ros_namespace_conventions": False}
 
 
@@ -56,6 +66,7 @@ class BagWriter:
         self.t_first: int | None = None
         self.t_last: int | None = None
         self.closed = False
+        self._write_metadata_record()      # once at open, once more at close (the last one wins)
 
     def add_topic(self, name: str, type_name: str, offered_qos: list[dict]) -> None:
         if name in self.topics:
@@ -80,13 +91,28 @@ class BagWriter:
         self.t_first = log_time_ns if self.t_first is None else min(self.t_first, log_time_ns)
         self.t_last = log_time_ns if self.t_last is None else max(self.t_last, log_time_ns)
 
+    def _write_metadata_record(self) -> None:
+        """The MCAP ``Metadata`` record named ``rosbag2``, as rosbag2's MCAP plugin writes it
+        (right after opening and again before closing; readers take the last): the distro,
+        and the bag's metadata serialized as metadata.yaml holds it, so that a bare .mcap is
+        self-contained."""
+        self._w.add_metadata("rosbag2", {"ROS_DISTRO": "jazzy",
+                                         "serialized_metadata": yaml.safe_dump(self.metadata(), sort_keys=False)})
+
     def close(self) -> Path:
         """Finish the MCAP file and write ``metadata.yaml``; returns the bag directory."""
         if self.closed:
             return self.dir
+        meta = self.metadata()
+        self._write_metadata_record()
         self._w.finish()
         self._fh.close()
         self.closed = True
+        (self.dir / "metadata.yaml").write_text(yaml.safe_dump(meta, sort_keys=False))
+        return self.dir
+
+    def metadata(self) -> dict:
+        """The rosbag2 (version 9) metadata of what is written so far."""
         start = self.t_first or 0
         duration = (self.t_last or 0) - start
         total = sum(t.count for t in self.topics.values())
@@ -104,5 +130,4 @@ class BagWriter:
             "files": [{"path": self.file_name, "starting_time": {"nanoseconds_since_epoch": start},
                        "duration": {"nanoseconds": duration}, "message_count": total}],
             "custom_data": {}, "ros_distro": "jazzy"}}
-        (self.dir / "metadata.yaml").write_text(yaml.safe_dump(meta, sort_keys=False))
-        return self.dir
+        return meta

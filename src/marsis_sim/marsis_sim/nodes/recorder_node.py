@@ -16,7 +16,7 @@ import time
 from marsis_msgs.msg import RecorderStatus
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 
 from ..bag.writer import BagWriter, qos_dict
 from ..params import require
@@ -26,6 +26,7 @@ _NAMES = {
     "history": {HistoryPolicy.KEEP_LAST: "keep_last", HistoryPolicy.KEEP_ALL: "keep_all"},
     "reliability": {ReliabilityPolicy.RELIABLE: "reliable", ReliabilityPolicy.BEST_EFFORT: "best_effort"},
     "durability": {DurabilityPolicy.VOLATILE: "volatile", DurabilityPolicy.TRANSIENT_LOCAL: "transient_local"},
+    "liveliness": {LivelinessPolicy.AUTOMATIC: "automatic", LivelinessPolicy.MANUAL_BY_TOPIC: "manual_by_topic"},
 }
 
 
@@ -70,7 +71,10 @@ class RecorderNode(Node):
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             offered = [qos_dict(_NAMES["history"].get(q.history, "unknown"), q.depth,
                                 _NAMES["reliability"].get(q.reliability, "unknown"),
-                                _NAMES["durability"].get(q.durability, "unknown")) for q in offers]
+                                _NAMES["durability"].get(q.durability, "unknown"),
+                                _NAMES["liveliness"].get(q.liveliness, "unknown"),
+                                q.deadline.nanoseconds, q.lifespan.nanoseconds,
+                                q.liveliness_lease_duration.nanoseconds) for q in offers]
             self.bag.add_topic(topic, types[0], offered)
             self.subs[topic] = self.create_subscription(
                 message_class(types[0]), topic, lambda data, t=topic: self.on_message(t, data), qos, raw=True)
