@@ -60,9 +60,11 @@ def test_missing_and_out_of_range_plant_parameters():
 
 
 @pytest.mark.integration
-def test_a_plant_missing_a_parameter_fails_the_launch_with_its_name(tmp_path):
+def test_a_plant_missing_a_parameter_fails_pre_flight_with_its_name(tmp_path):
+    """Found by the plant's own validators before any process starts (issue #7)."""
     import yaml
-    from marsis_sim.launch import Scenario, run_scenario
+    from marsis_sim.launch import Scenario
+    from marsis_sim.params import ParameterError
     bad = yaml.safe_load((CONFIG / "orbit.yaml").read_text())
     del bad["/**"]["ros__parameters"]["orbit"]["mu_m3_s2"]
     cfg = tmp_path / "config"
@@ -75,6 +77,6 @@ def test_a_plant_missing_a_parameter_fails_the_launch_with_its_name(tmp_path):
                                          "booms_calibrated.yaml", "vehicle.yaml"]}}}
     f = tmp_path / "bad.yaml"
     f.write_text(yaml.safe_dump(sc))
-    res = run_scenario(Scenario.load(f, tmp_path / "bags"), quiet=True)
-    assert res.code != 0 and "node 'plant' exited with status 2" in res.message
-    assert "missing parameter 'orbit.mu_m3_s2'" in (res.bag_dir / "launch" / "plant.log").read_text()
+    with pytest.raises(ParameterError, match=r"node 'plant': missing parameter 'orbit.mu_m3_s2'"):
+        Scenario.load(f, tmp_path / "bags")
+    assert not (tmp_path / "bags").exists()

@@ -6,8 +6,10 @@ disturbance:
       route: wheels                  # wheels: added to the wheel motor torques (paper); external
       axis_body: [0.0, 0.0, 1.0]     # pitch = body Z
       amplitude_nm: 0.33             # paper: +0.33 N m for 6 s then -0.33 N m for 6 s
-      pulse_s: 6.0
+      pulse_s: 6.0                   # doublet and pulse
       start_s: 10.0
+      frequency_hz: 0.0              # sine only
+      cycles: 0.0                    # sine only
     topics:
       trigger: /marsis/attitude      # one output per plant step
       output: /marsis/disturbance

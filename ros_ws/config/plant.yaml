@@ -26,6 +26,11 @@ plant:
       start_timeout_s: 60.0          # wall time to wait for the other nodes at start
       start_settle_s: 0.3            # the start gate must hold this long before step 0
       recorder_window_steps: 200     # lock-step: never run further ahead of the recorder
+      progress_period_s: 2.0         # a progress line this often (wall time)
+      # commands (docs/controller_interface.md)
+      invalid_command: stop          # stop | zero | hold: the response to an invalid command
+      command_reject_above_nm: 100.0 # |torque| above it is invalid (the wheels clip above 1 N m)
+      watchdog_missed_commands: 5    # missing commands in a row before the wheel torques are zeroed
     topics:
       attitude: /marsis/attitude
       wheels: /marsis/wheels
@@ -34,3 +39,4 @@ plant:
       command: /marsis/wheel_cmd
       disturbance: /marsis/disturbance
       recorder_status: /marsis/recorder/status
+      events: /marsis/events

@@ -33,6 +33,7 @@ from pathlib import Path
 import yaml
 
 from .params import ParameterError, config_dir, deep_update, load_yaml, require
+from .preflight import check_keys as _check_keys, check_node
 
 MODULES = {
     "plant": "marsis_sim.nodes.plant_node",
@@ -60,37 +61,6 @@ SCENARIO_KEYS = ("name", "duration_s", "step_s", "mode", "out_dir", "params_dir"
 NODE_KEYS = ("params", "overrides", "command")
 
 
-def _key_lines(path: Path) -> dict[tuple, int]:
-    """1-based line of every mapping key in a YAML file, by its key path."""
-    out: dict[tuple, int] = {}
-
-    def walk(node, prefix):
-        if isinstance(node, yaml.MappingNode):
-            for k, v in node.value:
-                key = prefix + (k.value,)
-                out[key] = k.start_mark.line + 1
-                walk(v, key)
-    try:
-        walk(yaml.compose(path.read_text()), ())
-    except yaml.YAMLError:
-        pass
-    return out
-
-
-def _check_keys(path: Path, mapping: dict, allowed, prefix: tuple = ()) -> None:
-    """An unknown key is an error naming it, the closest known key, the file and the line."""
-    import difflib
-    lines = None
-    for k in mapping:
-        if k not in allowed:
-            lines = lines or _key_lines(path)
-            close = difflib.get_close_matches(str(k), allowed, n=1, cutoff=0.5)
-            where = ".".join((*prefix, str(k)))
-            hint = f"did you mean '{'.'.join((*prefix, close[0]))}'? " if close else ""
-            raise ParameterError(f"{path}:{lines.get((*prefix, k), '?')}: unknown key '{where}': {hint}"
-                                 f"known: {', '.join(allowed)}")
-
-
 @dataclass
 class Scenario:
     name: str
@@ -110,16 +80,27 @@ class Scenario:
         d = load_yaml(path)
         _check_keys(path, d, SCENARIO_KEYS)
         base = path.parent
+        for key in ("params_dir", "out_dir", "name"):
+            if key in d and not isinstance(d[key], str):
+                raise ParameterError(f"{path}: '{key}' = {d[key]!r}: allowed a string (a path)"
+                                     if key != "name" else f"{path}: 'name' = {d[key]!r}: allowed a string")
         pdir = (base / d.get("params_dir", "../config")).resolve()
         nodes_d = d.get("nodes")
         if not isinstance(nodes_d, dict) or "plant" not in nodes_d:
-            raise ParameterError(f"{path}: 'nodes' must be a mapping that includes 'plant'")
+            found = f" (it has: {', '.join(map(str, nodes_d))})" if isinstance(nodes_d, dict) else ""
+            raise ParameterError(f"{path}: 'nodes' must be a mapping that includes 'plant'{found}")
         nodes = {}
         for name, nd in nodes_d.items():
             nd = nd or {}
             if not isinstance(nd, dict):
                 raise ParameterError(f"{path}: node '{name}' must be a mapping of {', '.join(NODE_KEYS)}")
             _check_keys(path, nd, NODE_KEYS, ("nodes", str(name)))
+            for key, want in (("params", list), ("command", list), ("overrides", dict)):
+                if key in nd and not isinstance(nd[key], want):
+                    raise ParameterError(f"{path}: 'nodes.{name}.{key}' = {nd[key]!r}: allowed "
+                                         f"{'a list' if want is list else 'a mapping'}")
+            if "params" in nd and not all(isinstance(f, str) for f in nd["params"]):
+                raise ParameterError(f"{path}: 'nodes.{name}.params' = {nd['params']!r}: allowed a list of file names")
             if "command" in nd:
                 cmd = [str(c) for c in nd["command"]]
             elif name in MODULES:
@@ -155,6 +136,10 @@ class Scenario:
         if duration <= 0 or abs(n_steps * step - duration) > 1e-9 * max(duration, 1.0):
             raise ParameterError(f"{path}: 'duration_s' = {duration} must be a positive whole number of "
                                  f"steps of step_s = {step} (e.g. {max(n_steps, 1) * step:g})")
+        for name, spec in nodes.items():
+            run = {"step_s": step, "duration_s": duration, "loop": {"mode": mode}} if name == "plant" \
+                else {"step_s": step}
+            check_node(path, name, spec.params, spec.overrides, run)
         faults = d.get("faults")
         if faults is not None:
             from .sil.faults import FaultPlan

@@ -27,8 +27,11 @@ def load_yaml(path: str | Path) -> dict:
         raise ParameterError(f"cannot read parameter file {path}: {exc.strerror}") from exc
     try:
         data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ParameterError(f"malformed YAML in {path}: {exc}") from exc
+    except yaml.YAMLError as exc:            # one line: where and what, not the YAML excerpt
+        mark = getattr(exc, "problem_mark", None)
+        where = f", line {mark.line + 1} column {mark.column + 1}" if mark is not None else ""
+        what = getattr(exc, "problem", None) or exc.__class__.__name__
+        raise ParameterError(f"malformed YAML in {path}{where}: {what}") from exc
     if not isinstance(data, dict):
         raise ParameterError(f"{path}: top level must be a mapping, got {type(data).__name__}")
     return data

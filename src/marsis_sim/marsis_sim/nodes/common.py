@@ -11,11 +11,12 @@ from geometry_msgs.msg import Quaternion, Vector3
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from ..loop_params import HISTORY_DEPTH
 from ..params import nest
 from ..physics.disturbance import stamp_parts
 
 #: Data topics: reliable, deep enough for the recorder's flow-control window.
-DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 #: Latched status (the last value reaches late joiners).
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,

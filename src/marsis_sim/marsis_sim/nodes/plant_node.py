@@ -30,12 +30,11 @@ from geometry_msgs.msg import Point
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from ..params import ParameterError, require
+from ..loop_params import INPUT_NAMES, LoopParams
+from ..params import require
 from ..physics.plant_model import PlantModel, PlantOutputs
 from .common import DATA_QOS, LATCHED_QOS, node_params, quat, run, stamp, to_array, vec3
 
-INPUT_NAMES = ("command", "disturbance")
-INVALID_POLICIES = ("stop", "zero", "hold")
 IGNORED_TOPICS = ("/rosout", "/parameter_events")
 
 
@@ -45,32 +44,13 @@ class PlantNode(Node):
         self.exit_code = None
         p = node_params(self)
         self.model = PlantModel(p)
-        self.dt = require(p, "step_s", 1e-4, 10.0)
+        lp = LoopParams.from_dict(p)
+        self.dt, self.n_steps, self.mode, self.required = lp.dt, lp.n_steps, lp.mode, lp.required
         self.model.prepare(self.dt)
-        self.n_steps = int(round(require(p, "duration_s", 0.0, 1e7) / self.dt))
-        self.mode = require(p, "loop.mode", kind=str, default="lockstep")
-        if self.mode not in ("lockstep", "realtime"):
-            raise ParameterError(f"parameter 'loop.mode' = {self.mode!r}: allowed lockstep, realtime")
-        req = p.get("loop", {}).get("required_inputs", ["command", "disturbance"])
-        req = [r for r in (req if isinstance(req, list) else [req]) if r]
-        for r in req:
-            if r not in INPUT_NAMES:
-                raise ParameterError(f"parameter 'loop.required_inputs' has {r!r}: allowed {INPUT_NAMES}")
-        self.required = tuple(req)
-        self.timeout_s = require(p, "loop.input_timeout_s", 0.01, 1e5, default=10.0)
-        self.invalid_policy = require(p, "loop.invalid_command", kind=str, default="stop")
-        if self.invalid_policy not in INVALID_POLICIES:
-            raise ParameterError(f"parameter 'loop.invalid_command' = {self.invalid_policy!r}: "
-                                 f"allowed {', '.join(INVALID_POLICIES)}")
-        self.reject_above = require(p, "loop.command_reject_above_nm", 1e-6, 1e9, default=100.0)
-        self.watchdog_n = require(p, "loop.watchdog_missed_commands", 1, 1000000, kind=int, default=5)
-        self.start_timeout_s = require(p, "loop.start_timeout_s", 0.1, 1e5, default=60.0)
-        self.settle_s = require(p, "loop.start_settle_s", 0.0, 60.0, default=0.3)
-        self.wait_recorder = require(p, "loop.wait_for_recorder", kind=bool, default=False)
-        self.window = require(p, "loop.recorder_window_steps", 1, 100000, kind=int, default=200)
-        if self.wait_recorder and self.window >= DATA_QOS.depth:
-            raise ParameterError(f"parameter 'loop.recorder_window_steps' must be below the "
-                                 f"history depth {DATA_QOS.depth}")
+        self.timeout_s, self.invalid_policy = lp.timeout_s, lp.invalid_policy
+        self.reject_above, self.watchdog_n = lp.reject_above_nm, lp.watchdog_n
+        self.start_timeout_s, self.settle_s = lp.start_timeout_s, lp.settle_s
+        self.wait_recorder, self.window = lp.wait_recorder, lp.window
         tp = lambda name, default: require(p, f"topics.{name}", kind=str, default=default)  # noqa: E731
         self.topic = {n: tp(n, f"/marsis/{n}") for n in ("attitude", "wheels", "orbit", "booms")}
         self.topic["command"] = tp("command", "/marsis/wheel_cmd")
@@ -107,7 +87,7 @@ class PlantNode(Node):
         self.wait_since = time.monotonic()
         self.stats = {"late": 0, "missing": 0, "stale": 0}
         self.wall_start = None
-        self.progress_period_s = require(p, "loop.progress_period_s", 0.05, 3600.0, default=2.0)
+        self.progress_period_s = lp.progress_period_s
         self.last_progress = 0.0
         self.last_wait_note = 0.0
         self.wheel_names = list(self.model.wheel_names)
