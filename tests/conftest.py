@@ -19,6 +19,13 @@ for pkg in ("marsis_sim", "marsis_adcs"):
         sys.path.insert(0, str(p))
 
 
+def epoch_ns() -> int:
+    """The mission epoch of the shipped parameter files [ns since 1970]: ROS time = it + sim time."""
+    from marsis_sim.params import node_parameters
+    from marsis_sim.physics.epoch import epoch_ns as parse
+    return parse(node_parameters(CONFIG / "timing.yaml", "plant").get("epoch_utc"))
+
+
 def plant_params(**overrides):
     """The plant's parameters of the ``physical`` set, with nested overrides per section."""
     from marsis_sim.params import plant_parameters

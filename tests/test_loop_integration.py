@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
-from conftest import CONFIG, ROOT, plant_params
+from conftest import CONFIG, ROOT, epoch_ns, plant_params
 
 pytestmark = pytest.mark.integration
 
@@ -91,8 +91,11 @@ def test_decoded_values_and_step_indices(closed_loop_runs):
     msgs = decoded(closed_loop_runs[0].bag_dir, topics=DATA_TOPICS)
     att = msgs["/marsis/attitude"]
     assert [m.step for m in att] == list(range(N + 1))
-    t = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in att])
-    np.testing.assert_allclose(t, np.arange(N + 1) * DT, atol=1e-9)
+    # ROS time = the mission epoch + simulation time, in whole nanoseconds (issue #7, point 9)
+    ep = epoch_ns()
+    assert ep == 1119225600 * 10**9                                        # 2005-06-20T00:00:00Z
+    t_ns = np.array([m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in att]) - ep
+    np.testing.assert_array_equal(t_ns, np.arange(N + 1) * int(round(DT * 1e9)))
     for topic in ("/marsis/wheel_cmd", "/marsis/disturbance", "/marsis/adcs/status"):
         assert sorted(m.step for m in msgs[topic]) == list(range(N + 1)), topic
     dist = {m.step: m.torque_body_nm.z for m in msgs["/marsis/disturbance"]}
@@ -104,8 +107,8 @@ def test_decoded_values_and_step_indices(closed_loop_runs):
     assert all(s.mode == 1 for s in status)                       # MODE_NADIR_HOLD
     pitch = np.array([m.pitch_rad for m in att])
     assert 1e-5 < np.abs(pitch).max() < np.deg2rad(0.2)           # disturbed, and held
-    clock = np.array([m.clock.sec + 1e-9 * m.clock.nanosec for m in msgs["/clock"]])
-    np.testing.assert_allclose(clock, np.arange(N + 1) * DT, atol=1e-9)
+    clock = np.array([m.clock.sec * 10**9 + m.clock.nanosec for m in msgs["/clock"]]) - ep
+    np.testing.assert_array_equal(clock, np.arange(N + 1) * int(round(DT * 1e9)))
 
 
 def test_bag_replays_exactly_through_an_independent_plant(closed_loop_runs):
@@ -206,7 +209,7 @@ def test_recorded_sequences_and_log_times(closed_loop_runs):
     # steps from the message's own (it runs up to the flow-control window behind the plant,
     # and topics are taken in any order): simulation time, never decreasing, near step k's
     k_ns = np.arange(N + 1) * int(DT * 1e9)
-    att_log = np.array(att_log)
+    att_log = np.array(att_log) - epoch_ns()
     assert np.all(np.diff(att_log) >= 0) and 0 <= att_log.min() and att_log.max() <= k_ns[-1] + 1
     assert np.abs(np.median(att_log - k_ns)) <= int(DT * 1e9) + 1, att_log - k_ns
 
@@ -432,3 +435,22 @@ def test_marsis_command_works_without_sourcing_anything(closed_loop_runs):
                          env=env, capture_output=True, text=True, timeout=60)
     assert res.returncode == 0, res.stderr
     assert "MARSIS run summary" in res.stdout and f"{N} steps" in res.stdout
+
+
+def test_mission_epoch_of_a_scenario_sets_ros_time_and_bags_show_its_date(tmp_path):
+    """`epoch_utc` in a scenario: every stamp and log time is that epoch + simulation time, the
+    disturbance still acts at the same simulation times, and `marsis info` shows the date."""
+    from conftest import marsis_cli
+    from marsis_sim.bag.dataset import open_bag
+    res = launch(scenario(tmp_path, "epoch", epoch_utc="2010-01-01T00:00:00Z"), tmp_path)
+    assert res.code == 0, res.message
+    bag = open_bag(res.bag_dir)
+    att, dist = bag["/marsis/attitude"], bag["/marsis/disturbance"]
+    assert int(att.stamp_ns[0]) == 1262304000 * 10**9 and bag.start_ns == 1262304000 * 10**9
+    on = dist.t[np.abs(dist["torque_body_nm.z"]) > 0]
+    assert on[0] == pytest.approx(0.5) and on[-1] == pytest.approx(1.49)     # the profile's 0.5 s + 2 x 0.5 s
+    r = marsis_cli("info", str(res.bag_dir))
+    assert "Start:             Jan 01 2010 00:00:00.000" in r.stdout, r.stdout
+    bad = scenario(tmp_path, "bad_epoch", epoch_utc="2010-13-01")
+    r = marsis_cli("check", str(bad))
+    assert r.returncode == 2 and "epoch_utc" in r.stderr and r.stderr.count("\n") == 1, r.stderr

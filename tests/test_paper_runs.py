@@ -11,7 +11,7 @@ from marsis_sim.analysis.metrics import fit_damped_sine
 from marsis_sim.physics.vehicle.modes import vehicle_modes
 from marsis_sim.physics.vehicle.statespace import poles, state_space
 
-from conftest import ROOT
+from conftest import epoch_ns, ROOT
 
 pytestmark = pytest.mark.integration
 SCEN = ROOT / "ros_ws" / "scenarios"
@@ -25,7 +25,7 @@ def run(name, tmp_path_factory):
     assert res.code == 0, res.message
     msgs = decoded(res.bag_dir, topics=["/marsis/attitude", "/marsis/wheels", "/marsis/booms"])
     att, whl, boom = msgs["/marsis/attitude"], msgs["/marsis/wheels"], msgs["/marsis/booms"]
-    t = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in att])
+    t = (np.array([m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in att]) - epoch_ns()) * 1e-9
     euler = np.array([[m.roll_rad, m.pitch_rad, m.yaw_rad] for m in att])
     wheel = np.array([m.momentum_nms[2] for m in whl])
     speed = np.array([m.speed_rad_s[2] for m in whl])

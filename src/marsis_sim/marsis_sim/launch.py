@@ -57,7 +57,7 @@ class NodeSpec:
 
 DOMAIN_IDS = (0, 101)           # the range ROS 2 recommends on Linux (Fast DDS ports)
 SCENARIO_KEYS = ("name", "duration_s", "step_s", "mode", "out_dir", "params_dir", "nodes",
-                 "required_inputs", "domain_id", "wall_timeout_s", "faults")
+                 "required_inputs", "domain_id", "wall_timeout_s", "faults", "epoch_utc")
 NODE_KEYS = ("params", "overrides", "command")
 
 
@@ -73,6 +73,7 @@ class Scenario:
     domain_id: int | None
     required_inputs: list[str] | None = None   # None: command if an adcs/controller node runs
     faults: dict | None = None                 # the fault injection of issue #9 (sil/faults.py)
+    epoch_utc: str | None = None               # None: the parameter files' (timing.yaml)
 
     @classmethod
     def load(cls, path: str | Path, out_dir: str | Path | None = None) -> "Scenario":
@@ -136,9 +137,18 @@ class Scenario:
         if duration <= 0 or abs(n_steps * step - duration) > 1e-9 * max(duration, 1.0):
             raise ParameterError(f"{path}: 'duration_s' = {duration} must be a positive whole number of "
                                  f"steps of step_s = {step} (e.g. {max(n_steps, 1) * step:g})")
+        epoch = d.get("epoch_utc")
+        if epoch is not None:
+            from .physics.epoch import epoch_ns
+            try:
+                epoch_ns(epoch)
+            except ParameterError as exc:
+                raise ParameterError(f"{path}: {exc}") from None
         for name, spec in nodes.items():
             run = {"step_s": step, "duration_s": duration, "loop": {"mode": mode}} if name == "plant" \
                 else {"step_s": step}
+            if epoch is not None:
+                run["epoch_utc"] = epoch
             check_node(path, name, spec.params, spec.overrides, run)
         faults = d.get("faults")
         if faults is not None:
@@ -157,7 +167,7 @@ class Scenario:
                    step, mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
                    None if dom is None else int(require(d, "domain_id", *DOMAIN_IDS, kind=int)), req,
-                   faults or None)
+                   faults or None, epoch)
 
 
 class DomainLock:
@@ -282,7 +292,8 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     required = sc.required_inputs if sc.required_inputs is not None else [
         n for n, present in (("command", "adcs" in sc.nodes or "controller" in sc.nodes),
                              ("disturbance", "disturbance" in sc.nodes)) if present]
-    run_params = {"/**": {"ros__parameters": {"step_s": sc.step_s}}}
+    run_params = {"/**": {"ros__parameters": {"step_s": sc.step_s,
+                                              **({"epoch_utc": sc.epoch_utc} if sc.epoch_utc else {})}}}
     node_run = {
         "plant": {"duration_s": sc.duration_s, "use_sim_time": False,
                   "loop": {"mode": sc.mode, "wait_for_recorder": recorder,

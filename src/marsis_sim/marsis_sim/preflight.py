@@ -86,6 +86,9 @@ def check_node(path: Path, name: str, files: list[Path], overrides: dict, run: d
         _walk_overrides(path, overrides, schema, ("nodes", name, "overrides"), key_lines(path))
     merged = deep_update(deep_update(schema, overrides or {}), run)
     try:
+        if name in ("plant", "disturbance"):
+            from .physics.epoch import epoch_ns
+            epoch_ns(merged.get("epoch_utc"))
         if name == "plant":
             from .loop_params import LoopParams
             from .physics.orbit import OrbitParams

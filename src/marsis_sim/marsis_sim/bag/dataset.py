@@ -106,7 +106,7 @@ class Bag:
         self.metadata_records = s.metadata
         self._decoders: dict[int, object] = {}
         self._cache: dict[str, TopicData] = {}
-        self.start_ns = int(min((min(ts) for ts in s.log_time.values()), default=0))
+        self.start_ns = _start_ns(s.log_time.values())
         self.end_ns = int(max((max(ts) for ts in s.log_time.values()), default=0))
         self.message_count = len(s.order)
         self.topics: dict[str, TopicInfo] = {}
@@ -175,6 +175,23 @@ class Bag:
             i = idx[cid]
             idx[cid] = i + 1
             yield names[cid], s.log_time[cid][i], s.publish_time[cid][i], s.data[cid][i]
+
+
+UNSET_BEFORE_NS = 10**17       # 1973: a zero log time beside later ones than this is "no clock yet"
+
+
+def _start_ns(log_times) -> int:
+    """The bag's start [ns]: its earliest log time, except that a sim-time recorder logs what
+    arrives before the first /clock at time 0 (ROS time unset); in a bag whose other times
+    are epoch-based (after 1973), those zeros are not its start."""
+    lows = [min(ts) for ts in log_times if ts]
+    if not lows:
+        return 0
+    later = [min((t for t in ts if t > 0), default=None) for ts in log_times if ts]
+    later = [t for t in later if t is not None]
+    if min(lows) == 0 and later and min(later) > UNSET_BEFORE_NS:
+        return int(min(later))
+    return int(min(lows))
 
 
 def open_bag(path: str | Path) -> Bag:

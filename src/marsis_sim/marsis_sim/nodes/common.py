@@ -13,7 +13,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from ..loop_params import HISTORY_DEPTH
 from ..params import nest
-from ..physics.disturbance import stamp_parts
+from ..physics.epoch import ros_parts
 
 #: Data topics: reliable, deep enough for the recorder's flow-control window.
 DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
@@ -30,9 +30,9 @@ def node_params(node: Node) -> dict:
     return nest({n: node.get_parameter(n).value for n in names})
 
 
-def stamp(t_s: float) -> Time:
-    """builtin_interfaces/Time of a simulation time [s] (t >= 0)."""
-    sec, nanosec = stamp_parts(t_s)
+def stamp(t_s: float, epoch: int = 0) -> Time:
+    """builtin_interfaces/Time of simulation time ``t_s`` [s]: the mission epoch [ns] + t."""
+    sec, nanosec = ros_parts(t_s, epoch)
     return Time(sec=sec, nanosec=nanosec)
 
 

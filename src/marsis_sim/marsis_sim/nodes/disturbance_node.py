@@ -9,6 +9,7 @@ from __future__ import annotations
 from marsis_msgs.msg import AttitudeState, DisturbanceTorque
 from rclpy.node import Node
 
+from ..physics.epoch import epoch_ns, sim_parts
 from ..physics.disturbance import TorqueProfile, sample_time_s
 from ..params import require
 from .common import DATA_QOS, node_params, run, vec3
@@ -23,6 +24,7 @@ class DisturbanceNode(Node):
         p = node_params(self)
         self.profile = TorqueProfile.from_dict(p)
         self.dt = require(p, "step_s", 1e-4, 10.0)
+        self.epoch = epoch_ns(p.get("epoch_utc"))
         self.route = ROUTE[self.profile.route]
         out = require(p, "topics.output", kind=str, default="/marsis/disturbance")
         trig = require(p, "topics.trigger", kind=str, default="/marsis/attitude")
@@ -32,7 +34,7 @@ class DisturbanceNode(Node):
                                f"from t={self.profile.start_s} s")
 
     def on_state(self, state: AttitudeState) -> None:
-        t = sample_time_s(state.header.stamp.sec, state.header.stamp.nanosec, self.dt)
+        t = sample_time_s(*sim_parts(state.header.stamp.sec, state.header.stamp.nanosec, self.epoch), self.dt)
         msg = DisturbanceTorque(step=state.step, route=self.route,
                                 torque_body_nm=vec3(self.profile.torque_body_nm(t)))
         msg.header.stamp = state.header.stamp

@@ -31,6 +31,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from ..loop_params import INPUT_NAMES, LoopParams
+from ..physics.epoch import epoch_ns
 from ..params import require
 from ..physics.plant_model import PlantModel, PlantOutputs
 from .common import DATA_QOS, LATCHED_QOS, node_params, quat, run, stamp, to_array, vec3
@@ -45,6 +46,7 @@ class PlantNode(Node):
         p = node_params(self)
         self.model = PlantModel(p)
         lp = LoopParams.from_dict(p)
+        self.epoch = epoch_ns(p.get("epoch_utc"))      # ROS time = epoch + simulation time
         self.dt, self.n_steps, self.mode, self.required = lp.dt, lp.n_steps, lp.mode, lp.required
         self.model.prepare(self.dt)
         self.timeout_s, self.invalid_policy = lp.timeout_s, lp.invalid_policy
@@ -172,7 +174,7 @@ class PlantNode(Node):
 
     def event(self, k: int, severity: int, code: str, text: str) -> None:
         e = Event(step=k, severity=severity, source="plant", code=code, text=text)
-        e.header.stamp = stamp(self.model.t)
+        e.header.stamp = stamp(self.model.t, self.epoch)
         self.pub_event.publish(e)
         log, line = self.get_logger(), f"event {code} at step {k}: {text}"
         if severity == Event.ERROR:        # rclpy: one severity per call site
@@ -254,7 +256,7 @@ class PlantNode(Node):
 
     def publish_state(self) -> None:
         out: PlantOutputs = self.model.outputs()
-        k, st = self.k, stamp(out.t_s)
+        k, st = self.k, stamp(out.t_s, self.epoch)
         self.pub_clock.publish(Clock(clock=st))
         a = AttitudeState(step=k, q_lvlh_to_body=quat(out.q_lvlh_to_body),
                           q_mci_to_body=quat(out.q_mci_to_body),

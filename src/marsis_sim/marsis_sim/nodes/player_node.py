@@ -51,8 +51,9 @@ def schedule(bag: Bag, topics, start_s=0.0, duration_s=None):
     want = set(topics)
     t0 = bag.start_ns + int(round(start_s * 1e9))
     t1 = None if duration_s is None else t0 + int(round(duration_s * 1e9))
-    msgs = [(lt, i, topic, data) for i, (topic, lt, _pt, data) in enumerate(bag.messages())
-            if topic in want and lt >= t0 and (t1 is None or lt <= t1)]
+    # a message logged before the bag's start (before the recorder's first /clock) plays first
+    msgs = [(max(lt, bag.start_ns), i, topic, data) for i, (topic, lt, _pt, data) in enumerate(bag.messages())
+            if topic in want and (lt >= t0 or (start_s == 0 and lt < bag.start_ns)) and (t1 is None or lt <= t1)]
     msgs.sort(key=lambda m: (m[0], m[1]))              # stable: file order within one log time
     first = msgs[0][0] if msgs else t0
     return [(lt - first, topic, data) for lt, _i, topic, data in msgs], first

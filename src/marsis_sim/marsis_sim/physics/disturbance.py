@@ -18,6 +18,7 @@ from typing import Mapping
 import numpy as np
 
 from ..params import ParameterError, require, require_vector
+from .epoch import ros_parts
 
 KINDS = ("doublet", "pulse", "sine", "none")
 ROUTES = ("wheels", "external")
@@ -72,9 +73,9 @@ class TorqueProfile:
 
 
 def stamp_parts(t_s: float) -> tuple[int, int]:
-    """``(sec, nanosec)`` of a simulation time [s] (t >= 0), as message stamps carry it."""
-    ns = int(round(t_s * 1e9))
-    return ns // 1_000_000_000, ns % 1_000_000_000
+    """``(sec, nanosec)`` of a simulation time [s] (t >= 0), in whole nanoseconds as message
+    stamps carry it (relative to the mission epoch, see :mod:`.epoch`)."""
+    return ros_parts(t_s, 0)
 
 
 def sample_time_s(sec: int, nanosec: int, dt: float) -> float:
