@@ -24,7 +24,7 @@ plant:
       mode: lockstep                 # lockstep | realtime
       input_timeout_s: 10.0          # lock-step: wall time to wait for a step's inputs
       start_timeout_s: 60.0          # wall time to wait for the other nodes at start
-      start_settle_s: 0.3            # the start gate must hold this long before step 0
+      start_settle_s: 0.1            # the start gate must hold this long before step 0
       recorder_window_steps: 200     # lock-step: never run further ahead of the recorder
       progress_period_s: 2.0         # a progress line this often (wall time)
       # commands (docs/controller_interface.md)

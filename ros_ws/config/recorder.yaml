@@ -6,3 +6,4 @@ recorder:
     status_topic: /marsis/recorder/status
     progress_topic: /marsis/attitude # counted for the plant's flow control
     status_every_n: 20               # publish progress every n messages on that topic
+    drain_quiet_s: 0.1               # at shutdown: drain until this long without a message

@@ -116,7 +116,7 @@ def main(args=None):
             ex = EventsExecutor()
         ex.add_node(node)
         while not stop:
-            ex.spin_once(timeout_sec=0.1)
+            ex.spin_once(timeout_sec=0.02)      # a signal is seen within 20 ms
     except (ConfigError, ValueError) as exc:
         print(f"[FATAL] adcs: {exc}", flush=True)
         code = 2

@@ -360,9 +360,16 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         if progress is not None:
             progress.done()
         try:
-            stop_order = [n for n in procs if n != "recorder"] + (["recorder"] if "recorder" in procs else [])
-            for name in stop_order:
-                _stop(procs[name])
+            # every node but the recorder at once (each takes its own time to shut rclpy
+            # down), then the recorder, so that it drains what they sent last and closes the bag.
+            # A run that completed has nothing left to send (the plant saw its final step
+            # recorded): then all at once, the recorder still draining what is in flight.
+            if code == 0:
+                _stop_all(list(procs.values()))
+            else:
+                _stop_all([p for n, p in procs.items() if n != "recorder"])
+                if "recorder" in procs:
+                    _stop(procs["recorder"])
             for fh in logs.values():
                 fh.close()
             lock.close()
@@ -474,6 +481,22 @@ def _die_with_launcher(parent_pid: int):
         if os.getppid() != parent_pid:        # the launcher died before the call took effect
             os._exit(1)
     return setup
+
+
+def _stop_all(ps: list, timeout_s: float = 10.0) -> None:
+    """SIGINT to every process at once; SIGKILL to any still alive after ``timeout_s``."""
+    live = [p for p in ps if p.poll() is None]
+    for p in live:
+        try:
+            os.killpg(p.pid, signal.SIGINT)
+        except ProcessLookupError:
+            pass
+    t_end = time.monotonic() + timeout_s
+    for p in live:
+        try:
+            p.wait(timeout=max(0.0, t_end - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            _stop(p, 0.0)
 
 
 def _stop(p: subprocess.Popen, timeout_s: float = 10.0) -> None:

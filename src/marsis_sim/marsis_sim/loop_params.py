@@ -55,5 +55,5 @@ class LoopParams:
                    require(p, "loop.command_reject_above_nm", 1e-6, 1e9, default=100.0),
                    require(p, "loop.watchdog_missed_commands", 1, 1000000, kind=int, default=5),
                    require(p, "loop.start_timeout_s", 0.1, 1e5, default=60.0),
-                   require(p, "loop.start_settle_s", 0.0, 60.0, default=0.3), wait, window,
+                   require(p, "loop.start_settle_s", 0.0, 60.0, default=0.1), wait, window,
                    require(p, "loop.progress_period_s", 0.05, 3600.0, default=2.0))

@@ -87,7 +87,7 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
         executor = make_executor()
         executor.add_node(node)
         while stop["sig"] is None and getattr(node, "exit_code", None) is None:
-            executor.spin_once(timeout_sec=0.1)
+            executor.spin_once(timeout_sec=0.02)      # a signal is seen within 20 ms
         code = getattr(node, "exit_code", None) or 0
     except Exception as exc:  # a clear one-line error, non-zero exit
         import traceback

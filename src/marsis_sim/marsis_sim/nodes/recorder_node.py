@@ -41,6 +41,7 @@ class RecorderNode(Node):
         self.status_topic = require(p, "status_topic", kind=str, default="/marsis/recorder/status")
         self.progress_topic = require(p, "progress_topic", kind=str, default="/marsis/attitude")
         self.every = require(p, "status_every_n", 1, 100000, kind=int, default=20)
+        self.drain_quiet_s = require(p, "drain_quiet_s", 0.01, 10.0, default=0.1)
         self.subs: dict[str, object] = {}
         self.progress = 0
         self.last_rx = time.monotonic()
@@ -48,7 +49,8 @@ class RecorderNode(Node):
         # wall-clock timers: with use_sim_time the ROS clock stands still until /clock runs
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(require(p, "discovery_period_s", 0.001, 10.0, default=0.05), self.discover, clock=wall)
-        self.create_timer(0.2, self.publish_status, clock=wall)
+        # often enough that the plant sees the final step confirmed soon after it is logged
+        self.create_timer(0.05, self.publish_status, clock=wall)
         self.get_logger().info(f"recording into {self.bag.dir}")
 
     def discover(self) -> None:
@@ -89,7 +91,7 @@ class RecorderNode(Node):
         # routine"), so it is the recorder's system-clock receive time, which keeps the
         # wall-clock spacing of the messages (command latency, real-time pacing) in the bag
         self.bag.write(topic, data, self.get_clock().now().nanoseconds, time.time_ns())
-        if topic != self.status_topic:      # its own status (every 0.2 s) is not traffic to drain
+        if topic != self.status_topic:      # its own status (every 0.05 s) is not traffic to drain
             self.last_rx = time.monotonic()
         if topic == self.progress_topic:
             self.progress += 1
@@ -105,7 +107,7 @@ class RecorderNode(Node):
 
     def on_shutdown(self, executor) -> None:
         t_end = time.monotonic() + 5.0
-        while time.monotonic() < t_end and time.monotonic() - self.last_rx < 0.3:
+        while time.monotonic() < t_end and time.monotonic() - self.last_rx < self.drain_quiet_s:
             executor.spin_once(timeout_sec=0.05)
         self.publish_status()
         path = self.bag.close()
