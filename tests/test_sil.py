@@ -85,3 +85,20 @@ def test_bad_requirements_fail_before_anything_starts(tmp_path):
     assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
     assert "req.yaml:3: unknown key 'requirements.setling': did you mean 'requirements.settling'?" in r.stderr
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").glob("*/metadata.yaml"))
+
+
+def test_real_time_requirements_are_judged_in_a_real_time_run(tmp_path, marsis_sil):
+    """In real time the verdict adds the command latency (p99) and the missed steps."""
+    d = yaml.safe_load(short_scenario(tmp_path, duration_s=3.0).read_text())
+    d.update(mode="realtime", name="rt")
+    f = tmp_path / "rt.yaml"
+    f.write_text(yaml.safe_dump(d))
+    req = tmp_path / "rt_req.yaml"
+    req.write_text("requirements:\n  max_pointing_error_deg: {pitch: 0.2}\n"
+                   "  realtime: {max_command_latency_s: 0.05, max_missed_steps: 30}\n")
+    r = marsis_sil(None, scenario=f, requirements=req)
+    names = {v.requirement: v for v in r.verdicts}
+    assert "command latency, p99" in names and "missed steps" in names, r.table()
+    lat = names["command latency, p99"]
+    assert lat.measured is not None and 0 < lat.measured < 0.1, r.table()
+    assert r.metrics["realtime"]["late_commands"] is not None

@@ -41,7 +41,7 @@ def metrics_text(bag: str, m: dict) -> str:
         lat = rt["command_latency_s"]
         lines.append(f"  real time: command latency median {_f(lat and lat['median'] * 1e3)} ms, "
                      f"p99 {_f(lat and lat['p99'] * 1e3)} ms, max {_f(lat and lat['max'] * 1e3)} ms; "
-                     f"missing commands {rt['missing_commands']}")
+                     f"missing commands {rt['missing_commands']}, late {_f(rt.get('late_commands'), '{}')}")
     return "\n".join(lines)
 
 

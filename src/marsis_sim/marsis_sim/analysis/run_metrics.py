@@ -13,7 +13,8 @@ documented in the README):
      "wheels": {name: {"peak_speed_rpm", "peak_momentum_nms", "momentum_change_nms",
                        "saturation_events": [{"kind", "start_s", "end_s", "duration_s", "ongoing"}]}},
      "booms":  {name: {"peak_tip_deflection_m"}},
-     "realtime": {"command_latency_s": {"median", "p99", "max"}, "missing_commands"} | None,
+     "realtime": {"command_latency_s": {"median", "p99", "max"}, "missing_commands",
+                  "late_commands"} | None,
      "events": [{"step", "t_s", "severity", "source", "code", "text"}],
      "thresholds": {...}}
 
@@ -60,6 +61,7 @@ class RunSeries:
     disturbance_nm: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     command_latency_s: np.ndarray | None = None   # per answered step (real-time runs)
     missing_commands: int | None = None
+    late_commands: int | None = None               # the plant's count (its run-complete line)
     events: list = field(default_factory=list)     # the run's Event messages, as dicts
 
 
@@ -90,6 +92,9 @@ def series_from_bag(bag) -> RunSeries:
                     for k, t, sv, src, c, x in zip(e.step, e.t, e["severity"], e["source"], e["code"], e["text"])]
     if "/marsis/wheel_cmd" in bag and loop_mode(bag.path) == "realtime":
         s.command_latency_s, s.missing_commands = _latency(att, bag["/marsis/wheel_cmd"])
+        from ..bag.summary import loop_stats
+        st = loop_stats(bag.path)
+        s.late_commands = st.late if st else None
     return s
 
 
@@ -208,7 +213,7 @@ def analyze(s: RunSeries, th: Thresholds = Thresholds()) -> dict:
         lat = s.command_latency_s
         rt = {"command_latency_s": ({"median": float(np.median(lat)), "p99": float(np.percentile(lat, 99)),
                                      "max": float(lat.max())} if lat.size else None),
-              "missing_commands": int(s.missing_commands or 0)}
+              "missing_commands": int(s.missing_commands or 0), "late_commands": s.late_commands}
     return {"duration_s": float(t[-1] - t[0]) if t.size else 0.0, "steps": int(t.size - 1),
             "dt_s": float(np.median(np.diff(t))) if t.size > 1 else 0.0,
             "disturbance": {"start_s": d0, "end_s": d1, "peak_nm": dpk},
