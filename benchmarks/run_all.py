@@ -107,7 +107,8 @@ def main():
         kind = "flexible" if "flex" in scen else "rigid"
         print(f"  loop {int(round(1 / step_s)):>3} Hz, {kind:<8}, full system: {rate:8.1f} steps/s, "
               f"{rt:7.2f} x real time, {rate / pp:5.2f} of ping-pong; fixed start + shutdown "
-              f"{fixed:5.2f} s")
+              f"{fixed:5.2f} s" + (f" (goal 1.5 s: {'met' if fixed <= 1.5 else 'NOT met'})"
+                                   if (scen, step_s) == ("paper_closed_loop_flex_2pct", 0.1) else ""))
     print("Bags (issue #8):")
     with tempfile.TemporaryDirectory() as tmp:
         bags.main(Path(tmp))
