@@ -139,3 +139,31 @@ def test_offered_qos_durations_are_written_as_offered():
                  10_000_000_000, 2_500_000_000)
     assert q["deadline"] == INFINITE and q["lifespan"] == {"sec": 10, "nsec": 0}
     assert q["liveliness_lease_duration"] == {"sec": 2, "nsec": 500_000_000}
+
+
+def wheel_cmd_bag(d: Path, scale: float) -> Path:
+    from mcap_ros2._dynamic import serialize_dynamic
+    from marsis_sim.bag.msgdefs import full_definition
+    from marsis_sim.bag.writer import BagWriter
+    typ = "marsis_msgs/msg/WheelTorqueCommand"
+    enc = serialize_dynamic(typ, full_definition(typ))[typ]
+    w = BagWriter(d)
+    w.add_topic("/marsis/wheel_cmd", typ, [])
+    for k in range(30):
+        t = k * 100_000_000
+        w.write("/marsis/wheel_cmd", enc({"header": {"stamp": {"sec": t // 10**9, "nanosec": t % 10**9}, "frame_id": ""},
+                                          "step": k, "motor_torque_nm": [scale * k, 0.0, -scale]}), t)
+    w.close()
+    return d
+
+
+def test_plot_overlays_bags_and_plots_any_field(tmp_path):
+    a, b = wheel_cmd_bag(tmp_path / "a", 0.01), wheel_cmd_bag(tmp_path / "b", 0.02)
+    r = marsis("plot", str(a), str(b), "--out", str(tmp_path / "fig"), "--field", "/marsis/wheel_cmd.motor_torque_nm")
+    assert r.returncode == 0, r.stderr
+    f = tmp_path / "fig" / "field_marsis_wheel_cmd_motor_torque_nm.png"
+    assert f.stat().st_size > 10_000 and "wrote 1 figures" in r.stdout        # no attitude: no standard figure
+    r = marsis("plot", str(a), "--out", str(tmp_path / "fig"), "--field", "/marsis/nothing.x")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "no recorded topic is a prefix" in r.stderr
+    r = marsis("plot", str(a), "--out", str(tmp_path / "fig"), "--field", "/marsis/wheel_cmd.nope")
+    assert r.returncode == 2 and "has no field 'nope'" in r.stderr and r.stderr.count("\n") == 1
