@@ -68,3 +68,31 @@ def test_disturbance_route_and_axis_are_read():
     np.testing.assert_allclose(TorqueProfile.from_dict({"profile": base}).torque_body_nm(0.5), [0, 0.06, 0.08])
     with pytest.raises(ParameterError, match="unit vector"):
         TorqueProfile.from_dict({"profile": {**base, "axis_body": [0.0, 0.6, 0.9]}})
+
+
+def test_a_cached_vehicle_steps_bit_for_bit_as_a_fresh_one(tmp_path, monkeypatch):
+    """The disk cache of the flexible model (issue #7's start-up cost): the second plant of the
+    same parameters loads its modes and stage matrices and steps exactly as one built fresh;
+    other parameters are another key."""
+    import numpy as np
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.physics.vehicle import cache
+    monkeypatch.setattr(cache, "cache_dir", lambda: tmp_path / "cache")
+    monkeypatch.setenv("MARSIS_CACHE", "1")
+    p = plant_params()
+    first = PlantModel(p)
+    first.prepare(0.1)                                   # builds and saves
+    assert len(list((tmp_path / "cache").glob("*.pkl"))) == 1
+    cached = PlantModel(p)
+    assert 0.1 in cached.sc._steps                       # loaded with its stage matrices
+    monkeypatch.setenv("MARSIS_CACHE", "0")
+    fresh = PlantModel(p)
+    assert 0.1 not in fresh.sc._steps
+    for m in (cached, fresh):
+        m.prepare(0.1)
+        for k in range(50):
+            m.step(0.1, np.array([0.0, 0.0, 0.2 if k < 20 else -0.2]))
+    np.testing.assert_array_equal(cached.x, fresh.x)
+    other = plant_params(vehicle={"damping_ratio": 0.05})
+    from marsis_sim.physics.vehicle.model import VehicleParams
+    assert cache.key(VehicleParams.from_dict(other)) != cache.key(VehicleParams.from_dict(p))

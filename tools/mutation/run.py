@@ -57,7 +57,7 @@ def load_mutations(path: Path = HERE / "domain_mutations.yaml") -> list[dict]:
 
 
 def _pytest(tree: Path, args: list[str], timeout: float) -> tuple[int, str]:
-    env = dict(os.environ, MARSIS_ROOT=str(tree),
+    env = dict(os.environ, MARSIS_CACHE="0", MARSIS_ROOT=str(tree),
                PYTHONPATH=os.pathsep.join([str(tree / "src" / "marsis_sim"), str(tree / "src" / "marsis_adcs"),
                                            os.environ.get("PYTHONPATH", "")]),
                PYTHONDONTWRITEBYTECODE="1")
@@ -161,7 +161,7 @@ def run_generic(max_children: int, sample: int) -> None:
     with tempfile.TemporaryDirectory(prefix="marsis_mutmut_") as tmp:
         tree = Path(tmp) / "tree"
         _flat_tree(tree)
-        env = dict(os.environ, MARSIS_ROOT=str(tree / "mutants"), PYTHONDONTWRITEBYTECODE="1")
+        env = dict(os.environ, MARSIS_CACHE="0", MARSIS_ROOT=str(tree / "mutants"), PYTHONDONTWRITEBYTECODE="1")
         env.pop("PYTHONPATH", None)
 
         def mm(*args, check=True):

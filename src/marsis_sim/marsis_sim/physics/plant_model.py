@@ -60,10 +60,16 @@ def build_dynamics(params: Mapping):
     if model == "rigid":
         sc = RigidSpacecraft(SpacecraftParams.from_dict(params))
         return sc, sc.params.inertia_kgm2, sc.params.wheels
+    from .vehicle import cache
     from .vehicle.dynamics import FlexibleSpacecraft
     from .vehicle.model import Vehicle, VehicleParams
-    v = Vehicle(VehicleParams.from_dict(params))
-    return FlexibleSpacecraft(v), v.inertia_kgm2, v.params.wheels
+    vp = VehicleParams.from_dict(params)
+    k = cache.key(vp)
+    sc = cache.load(k)
+    if not isinstance(sc, FlexibleSpacecraft):
+        sc = FlexibleSpacecraft(Vehicle(vp))
+    sc.cache_key = k
+    return sc, sc.vehicle.inertia_kgm2, sc.vehicle.params.wheels
 
 
 class PlantModel:
@@ -110,7 +116,11 @@ class PlantModel:
         """Precompute what stepping by ``dt`` needs (the flexible model's matrix exponentials,
         ~0.3 s), so that the first step costs no more than the others."""
         if self.flexible:
-            self.sc.etd(dt / self.substeps)
+            h = dt / self.substeps
+            if h not in self.sc._steps:          # new to this (possibly cached) model: keep it
+                self.sc.etd(h)
+                from .vehicle import cache
+                cache.save(self.sc.cache_key, self.sc)
 
     @property
     def wheel_names(self) -> tuple[str, ...]:

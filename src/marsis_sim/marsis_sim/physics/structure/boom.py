@@ -24,8 +24,6 @@ from dataclasses import dataclass
 from typing import Mapping
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
 
 from ...params import ParameterError, require
 from .beam import NDOF, Section, element_matrices
@@ -176,9 +174,10 @@ def constrained_model(p: BoomParams, root: str = "spring") -> ConstrainedModel:
     return ConstrainedModel(M_t, K_t, Phi, P1, P2, P2.T @ M_t @ P2, P2.T @ K_t @ P2, x)
 
 
-def direct_model(p: BoomParams, root: str = "spring") -> tuple[sp.csr_matrix, sp.csr_matrix]:
+def direct_model(p: BoomParams, root: str = "spring") -> tuple:   # (K, M), scipy.sparse CSR
     """Independent sparse assembly: joint nodes share their translations, each side keeps
     its own rotations; fixed root translations (and rotations if clamped) are removed."""
+    import scipy.sparse as sp
     ne, le, nps, _ = _segment_layout(p)
     nseg = p.n_segments
     # dof map: for every segment node, 6 global indices
@@ -242,6 +241,7 @@ def low_modes(K: np.ndarray, M: np.ndarray, n: int) -> tuple[np.ndarray, np.ndar
     problem ``M v = mu (K + s M) v`` puts the lowest modes at the top (``mu = 1/(lam + s)``),
     where the error is relative to them.
     """
+    import scipy.linalg as sla
     n = min(n, K.shape[0])
     mu, v = sla.eigh(M, K + SHIFT * M, subset_by_index=(K.shape[0] - n, K.shape[0] - 1))
     lam = 1.0 / mu[::-1] - SHIFT
@@ -252,6 +252,7 @@ def low_modes(K: np.ndarray, M: np.ndarray, n: int) -> tuple[np.ndarray, np.ndar
 
 def frequencies_hz(K, M, n_modes: int = 20, sparse: bool = False) -> np.ndarray:
     """The ``n_modes`` lowest natural frequencies [Hz], ascending (rigid-body modes ~0)."""
+    import scipy.sparse as sp
     if sparse:
         from scipy.sparse.linalg import eigsh
         # fixed start vector: ARPACK's default is random, which would make fits unrepeatable

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
-import scipy.linalg as sla
+
 
 from ..frames import cross3, dcm, qmul, qnormalize
 from ..spacecraft import WheelLimitReport, limit_wheel_torque
@@ -49,6 +49,7 @@ def phi_times(F: np.ndarray, G: np.ndarray, orders: int = 3) -> tuple[np.ndarray
     W[:m, m:m + p] = G
     for k in range(1, orders):
         W[m + (k - 1) * p:m + k * p, m + k * p:m + (k + 1) * p] = np.eye(p)
+    import scipy.linalg as sla          # only when a new step size is prepared (not from the cache)
     X = sla.expm(W)
     return X[:m, :m], [X[:m, m + k * p:m + (k + 1) * p] for k in range(orders)]
 
