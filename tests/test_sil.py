@@ -102,3 +102,10 @@ def test_real_time_requirements_are_judged_in_a_real_time_run(tmp_path, marsis_s
     lat = names["command latency, p99"]
     assert lat.measured is not None and 0 < lat.measured < 0.1, r.table()
     assert r.metrics["realtime"]["late_commands"] is not None
+
+
+def test_a_controller_command_that_does_not_exist_fails_before_anything_starts(tmp_path):
+    r = marsis_cli("sil", "--controller", "no_such_controller_exe --fast", "--out", str(tmp_path / "out"))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
+    assert "'nodes.controller.command': executable 'no_such_controller_exe' not found" in r.stderr
+    assert not any((tmp_path / "out").glob("paper_*"))

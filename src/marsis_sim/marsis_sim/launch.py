@@ -104,6 +104,10 @@ class Scenario:
                 raise ParameterError(f"{path}: 'nodes.{name}.params' = {nd['params']!r}: allowed a list of file names")
             if "command" in nd:
                 cmd = [str(c) for c in nd["command"]]
+                import shutil
+                if not cmd or not (shutil.which(cmd[0]) or (Path(cmd[0]).is_file() and os.access(cmd[0], os.X_OK))):
+                    raise ParameterError(f"{path}: 'nodes.{name}.command': executable "
+                                         f"{cmd[0] if cmd else ''!r} not found (on PATH or as an executable file)")
             elif name in MODULES:
                 cmd = [sys.executable, "-m", MODULES[name]]
             else:
