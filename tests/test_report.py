@@ -52,3 +52,28 @@ def test_report_holds_every_published_number_with_a_verdict(tmp_path):
     # a second report reuses the four bags
     r = marsis_cli("report", "--out", str(tmp_path), "--quiet", timeout=600)
     assert r.returncode == 0 and r.stdout.count("report: reusing") == 4, r.stdout
+
+
+def test_an_interrupted_report_exits_128_plus_the_signal_and_keeps_its_bags(tmp_path):
+    """Even started in the background from a script (SIGINT inherited ignored)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    import marsis_sim
+    pkg = str(__import__("pathlib").Path(marsis_sim.__file__).resolve().parents[1])
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([pkg, os.environ.get("PYTHONPATH", "")]))
+    p = subprocess.Popen([sys.executable, "-m", "marsis_sim.cli", "report", "--out", str(tmp_path), "--quiet"],
+                         env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    t_end = time.monotonic() + 120
+    while time.monotonic() < t_end and not (tmp_path / "bags").is_dir():
+        time.sleep(0.1)
+    time.sleep(2.0)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 130, (out, err)
+    assert err.strip().splitlines()[-1].startswith("marsis: ") and "interrupted" in err
+    for d in (tmp_path / "bags").iterdir():                        # no bag left unclosed
+        assert (d / "metadata.yaml").is_file(), d

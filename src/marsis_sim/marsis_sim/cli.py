@@ -134,8 +134,18 @@ def main(argv=None) -> int:
     ap.add_argument("--debug", action="store_true", help="show the traceback of an error")
     a = ap.parse_args(argv)
     from .bag.reader import BagError
+    import signal
+
+    def interrupted(signum, _frame):
+        raise KeyboardInterrupt(signum)
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):   # whatever was inherited (a script's
+        signal.signal(sig, interrupted)                          # background job ignores SIGINT)
     try:
         return a.fn(a)
+    except KeyboardInterrupt as exc:
+        signum = exc.args[0] if exc.args and isinstance(exc.args[0], int) else signal.SIGINT
+        print(f"marsis: interrupted by {signal.Signals(signum).name}", file=sys.stderr)
+        return 128 + signum
     except (ParameterError, BagError, FileNotFoundError, FileExistsError, RuntimeError) as exc:
         if a.debug:
             raise

@@ -76,6 +76,8 @@ def run_or_reuse(out: Path, rerun: bool, show_progress: bool = True) -> dict[str
             shutil.rmtree(d)
         print(f"report: running {name}")
         res = run_scenario(Scenario.load(scen_dir / f"{name}.yaml", out / "bags"), show_progress=show_progress)
+        if res.code >= 128:
+            raise Interrupted(res.code, f"report interrupted ({res.message}); the bags so far are kept in {out / 'bags'}")
         if res.code != 0:
             raise RuntimeError(f"scenario {name} failed ({res.message}); its logs are in {res.bag_dir / 'launch'}")
         bags[name] = res.bag_dir
@@ -226,8 +228,19 @@ def write_report(out: str | Path, rerun: bool = False, show_progress: bool = Tru
     return f
 
 
+class Interrupted(Exception):
+    def __init__(self, code: int, text: str):
+        super().__init__(text)
+        self.code = code
+
+
 def cmd_report(a) -> int:
-    f = write_report(a.out, a.rerun, not a.quiet)
+    try:
+        f = write_report(a.out, a.rerun, not a.quiet)
+    except Interrupted as exc:
+        import sys
+        print(f"marsis: {exc}", file=sys.stderr)
+        return exc.code
     print(f"wrote {f}")
     return 0
 
