@@ -359,8 +359,10 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         signum = getattr(exc, "signum", signal.SIGINT)
         code, message = 128 + signum, f"interrupted by {signal.Signals(signum).name}"
     finally:
-        # the shutdown runs to its end: a second Ctrl-C must not leave the recorder unclosed
-        _set_stop_handlers(signal.SIG_IGN)
+        # the shutdown runs to its end: a second Ctrl-C must not leave the recorder unclosed;
+        # a signal now is remembered, and a run that had completed is then reported interrupted
+        late_signal: list[int] = []
+        _set_stop_handlers(lambda signum, _frame: late_signal.append(signum))
         if progress is not None:
             progress.done()
         try:
@@ -380,6 +382,8 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         finally:
             for s, h in previous.items():
                 signal.signal(s, h)
+    if late_signal and code == 0:
+        code, message = 128 + late_signal[0], f"interrupted by {signal.Signals(late_signal[0]).name} (at the end of the run)"
     from .bag.repair import needs_repair, repair
     if needs_repair(bag_dir):
         n_kept = repair(bag_dir)
