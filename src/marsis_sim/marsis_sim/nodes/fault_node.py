@@ -36,7 +36,14 @@ class FaultNode(Node):
         self.pub_event = self.create_publisher(Event, tp("events", "/marsis/events"), DATA_QOS)
         self.create_subscription(AttitudeState, tp("truth_attitude", "/marsis/truth/attitude"), self.on_truth,
                                  DATA_QOS)
-        self.create_subscription(WheelTorqueCommand, tp("command", "/marsis/wheel_cmd"), self.on_command, DATA_QOS)
+        self.sub_cmd = self.create_subscription(WheelTorqueCommand, tp("command", "/marsis/wheel_cmd"),
+                                                self.on_command, DATA_QOS)
+        # The plant's start gate sees only its own endpoints: the hops through this node
+        # (sensed state -> controller -> command -> here) are held until they are matched,
+        # or a state sent too early is lost and the lock-step waits for its answer forever.
+        self.matched = False
+        self.held: list = []
+        self.create_timer(0.01, self.flush)
         self.history: dict[int, list] = {}
         self.stamps: dict[int, object] = {}
         self.told_delay = False
@@ -55,10 +62,28 @@ class FaultNode(Node):
             m.omega_body_mci_rad_s = vec3(to_array(m.omega_body_mci_rad_s) + dw)
             m.omega_body_lvlh_rad_s = vec3(to_array(m.omega_body_lvlh_rad_s) + dw)
             m.roll_rad, m.pitch_rad, m.yaw_rad = euler_zxy(qs)
-        self.pub_att.publish(m)
+        self.held.append(m)
+        self.flush()
         if k == 0 and self.plan.delay_steps and not self.told_delay:
             self.told_delay = True
             self.event(k, Event.INFO, "fault_delay", f"commands delayed by {self.plan.delay_steps} steps")
+
+    def hops_matched(self) -> bool:
+        att, cmd = self.pub_att.topic_name, self.sub_cmd.topic_name
+        n_sub, n_pub = self.count_subscribers(att), self.count_publishers(cmd)
+        return (n_sub >= 1 and self.pub_att.get_subscription_count() >= n_sub and
+                n_pub >= 1 and self.sub_cmd.get_publisher_count() >= n_pub)
+
+    def flush(self) -> None:
+        if not self.held:
+            return
+        if not self.matched:
+            self.matched = self.hops_matched()
+            if not self.matched:
+                return
+        for m in self.held:
+            self.pub_att.publish(m)
+        self.held.clear()
 
     def on_command(self, m: WheelTorqueCommand) -> None:
         k = int(m.step)
