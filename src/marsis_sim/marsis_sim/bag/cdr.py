@@ -147,23 +147,23 @@ class _Gen:
         self.advance(size)
         return v
 
-    def string(self) -> str:
-        self.align(4)
-        n = self.prim("I", 4)
-        self.flush()
-        v = self.var()
-        self.emit(f"{v} = b[o:o + {n} - 1].decode('utf-8', 'replace'); o += {n}")
-        self.unknown()
-        return v
-
-    def count(self, f: Field) -> str:
-        if f.array == "fixed":
-            return str(f.length)
+    def length(self) -> str:
+        """A uint32 length (of a string or a sequence), read now; what follows it has a
+        length the generator cannot know."""
         self.align(4)
         n = self.prim("I", 4)
         self.flush()
         self.unknown()
         return n
+
+    def string(self) -> str:
+        n = self.length()
+        v = self.var()
+        self.emit(f"{v} = b[o:o + {n} - 1].decode('utf-8', 'replace'); o += {n}")
+        return v
+
+    def count(self, f: Field) -> str:
+        return str(f.length) if f.array == "fixed" else self.length()
 
     def field(self, f: Field, path: str) -> None:
         if f.array == "":
@@ -221,9 +221,10 @@ class _Gen:
         of ``{leaf path: value}`` dicts."""
         self.flush()
         sub = _Gen(self.types, kmod=1)
-        sub.nvar = self.nvar + 1000
+        sub.nvar = self.nvar                   # one numbering: the element's names stay unique
         sub.scalar(typ, "")
         sub.flush()
+        self.nvar = sub.nvar
         flat = all(k == "scalar" for _, k, _ in sub.columns)
         lists = [self.var() for _ in sub.values] if flat else [self.var()]
         for lst in lists:
@@ -236,7 +237,6 @@ class _Gen:
         else:
             items = ", ".join(f"{sp!r}: {val}" for (sp, _, _), val in zip(sub.columns, sub.values))
             self.emit(f"    {lists[0]}.append({{{items}}})")
-        self.nvar = sub.nvar
         self.unknown()
         if flat:
             for (sp, _, code), lst in zip(sub.columns, lists):
@@ -297,25 +297,29 @@ def columns(decoder: Decoder, payloads: list[bytes]) -> dict[str, np.ndarray]:
 
 
 def _array(kind: str, code: str, vals, n: int, endian: str) -> np.ndarray:
-    dt = np.dtype(object) if code in ("str", "obj") else np.dtype(_DTYPE[code]).newbyteorder(endian)
+    if code in ("str", "obj"):
+        wire = native = np.dtype(object)
+    else:
+        wire = np.dtype(_DTYPE[code]).newbyteorder(endian)      # as the bytes are
+        native = wire.newbyteorder("=")
     if kind == "scalar":
-        return np.array(vals, dtype=dt.newbyteorder("=")) if n else np.zeros(0, dtype=dt.newbyteorder("="))
+        return np.array(vals, dtype=native)
     if kind == "raw":                               # primitive arrays: the bytes as they are
         lens = {len(v) for v in vals}
         if len(lens) <= 1:
-            width = (lens.pop() if lens else 0) // dt.itemsize
-            return np.frombuffer(b"".join(vals), dtype=dt).reshape(n, width).astype(dt.newbyteorder("="))
-        vals = [np.frombuffer(v, dtype=dt) for v in vals]
+            width = (lens.pop() if lens else 0) // wire.itemsize
+            return np.frombuffer(b"".join(vals), dtype=wire).reshape(n, width).astype(native)
+        vals = [np.frombuffer(v, dtype=wire).astype(native) for v in vals]
     lens = {len(v) for v in vals}
     if len(lens) <= 1:
         width = lens.pop() if lens else 0
-        if dt != object and n and width:
-            return np.array(vals, dtype=dt.newbyteorder("="))
-        a = np.empty((n, width), dtype=dt.newbyteorder("=") if dt != object else dt)
+        if native != object and n and width:
+            return np.array(vals, dtype=native)
+        a = np.empty((n, width), dtype=native)
         for i, v in enumerate(vals):
             a[i, :] = v
         return a
     a = np.empty(n, dtype=object)
     for i, v in enumerate(vals):
-        a[i] = np.asarray(v, dtype=dt).astype(dt.newbyteorder("=")) if dt != object else list(v)
+        a[i] = np.asarray(v, dtype=native) if native != object else list(v)
     return a

@@ -75,26 +75,21 @@ def _map(b, o):
     return out
 
 
-def _decompress_partial(compression: str, payload: bytes, complete: bool) -> bytes:
-    """The decompressed records of a chunk; of a cut chunk, what its complete blocks hold."""
+def _decompress(compression: str, payload: bytes) -> bytes:
+    """The records of a chunk; of a cut chunk, what its complete blocks decode to (zstd and
+    lz4 frames decode block by block, a truncated frame gives what it holds)."""
     if compression == "":
         return payload
-    if compression == "zstd":
-        import zstandard
-        if complete:
+    if compression not in ("zstd", "lz4"):
+        raise ValueError(f"chunk compression {compression!r} is not supported (zstd, lz4 or none)")
+    try:
+        if compression == "zstd":
+            import zstandard
             return zstandard.ZstdDecompressor().decompressobj().decompress(payload)
-        try:
-            return zstandard.ZstdDecompressor().decompressobj().decompress(payload)
-        except zstandard.ZstdError:
-            return b""
-    if compression == "lz4":
         import lz4.frame
-        d = lz4.frame.LZ4FrameDecompressor()
-        try:
-            return d.decompress(payload)
-        except RuntimeError:
-            return b""
-    raise ValueError(f"chunk compression {compression!r} is not supported (zstd, lz4 or none)")
+        return lz4.frame.LZ4FrameDecompressor().decompress(payload)
+    except Exception as exc:                    # zstandard.ZstdError, lz4's RuntimeError
+        raise ValueError(f"a {compression} chunk does not decompress ({exc})") from None
 
 
 class _Scanner:
@@ -152,25 +147,26 @@ class _Scanner:
         return o, ""
 
     def _chunk_header(self, b, o):
-        _t0, _t1, size, _crc = struct.unpack_from("<QQQI", b, o)
+        """(compression, offset of the compressed records, their length); the chunk's start
+        and end times, uncompressed size and CRC (28 bytes) are not needed here."""
         comp, p = _str(b, o + 28)
         n, = _U64.unpack_from(b, p)
-        return size, comp, p + 8, n
+        return comp, p + 8, n
 
     def chunk(self, b, o, end):
-        size, comp, p, n = self._chunk_header(b, o)
-        raw = _decompress_partial(comp, bytes(b[p:p + n]), True)
+        comp, p, n = self._chunk_header(b, o)
+        raw = _decompress(comp, bytes(b[p:p + n]))
         self.records(raw, 0, len(raw), inside_chunk=True)
 
     def cut_chunk(self, b, o, end) -> int:
         """A chunk the file ends inside: keep the messages its readable part holds."""
         self.cut_kept = 0
         try:
-            size, comp, p, n = self._chunk_header(b, o)
-        except (struct.error, UnicodeDecodeError):
-            return o
+            comp, p, n = self._chunk_header(b, o)
+            raw = _decompress(comp, bytes(b[p:min(p + n, end)]))
+        except (struct.error, UnicodeDecodeError, ValueError):   # too short to decode: none of it kept
+            return end
         before = len(self.s.order)
-        raw = _decompress_partial(comp, bytes(b[p:min(p + n, end)]), False)
         self.records(raw, 0, len(raw), inside_chunk=True)
         self.cut_kept = len(self.s.order) - before
         return end
