@@ -148,25 +148,27 @@ class Scenario:
                 epoch_ns(epoch)
             except ParameterError as exc:
                 raise ParameterError(f"{path}: {exc}") from None
+        merged = {}
         for name, spec in nodes.items():
             run = {"step_s": step, "duration_s": duration, "loop": {"mode": mode}} if name == "plant" \
                 else {"step_s": step}
             if epoch is not None:
                 run["epoch_utc"] = epoch
-            check_node(path, name, spec.params, spec.overrides, run)
+            merged[name] = check_node(path, name, spec.params, spec.overrides, run)
         faults = d.get("faults")
         if faults is not None:
+            from .physics.spacecraft import WheelParams
+            from .physics.wheel_failure import WheelFailure
             from .sil.faults import FaultPlan
-            from .physics.wheel_failure import KINDS
             try:
                 FaultPlan.from_dict(faults)
             except ParameterError as exc:
                 raise ParameterError(f"{path}: {exc}") from None
-            wf = faults.get("wheel_failure")
-            if wf is not None and (not isinstance(wf, dict) or set(wf) != {"wheel", "from_s", "kind"}
-                                   or wf["kind"] not in KINDS):
-                raise ParameterError(f"{path}: faults.wheel_failure = {wf!r}: allowed {{wheel: NAME, from_s: "
-                                     f"SECONDS, kind: {' | '.join(KINDS)}}}")
+            try:                            # the plant's own rule, against the plant's own wheels
+                WheelFailure.from_dict({"plant": {"wheel_failure": faults.get("wheel_failure")}},
+                                       WheelParams.from_dict(merged["plant"]).names)
+            except ParameterError as exc:
+                raise ParameterError(f"{path}: faults.wheel_failure: {exc}") from None
         return cls(require(d, "name", kind=str), duration,
                    step, mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
@@ -414,9 +416,6 @@ def _insert_faults(sc: Scenario, nodes: dict, node_run: dict) -> None:
     if wf:
         plant["plant"] = {"wheel_failure": wf}
     node_run["recorder"]["progress_topic"] = TRUTH_ATTITUDE
-    for name in ("adcs", "controller", "disturbance"):
-        if name in nodes:
-            node_run.setdefault(name, {})
 
 
 def _exit_words(rc: int) -> str:

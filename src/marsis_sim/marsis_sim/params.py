@@ -111,6 +111,17 @@ def _lookup(params: Mapping, field: str):
     return node
 
 
+def check_number(value, name: str, lo: float, hi: float, kind: type = float):
+    """``value`` as ``kind`` when it is a number (an integer for ``int``) in ``[lo, hi]``;
+    else ParameterError ``{name} = {value!r}: allowed a number in [lo, hi]`` (for the keys of
+    files that are not ROS parameter files: requirements, faults)."""
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if not number or (kind is int and not float(value).is_integer()) or not (lo <= value <= hi):
+        raise ParameterError(f"{name} = {value!r}: allowed {'an integer' if kind is int else 'a number'} "
+                             f"in [{lo:g}, {hi:g}]")
+    return kind(value)
+
+
 def require(params: Mapping, field: str, lo: float | None = None, hi: float | None = None,
             kind: type = float, default: Any = ...) -> Any:
     """Read ``field`` (dotted path) as ``kind``; check ``lo <= value <= hi`` for numbers."""

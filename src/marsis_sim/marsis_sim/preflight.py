@@ -12,7 +12,7 @@ from pathlib import Path
 
 import yaml
 
-from .params import ParameterError, deep_update, node_parameters
+from .params import ParameterError, deep_update, merged_parameters
 
 
 def key_lines(path: Path) -> dict[tuple, int]:
@@ -76,12 +76,10 @@ def _walk_overrides(path: Path, ov, schema: dict, prefix: tuple, lines: dict) ->
                                  f"{_kind(want)} (as the node's parameter files have it)")
 
 
-def check_node(path: Path, name: str, files: list[Path], overrides: dict, run: dict) -> None:
+def check_node(path: Path, name: str, files: list[Path], overrides: dict, run: dict) -> dict:
     """The overrides of node ``name`` against its parameter files, then its own validators on
-    the merged parameters (with the ``run`` parameters the launcher adds)."""
-    schema: dict = {}
-    for f in files:
-        deep_update(schema, node_parameters(f, name))
+    the merged parameters (with the ``run`` parameters the launcher adds); returns those."""
+    schema = merged_parameters(files, name)
     if overrides and files:
         _walk_overrides(path, overrides, schema, ("nodes", name, "overrides"), key_lines(path))
     merged = deep_update(deep_update(schema, overrides or {}), run)
@@ -107,3 +105,4 @@ def check_node(path: Path, name: str, files: list[Path], overrides: dict, run: d
         raise ParameterError(f"{path}: node '{name}': {exc}") from None
     except (KeyError, TypeError, ValueError) as exc:
         raise ParameterError(f"{path}: node '{name}': parameters not valid ({exc.__class__.__name__}: {exc})") from None
+    return merged

@@ -253,7 +253,8 @@ def audit(dt: float = 0.1, duration_s: float = 100.0) -> dict:
             "runs": runs, "bounds": bounds}
 
 
-def _fmt(x) -> str:
+def format_value(x) -> str:
+    """A table cell: - for none, n/a for NaN, integers as they are, else 5 significant digits."""
     if x is None:
         return "-"
     if isinstance(x, (int, np.integer)):
@@ -273,8 +274,8 @@ def table_text(a: dict) -> str:
             d = ""
             if v is not None and r["paper"] not in (None, 0, 0.0) and not (isinstance(v, float) and np.isnan(v)):
                 d = f" ({100 * (v / r['paper'] - 1):+.1f}%)"
-            cells.append(f"{_fmt(v) + d:>22}")
-        lines.append(f"{r['item']:<58} {_fmt(r['paper']):>9} {r['unit']:>6} | " + " | ".join(cells))
+            cells.append(f"{format_value(v) + d:>22}")
+        lines.append(f"{r['item']:<58} {format_value(r['paper']):>9} {r['unit']:>6} | " + " | ".join(cells))
     b = a["bounds"]
     lines += ["", "Bounds (why some numbers cannot be met by physical parameters):",
               f"  bus mass that lifts the symmetric dipole pair 12 % above its cantilever value: "

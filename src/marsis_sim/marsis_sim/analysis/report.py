@@ -16,7 +16,7 @@ from pathlib import Path
 from ..params import config_dir, node_parameters
 from ..physics.structure import analytic
 from ..physics.structure.report import reference
-from .audit import audit
+from .audit import audit, format_value
 from .plots import plot_runs
 from .run_metrics import Thresholds, analyze, series_from_bag
 
@@ -51,14 +51,6 @@ class Line:
         if self.ours is None or self.paper in (None, 0) or (isinstance(self.ours, float) and math.isnan(self.ours)):
             return ""
         return f"{100 * (self.ours / self.paper - 1):+.2f} %"
-
-
-def _fmt(x) -> str:
-    if x is None:
-        return "-"
-    if isinstance(x, float) and math.isnan(x):
-        return "n/a"
-    return f"{x:.5g}"
 
 
 def run_or_reuse(out: Path, rerun: bool, show_progress: bool = True) -> dict[str, Path]:
@@ -195,8 +187,8 @@ def markdown(lines: list[Line], figures: list[Path], out: Path, bags: dict[str, 
             section = ln.section
             md += ["", f"## {section}", "", "| item | paper | project (physical) | unit | difference | verdict "
                    "| why | paper_replica set |", "|---|---|---|---|---|---|---|---|"]
-        md.append(f"| {ln.item} | {_fmt(ln.paper)} | {_fmt(ln.ours)} | {ln.unit} | {ln.difference()} | "
-                  f"{ln.verdict()} | {ln.why if ln.verdict() != 'agrees' else ''} | {_fmt(ln.replica)} |")
+        md.append(f"| {ln.item} | {format_value(ln.paper)} | {format_value(ln.ours)} | {ln.unit} | {ln.difference()} | "
+                  f"{ln.verdict()} | {ln.why if ln.verdict() != 'agrees' else ''} | {format_value(ln.replica)} |")
     b = aud["bounds"]
     md += ["", "## Bounds: why some numbers cannot be met by physical parameters", "",
            f"- Bus mass that lifts the symmetric dipole pair 12 % above its cantilever value: "

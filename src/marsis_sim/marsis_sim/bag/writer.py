@@ -66,7 +66,7 @@ class BagWriter:
         self.t_first: int | None = None
         self.t_last: int | None = None
         self.closed = False
-        self._write_metadata_record()      # once at open, once more at close (the last one wins)
+        self._write_metadata_record(self.metadata())   # at open, and again at close (the last wins)
 
     def add_topic(self, name: str, type_name: str, offered_qos: list[dict]) -> None:
         if name in self.topics:
@@ -91,20 +91,20 @@ class BagWriter:
         self.t_first = log_time_ns if self.t_first is None else min(self.t_first, log_time_ns)
         self.t_last = log_time_ns if self.t_last is None else max(self.t_last, log_time_ns)
 
-    def _write_metadata_record(self) -> None:
+    def _write_metadata_record(self, meta: dict) -> None:
         """The MCAP ``Metadata`` record named ``rosbag2``, as rosbag2's MCAP plugin writes it
         (right after opening and again before closing; readers take the last): the distro,
         and the bag's metadata serialized as metadata.yaml holds it, so that a bare .mcap is
         self-contained."""
         self._w.add_metadata("rosbag2", {"ROS_DISTRO": "jazzy",
-                                         "serialized_metadata": yaml.safe_dump(self.metadata(), sort_keys=False)})
+                                         "serialized_metadata": yaml.safe_dump(meta, sort_keys=False)})
 
     def close(self) -> Path:
         """Finish the MCAP file and write ``metadata.yaml``; returns the bag directory."""
         if self.closed:
             return self.dir
         meta = self.metadata()
-        self._write_metadata_record()
+        self._write_metadata_record(meta)
         self._w.finish()
         self._fh.close()
         self.closed = True

@@ -16,6 +16,7 @@ import numpy as np
 from ..params import ParameterError, require
 
 KINDS = ("stuck", "no_torque")
+KEYS = ("wheel", "from_s", "kind")
 
 
 @dataclass(frozen=True)
@@ -31,8 +32,9 @@ class WheelFailure:
         f = params.get("plant", {}).get("wheel_failure") if isinstance(params.get("plant"), Mapping) else None
         if not f:
             return None
-        if not isinstance(f, Mapping):
-            raise ParameterError("parameter 'plant.wheel_failure' must be a mapping {wheel, from_s, kind}")
+        if not isinstance(f, Mapping) or set(f) - set(KEYS):
+            raise ParameterError(f"parameter 'plant.wheel_failure' = {dict(f) if isinstance(f, Mapping) else f!r}: "
+                                 f"allowed a mapping of {', '.join(KEYS)}")
         name = require(params, "plant.wheel_failure.wheel", kind=str)
         if name not in wheel_names:
             raise ParameterError(f"parameter 'plant.wheel_failure.wheel' = {name!r}: allowed {list(wheel_names)}")

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..params import ParameterError
+from ..params import ParameterError, check_number
 
 FAULT_KEYS = ("seed", "command_delay_steps", "command_drop", "command_corrupt", "sensor", "wheel_failure")
 CORRUPT_VALUES = {"nan": float("nan"), "inf": float("inf"), "out_of_range": 1.0e6}
@@ -30,12 +30,7 @@ OUT_OF_RANGE_NM = CORRUPT_VALUES["out_of_range"]
 
 
 def _num(d: Mapping, key: str, where: str, lo: float, hi: float, default: float, kind=float):
-    v = d.get(key, default)
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or (kind is int and int(v) != v) \
-            or not (lo <= v <= hi):
-        raise ParameterError(f"faults.{where}{key} = {v!r}: allowed {'an integer' if kind is int else 'a number'} "
-                             f"in [{lo:g}, {hi:g}]")
-    return kind(v)
+    return check_number(d.get(key, default), f"faults.{where}{key}", lo, hi, kind)
 
 
 def _vec3(d: Mapping, key: str, where: str) -> np.ndarray:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import yaml
 
-from ..params import ParameterError, config_dir, deep_update, load_yaml, node_parameters
+from ..params import ParameterError, config_dir, deep_update, load_yaml, merged_parameters
 from .requirements import Verdict, evaluate, load_requirements, thresholds
 
 PASS, FAIL, CRASHED, STOPPED_ANSWERING, RUN_FAILED = 0, 1, 3, 4, 5
@@ -93,14 +93,10 @@ def load_faults(faults) -> dict | None:
 
 
 def wheel_capacity_nms(sc) -> float:
-    p: dict = {}
-    for f in sc.nodes["plant"].params:
-        deep_update(p, node_parameters(f, "plant"))
-    deep_update(p, sc.nodes["plant"].overrides)
-    try:
-        return float(p["wheels"]["max_momentum_nms"])
-    except (KeyError, TypeError):
-        raise ParameterError("the plant's parameters name no wheels.max_momentum_nms") from None
+    """The wheels' momentum capacity as the scenario's plant gets it [N m s]."""
+    from ..physics.spacecraft import WheelParams
+    p = merged_parameters(sc.nodes["plant"].params, "plant", overrides=sc.nodes["plant"].overrides)
+    return WheelParams.from_dict(p).max_momentum_nms
 
 
 def _controller_node(sc) -> str:

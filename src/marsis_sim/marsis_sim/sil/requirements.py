@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..params import ParameterError, config_dir, load_yaml
+from ..params import ParameterError, check_number, config_dir, load_yaml
 
 KEYS = ("max_pointing_error_deg", "settling", "min_oscillation_damping", "min_wheel_momentum_margin",
         "no_torque_saturation",
@@ -42,10 +42,7 @@ class Verdict:
 
 
 def _number(path, d, key, where, lo=0.0, hi=1e9):
-    v = d[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (lo <= v <= hi):
-        raise ParameterError(f"{path}: requirements.{where}{key} = {v!r}: allowed a number in [{lo:g}, {hi:g}]")
-    return float(v)
+    return check_number(d[key], f"{path}: requirements.{where}{key}", lo, hi)
 
 
 def load_requirements(path: str | Path | None = None) -> dict:
