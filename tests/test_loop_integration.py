@@ -454,3 +454,21 @@ def test_mission_epoch_of_a_scenario_sets_ros_time_and_bags_show_its_date(tmp_pa
     bad = scenario(tmp_path, "bad_epoch", epoch_utc="2010-13-01")
     r = marsis_cli("check", str(bad))
     assert r.returncode == 2 and "epoch_utc" in r.stderr and r.stderr.count("\n") == 1, r.stderr
+
+
+def test_nodes_leave_no_shared_memory_and_complete_logs(tmp_path):
+    """The nodes end by ``os._exit`` once rclpy is shut down (``nodes.common.exit_now``, and the
+    ADCS's own main), skipping the interpreter's finalisation. Fast DDS must have released
+    its shared-memory segments before that (a process that skips it leaves
+    ``/dev/shm/fastrtps_*`` files behind, measured), and every node's log must be complete."""
+    shm = Path("/dev/shm")
+    before = set(p.name for p in shm.iterdir()) if shm.is_dir() else set()
+    res = launch(scenario(tmp_path, "exits"), tmp_path)
+    assert res.code == 0, res.message
+    if shm.is_dir():
+        left = sorted(p.name for p in shm.iterdir() if "fastrtps" in p.name and p.name not in before)
+        assert left == []
+    logs = {n: (res.bag_dir / "launch" / f"{n}.log").read_text() for n in ("plant", "recorder", "adcs")}
+    assert f"run complete: {N} steps" in logs["plant"]
+    assert "bag closed:" in logs["recorder"].splitlines()[-1]
+    assert "adcs ready" in logs["adcs"] and "Traceback" not in "".join(logs.values())

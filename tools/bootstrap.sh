@@ -67,6 +67,9 @@ if [[ "$(cat "$ROOT/ros_ws/install/.src.sha256" 2>/dev/null || true)" != "$src_s
         --cmake-args -DPython3_EXECUTABLE="$VENV/bin/python" -DBUILD_TESTING=OFF \
         > "$ROOT/ros_ws/colcon_build.log" 2>&1 || { tail -n 60 "$ROOT/ros_ws/colcon_build.log" >&2; log "colcon build FAILED (full log: ros_ws/colcon_build.log)"; exit 1; }
   )
+  # byte-code for the installed packages: every node process imports them at start, and with
+  # PYTHONDONTWRITEBYTECODE set (as on these machines) Python would compile them each time
+  "$VENV/bin/python" -m compileall -q "$ROOT/ros_ws/install" > /dev/null
   echo "$src_sha" > "$ROOT/ros_ws/install/.src.sha256"
 fi
 

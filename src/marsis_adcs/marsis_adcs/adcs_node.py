@@ -9,8 +9,10 @@ It shares no code with the simulator: only marsis_msgs and the parameter files.
 """
 from __future__ import annotations
 
+import gc
 import os
 import signal
+import sys
 
 import numpy as np
 import rclpy
@@ -106,7 +108,7 @@ def main(args=None):
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     code = 0
-    node = None
+    node = ex = None
     try:
         node = AdcsNode()
         if os.environ.get("MARSIS_EXECUTOR", "events") == "single":
@@ -123,9 +125,17 @@ def main(args=None):
     finally:
         if node is not None:
             node.destroy_node()
+        if ex is not None:
+            ex.shutdown()
         if rclpy.ok():
             rclpy.shutdown()
-    raise SystemExit(code)
+    # the middleware's objects collected (Fast DDS frees its shared memory), stdio flushed,
+    # then out without the interpreter's finalisation (0.15-0.2 s of a run's shutdown)
+    del node, ex
+    gc.collect()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 if __name__ == "__main__":

@@ -315,7 +315,10 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         _insert_faults(sc, nodes, node_run)
     env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get(
         "ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"), PYTHONUNBUFFERED="1",
-        _ROS_WHEELS_BOOTSTRAP_COMPLETE=os.environ.get("_ROS_WHEELS_BOOTSTRAP_COMPLETE", "1"))
+        _ROS_WHEELS_BOOTSTRAP_COMPLETE=os.environ.get("_ROS_WHEELS_BOOTSTRAP_COMPLETE", "1"),
+        # one BLAS thread per node unless the user says otherwise: the nodes' linear algebra is
+        # tiny, and five thread pools starting at once on two cores slow the start-up
+        OPENBLAS_NUM_THREADS=os.environ.get("OPENBLAS_NUM_THREADS", "1"))
     say = (lambda *a: None) if quiet else (lambda *a: print("[marsis launch]", *a, flush=True))
     procs: dict[str, subprocess.Popen] = {}
     logs = {}

@@ -1,8 +1,11 @@
 """Helpers shared by the simulator's nodes: QoS, parameters, signals, message fields."""
 from __future__ import annotations
 
+import gc
+import os
 import signal
-from typing import Callable
+import sys
+from typing import Callable, NoReturn
 
 import numpy as np
 import rclpy
@@ -99,6 +102,20 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
             node.on_shutdown(executor)      # e.g. the recorder closes its bag, even after an error
         if node is not None:
             node.destroy_node()
+        if executor is not None:
+            executor.shutdown()
         if rclpy.ok():
             rclpy.shutdown()
     return code
+
+
+def exit_now(code: int) -> NoReturn:
+    """End a node's process with ``code`` after :func:`run` has shut rclpy down: the
+    middleware's objects are collected (Fast DDS releases its shared-memory segments then;
+    a test checks that a run leaves none behind), stdio is flushed, and ``os._exit`` skips
+    the interpreter's finalisation, which costs 0.15-0.2 s per node here (module teardown
+    and a fixed 0.1 s sleep in a middleware destructor) and was a third of a run's shutdown."""
+    gc.collect()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)

@@ -12,7 +12,7 @@ from rclpy.node import Node
 from ..physics.epoch import epoch_ns, sim_parts
 from ..physics.disturbance import TorqueProfile, sample_time_s
 from ..params import require
-from .common import DATA_QOS, node_params, run, vec3
+from .common import DATA_QOS, node_params, exit_now, run, vec3
 
 ROUTE = {"wheels": DisturbanceTorque.ROUTE_WHEELS, "external": DisturbanceTorque.ROUTE_EXTERNAL}
 
@@ -43,7 +43,7 @@ class DisturbanceNode(Node):
 
 
 def main(args=None):
-    raise SystemExit(run(DisturbanceNode, args))
+    exit_now(run(DisturbanceNode, args))
 
 
 if __name__ == "__main__":

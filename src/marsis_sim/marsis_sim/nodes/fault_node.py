@@ -18,7 +18,7 @@ from rclpy.node import Node
 from ..params import require
 from ..physics.frames import euler_zxy, qmul
 from ..sil.faults import FaultPlan
-from .common import DATA_QOS, node_params, quat, run, to_array, vec3
+from .common import DATA_QOS, node_params, quat, exit_now, run, to_array, vec3
 
 
 class FaultNode(Node):
@@ -109,7 +109,7 @@ class FaultNode(Node):
 
 
 def main(args=None):
-    raise SystemExit(run(FaultNode, args))
+    exit_now(run(FaultNode, args))
 
 
 if __name__ == "__main__":

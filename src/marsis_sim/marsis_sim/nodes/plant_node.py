@@ -34,7 +34,7 @@ from ..loop_params import INPUT_NAMES, LoopParams
 from ..physics.epoch import epoch_ns
 from ..params import require
 from ..physics.plant_model import PlantModel, PlantOutputs
-from .common import DATA_QOS, LATCHED_QOS, node_params, quat, run, stamp, to_array, vec3
+from .common import DATA_QOS, LATCHED_QOS, node_params, quat, exit_now, run, stamp, to_array, vec3
 
 IGNORED_TOPICS = ("/rosout", "/parameter_events")
 
@@ -381,7 +381,7 @@ class PlantNode(Node):
 
 
 def main(args=None):
-    raise SystemExit(run(PlantNode, args))
+    exit_now(run(PlantNode, args))
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProf
 
 from ..bag.writer import BagWriter, qos_dict
 from ..params import require
-from .common import LATCHED_QOS, message_class, node_params, run
+from .common import LATCHED_QOS, message_class, node_params, exit_now, run
 
 _NAMES = {
     "history": {HistoryPolicy.KEEP_LAST: "keep_last", HistoryPolicy.KEEP_ALL: "keep_all"},
@@ -116,7 +116,7 @@ class RecorderNode(Node):
 
 
 def main(args=None):
-    raise SystemExit(run(RecorderNode, args))
+    exit_now(run(RecorderNode, args))
 
 
 if __name__ == "__main__":
