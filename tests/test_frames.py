@@ -60,3 +60,11 @@ def test_eigenaxis_error_is_the_rotation_back_to_command():
     e, ang = eigenaxis_error(q_est, q_cmd)
     q = qmul(q_est, axis_angle(np.asarray(e) / ang, ang))
     assert abs(abs(np.dot(q, q_cmd)) - 1) < 1e-12
+
+
+@pytest.mark.parametrize("q", [[0.0, 0.0, 0.0, 0.0], [np.nan, 0.0, 0.0, 1.0], [np.inf, 0.0, 0.0, 1.0]])
+def test_a_quaternion_that_has_no_direction_is_refused(q):
+    """Zero or non-finite: no rotation to normalise to; a clear error, never NaNs downstream."""
+    from marsis_sim.physics.frames import qnormalize
+    with pytest.raises(ValueError, match="cannot be normalised"):
+        qnormalize(q)

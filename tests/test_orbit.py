@@ -150,3 +150,16 @@ def test_gravity_gradient_with_products_of_inertia_equals_the_vector_form():
     u = r_b / np.linalg.norm(r_b)
     ref = 3 * o.p.mu_m3_s2 / np.linalg.norm(r_b) ** 3 * np.cross(u, J @ u)
     np.testing.assert_allclose(tau, ref, rtol=1e-12, atol=1e-14 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("raan, argp, inc", [(35.0, 120.0, 86.35), (-70.0, 10.0, 25.0), (200.0, -75.0, 150.0)])
+def test_perifocal_frame_equals_the_three_rotations_built_independently(raan, argp, inc):
+    """The perifocal-to-MCI matrix is Rz(raan) Rx(inc) Rz(argp) (intrinsic Z-X-Z, Vallado
+    eq. 2-105), built here by scipy's Rotation rather than by the closed-form entries the
+    orbit uses; measured 1e-16 apart (tolerance 1e-13). The position test above takes the
+    perifocal axes from the orbit itself and cannot see a wrong entry."""
+    from scipy.spatial.transform import Rotation
+    p = plant_params(orbit={"raan_deg": raan, "arg_periapsis_deg": argp, "inclination_deg": inc})
+    o = KeplerOrbit(OrbitParams.from_dict(p))
+    ref = Rotation.from_euler("ZXZ", [raan, inc, argp], degrees=True).as_matrix()
+    np.testing.assert_allclose(o.C_mci_pqw, ref, rtol=0, atol=1e-13)

@@ -96,3 +96,123 @@ def test_a_cached_vehicle_steps_bit_for_bit_as_a_fresh_one(tmp_path, monkeypatch
     other = plant_params(vehicle={"damping_ratio": 0.05})
     from marsis_sim.physics.vehicle.model import VehicleParams
     assert cache.key(VehicleParams.from_dict(other)) != cache.key(VehicleParams.from_dict(p))
+
+
+def test_the_plant_starts_at_t_start_and_its_defaults_are_the_shipped_values():
+    """``plant.t_start_s`` sets the time of step 0 (and so the orbit's phase); a key left out
+    takes the default the shipped ``plant.yaml`` states (gravity gradient on, one sub-step,
+    t = 0): the same external torque at an oblique attitude, the same start."""
+    m = PlantModel(plant_params(plant={"model": "rigid", "t_start_s": 123.0}))
+    assert m.t == 123.0 and m.outputs().t_s == 123.0
+    np.testing.assert_array_equal(m.outputs().orbit.r_mci_m, m.orbit.sample(123.0).r_mci_m)
+    shipped = plant_params(plant={"model": "rigid"})
+    bare = plant_params(plant={"model": "rigid"})
+    for k in ("gravity_gradient", "substeps", "t_start_s"):
+        del bare["plant"][k]
+    a, b = PlantModel(shipped), PlantModel(bare)
+    q = [0.1, -0.2, 0.3, 0.927]
+    assert a.external_torque(0.0, q) == b.external_torque(0.0, q) != (0.0, 0.0, 0.0)
+    assert (a.t, a.substeps) == (b.t, b.substeps) == (0.0, 1)
+
+
+def test_external_torque_is_the_gravity_gradient_plus_the_disturbance_in_every_axis():
+    """At an attitude where all three gravity-gradient components are non-zero (the shipped
+    rigid bus has equal roll and pitch inertias, so products of inertia are added), the plant's
+    external torque equals ``3 mu / r^5 r_b x (J r_b)`` (vector form, written here) plus the
+    external disturbance held over the step, axis by axis (measured equal to the last bit; the
+    gravity-gradient torques are 1e-5 to 1e-3 N m; tolerance 1e-15 N m)."""
+    from marsis_sim.physics.frames import dcm
+    J = [1230.86, 12.0, -7.0, 12.0, 341.91, 5.0, -7.0, 5.0, 1230.86]    # with products of inertia
+    m = PlantModel(plant_params(plant={"model": "rigid"}, spacecraft={"inertia_kgm2": J}))
+    tau_d = np.array([0.01, -0.02, 0.03])
+    m.step(0.1, np.zeros(3), None, tau_d)
+    q = np.array([0.3, -0.2, 0.4, 0.8]) / np.linalg.norm([0.3, -0.2, 0.4, 0.8])
+    r_b = dcm(q).T @ np.array(m.orbit.position_mci(m.t))
+    J = m.inertia_kgm2
+    gg = 3 * m.mu / np.linalg.norm(r_b)**5 * np.cross(r_b, J @ r_b)
+    assert np.all(np.abs(gg) > 1e-6)
+    np.testing.assert_allclose(m.external_torque(m.t, q), gg + tau_d, rtol=0, atol=1e-15)
+
+
+def test_saturation_flags_are_booleans_from_step_0_and_a_rigid_plant_has_no_modes():
+    """The flags are booleans before any step too (a float array there turns the whole
+    trajectory's flags into floats); the rigid plant publishes no boom and no modal state."""
+    for model in ("flexible", "rigid"):
+        m = PlantModel(plant_params(plant={"model": model}))
+        out = m.outputs()
+        assert out.wheel_momentum_saturated.dtype == bool and out.wheel_torque_saturated.dtype == bool
+        tr = simulate(m, 0.1, 3)
+        assert tr.wheel_momentum_saturated.dtype == bool and tr.wheel_torque_saturated.dtype == bool
+    assert out.modal_coordinates.shape == (0,) and out.modal_rates.shape == (0,)
+    assert out.boom_tip_deflection_body_m.shape == (0, 3)
+
+
+def test_prepare_makes_the_sub_step_matrices_ready(monkeypatch):
+    """``prepare(dt)`` precomputes the exponential integrator's matrices for the sub-step
+    ``dt / substeps`` that stepping uses, so that no step computes a matrix exponential."""
+    from marsis_sim.physics.vehicle import dynamics
+    m = PlantModel(plant_params(plant={"substeps": 4}))
+    m.prepare(0.1)
+
+    def refuse(*_a, **_k):
+        raise AssertionError("a step computed a matrix exponential after prepare()")
+    monkeypatch.setattr(dynamics, "phi_times", refuse)
+    m.step(0.1, np.zeros(3), [0.0, 0.0, 0.1])
+
+
+def test_a_stuck_wheel_gives_its_momentum_to_the_bus():
+    """``plant.wheel_failure`` kind ``stuck``: the bearing stops the wheel relative to the bus
+    within the step, whatever the motor is asked (20 rad/s to 4e-3 after one step, the bus's
+    own rate change within it; 3e-5 after that); the momentum moves to the bus and the total
+    angular momentum in inertial axes is unchanged (no gravity gradient: measured 4.7e-13
+    relative, the integrator's error under the 40 N m bearing torque; tolerance 1e-11).
+    The other wheels follow their torques."""
+    p = plant_params(plant={"gravity_gradient": False, "initial": {"wheel_speed_rad_s": [10.0, -20.0, 30.0]},
+                            "wheel_failure": {"wheel": "yaw", "from_s": 0.0, "kind": "stuck"}})
+    m = PlantModel(p)
+    H0 = m.sc.angular_momentum_mci(m.x)
+    for _ in range(5):
+        m.step(0.1, np.array([0.01, 0.02, -0.01]))
+        assert abs(m.outputs().wheel_speed_rad_s[1]) < 1e-3 * 20.0
+    np.testing.assert_allclose(m.sc.angular_momentum_mci(m.x), H0, rtol=0, atol=1e-11 * np.linalg.norm(H0))
+    assert m.outputs().wheel_speed_rad_s[0] == pytest.approx(10.0 + 5 * 0.1 * 0.01 / m.wheels.spin_inertia_kgm2, rel=1e-3)
+
+
+def test_the_trajectory_carries_the_boom_tips_and_modes_of_every_sample():
+    """The in-process trajectory (used by the audit, the report and the tests) holds each
+    sample's modal coordinates and the boom tip deflections they give, and the booms move
+    under a pitch torque."""
+    m = PlantModel(plant_params())
+    prof = TorqueProfile.from_dict({"profile": {"kind": "pulse", "axis_body": [0.0, 0.0, 1.0],
+                                                "amplitude_nm": 0.33, "start_s": 0.0, "pulse_s": 2.0}})
+    tr = simulate(m, 0.1, 40, None, prof)
+    n_b = len(m.sc.vehicle.boom_names)
+    assert tr.tip_deflection_body_m.shape == (41, n_b, 3)
+    assert tr.modal_coordinates.shape == (41, m.sc.n)
+    for k in (0, 17, 40):
+        np.testing.assert_array_equal(tr.tip_deflection_body_m[k],
+                                      m.sc.vehicle.tip_deflection_body_m(tr.modal_coordinates[k]))
+    assert np.abs(tr.tip_deflection_body_m[-1]).max() > 1e-4
+
+
+def test_flexible_initial_state_defaults_to_wheels_and_booms_at_rest():
+    """Without wheel speeds or modal coordinates, the wheels turn with the bus (zero relative
+    speed) and the booms are undeformed and still."""
+    m = PlantModel(plant_params())
+    sc = m.sc
+    x = sc.initial_state([0.0, 0.0, 0.0, 1.0], [1e-3, -2e-3, 3e-3])
+    np.testing.assert_allclose(sc.wheel_speed_rad_s(x), 0.0, atol=1e-15)
+    assert np.all(x[sc.eta_slice] == 0.0) and np.all(x[sc.eta_dot_slice] == 0.0)
+
+
+def test_doublet_and_sine_profiles_at_their_switching_instants():
+    """The doublet is +A on [start, start + pulse), -A on [start + pulse, start + 2 pulse),
+    then 0; the sine is A sin(2 pi f s) for ``cycles`` periods (here 0.2 Hz, below 1 Hz)."""
+    d = TorqueProfile.from_dict({"profile": {"kind": "doublet", "axis_body": [0.0, 0.0, 1.0],
+                                             "amplitude_nm": 0.33, "start_s": 10.0, "pulse_s": 5.0}})
+    assert [d.magnitude(t) for t in (9.999, 10.0, 14.999, 15.0, 19.999, 20.0)] == \
+        [0.0, 0.33, 0.33, -0.33, -0.33, 0.0]
+    s = TorqueProfile.from_dict({"profile": {"kind": "sine", "axis_body": [0.0, 0.0, 1.0], "amplitude_nm": 0.1,
+                                             "start_s": 1.0, "frequency_hz": 0.2, "cycles": 2.0}})
+    assert s.magnitude(2.3) == pytest.approx(0.1 * np.sin(2 * np.pi * 0.2 * 1.3), rel=1e-15)
+    assert s.magnitude(10.9) != 0.0 and s.magnitude(11.0) == 0.0

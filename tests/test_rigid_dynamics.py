@@ -89,3 +89,31 @@ def test_kinetic_energy_of_spinning_wheels_on_a_bus_at_rest():
     Om = np.array([10.0, -20.0, 30.0])
     x = sc.initial_state([0, 0, 0, 1.0], [0, 0, 0], Om)
     assert sc.kinetic_energy(x) == pytest.approx(0.5 * sc.params.wheels.spin_inertia_kgm2 * Om @ Om, rel=1e-14)
+
+
+def test_a_wheel_resting_at_its_momentum_limit_is_reported_saturated():
+    """A wheel at its momentum limit (10 N m s) with no torque asked of it cannot absorb any
+    more momentum in that direction: the limits report it saturated (the ADCS status and the
+    SIL's saturation verdicts read the flag), though nothing was clipped; one at half the limit
+    is not."""
+    sc = spacecraft()
+    x = sc.initial_state([0, 0, 0, 1.0], [0, 0, 0], [50.0, 25.0, -50.0])     # 10, 5, -10 N m s
+    rep = sc.apply_wheel_limits(x, np.zeros(3), 0.1)
+    np.testing.assert_array_equal(rep.applied_nm, 0.0)
+    assert rep.momentum_saturated.tolist() == [True, False, True]
+    assert rep.torque_saturated.tolist() == [False, False, False]
+
+
+def test_a_flat_plate_inertia_is_physical_within_round_off_and_not_beyond():
+    """The triangle inequality ``Jz <= Jx + Jy`` holds with equality for a flat plate; an
+    inertia read from a file may exceed it by round-off (1e-10 relative here: accepted), not
+    by 1e-6 (a body no mass distribution can have: rejected)."""
+    from marsis_sim.params import ParameterError
+    from marsis_sim.physics.spacecraft import require_inertia
+    for excess, ok in ((1e-10, True), (1e-6, False)):
+        J = np.diag([400.0, 600.0, 1000.0 * (1 + excess)]).ravel().tolist()
+        if ok:
+            require_inertia({"spacecraft": {"inertia_kgm2": J}}, "spacecraft.inertia_kgm2")
+        else:
+            with pytest.raises(ParameterError, match="triangle inequality"):
+                require_inertia({"spacecraft": {"inertia_kgm2": J}}, "spacecraft.inertia_kgm2")

@@ -10,8 +10,10 @@
    printed. (The boom and vehicle model builders are held by the curated list and by the
    analytic and cross-model tests; their generic run takes hours on two cores.)
 
-Usage: ``python tools/mutation/run.py [--curated-only | --generic-only] [--only ID ...]``.
-Exit status 1 when a curated mutation survives (the generic score is reported, not gated).
+Usage: ``python tools/mutation/run.py [--curated-only | --generic-only] [--only ID ...]
+[--sample N | --mutants NAME ...]``.
+Exit status 1 when a curated mutation survives or a generic survivor is not explained in
+``survivors.yaml`` (each entry: the mutant, its mutated line, equivalent or not observable, why).
 """
 from __future__ import annotations
 
@@ -153,10 +155,11 @@ def _flat_tree(dst: Path) -> None:
     (dst / "setup.cfg").write_text(MUTMUT_CFG)
 
 
-def run_generic(max_children: int, sample: int) -> None:
+def run_generic(max_children: int, sample: int, only: list[str] | None = None) -> int:
     """Generate every mutant, then run ``sample`` of them chosen evenly over the sorted names
     (every module in proportion; deterministic), or all with ``sample`` 0. All of them take
-    about 1.5 s each on two cores (3400 mutants: 1.5 h), hence the sample."""
+    about 1.5 s each on two cores (3400 mutants: 1.5 h), hence the sample. Returns the
+    number of survivors that ``survivors.yaml`` does not explain."""
     mutmut = Path(sys.executable).with_name("mutmut")
     with tempfile.TemporaryDirectory(prefix="marsis_mutmut_") as tmp:
         tree = Path(tmp) / "tree"
@@ -177,17 +180,42 @@ def run_generic(max_children: int, sample: int) -> None:
         names = sorted(re.findall(r"^\s*(\S+__mutmut_\d+):", mm("results", "--all", "true"), re.M))
         chosen = names if not sample or sample >= len(names) else \
             [names[int(i * len(names) / sample)] for i in range(sample)]
+        if only:                                     # named mutants (a survivor list, say)
+            unknown = sorted(set(only) - set(names))
+            if unknown:
+                raise SystemExit(f"no such mutant: {', '.join(unknown)}")
+            chosen = list(only)
         mm("run", "--max-children", str(max_children), *chosen)
         res = mm("results", "--all", "true")
         keep = set(chosen)
         res = "\n".join(line for line in res.splitlines() if line.strip().split(":")[0] in keep)
         print(f"Generic mutations (mutmut): {len(chosen)} of {len(names)} mutants run "
               f"({time.monotonic() - t0:.0f} s):")
-        report_generic(res, lambda name: mm("show", name, check=False))
+        return report_generic(res, lambda name: mm("show", name, check=False), load_explanations())
 
 
-def report_generic(results: str, show=None) -> None:
-    """Score per module from ``mutmut results --all true`` lines ``name: status``."""
+def load_explanations(path: Path = HERE / "survivors.yaml") -> list[dict]:
+    """Generic survivors looked at one by one: each entry names the mutant and the mutated line
+    (both must match, so an edit of the function makes its survivors unexplained again) and
+    says why no test can or should kill it."""
+    entries = yaml.safe_load(path.read_text())["survivors"] if path.is_file() else []
+    for e in entries:
+        missing = {"mutant", "line", "kind", "why"} - set(e)
+        if missing:
+            raise SystemExit(f"{path.name}: entry {e.get('mutant', '?')}: missing {sorted(missing)}")
+        if e["kind"] not in ("equivalent", "not observable"):
+            raise SystemExit(f"{path.name}: entry {e['mutant']}: kind {e['kind']!r}: allowed "
+                             "'equivalent', 'not observable'")
+    return entries
+
+
+def _mutated_lines(diff: str) -> list[str]:
+    return [d[1:].strip() for d in diff.splitlines() if d.startswith("+") and not d.startswith("+++")]
+
+
+def report_generic(results: str, show=None, explanations: list[dict] | None = None) -> int:
+    """Score per module from ``mutmut results --all true`` lines ``name: status``; each
+    survivor is printed with its diff and its explanation. Returns the unexplained count."""
     per = defaultdict(lambda: defaultdict(int))
     survivors = []
     for line in results.splitlines():
@@ -198,7 +226,7 @@ def report_generic(results: str, show=None) -> None:
         module = re.split(r"\.xǁ|\.x_", name)[0]
         per[module][status] += 1
         if status == "survived":
-            survivors.append(line.strip())
+            survivors.append(line.strip().split(":")[0])
     print(f"  {'module':<44} {'killed':>7} {'survived':>8} {'other':>6} {'score':>7}")
     tk = ts = 0
     for mod in sorted(per):
@@ -208,14 +236,23 @@ def report_generic(results: str, show=None) -> None:
         tk, ts = tk + k, ts + s
         print(f"  {mod:<44} {k:>7} {s:>8} {other:>6} {100 * k / max(k + s, 1):6.1f}%")
     print(f"  {'all':<44} {tk:>7} {ts:>8} {'':>6} {100 * tk / max(tk + ts, 1):6.1f}%")
+    by_name = {e["mutant"]: e for e in explanations or []}
+    unexplained = 0
     print(f"  survivors ({len(survivors)}):")
-    for s in survivors:
-        print(f"    {s}")
-        if show is not None:       # the mutated line(s) of mutmut's diff
-            diff = [d for d in show(s.split(":")[0]).splitlines()
-                    if d[:1] in "+-" and not d.startswith(("+++", "---"))]
-            for d in diff[:4]:
-                print(f"        {d.strip()[:110]}")
+    for name in survivors:
+        diff = show(name) if show is not None else ""
+        added = _mutated_lines(diff)
+        e = by_name.get(name)
+        if e is not None and e["line"].strip() in added:
+            print(f"    {name}: {e['kind']}: {e['why']}")
+        else:
+            unexplained += 1
+            print(f"    {name}: UNEXPLAINED")
+        for d in [d for d in diff.splitlines() if d[:1] in "+-" and not d.startswith(("+++", "---"))][:4]:
+            print(f"        {d.strip()[:110]}")
+    print(f"  survivors explained: {len(survivors) - unexplained}/{len(survivors)}"
+          + (f"; UNEXPLAINED: {unexplained} (add a test or an entry in survivors.yaml)" if unexplained else ""))
+    return unexplained
 
 
 def main() -> None:
@@ -227,12 +264,13 @@ def main() -> None:
     ap.add_argument("--max-children", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--sample", type=int, default=300,
                     help="generic mutants to run, evenly over the sorted names (0: all)")
+    ap.add_argument("--mutants", nargs="+", help="generic mutants to run by name (instead of the sample)")
     a = ap.parse_args()
     ok = True
     if not a.generic_only:
         ok = run_curated(a.only)
     if not a.curated_only and not a.only:
-        run_generic(a.max_children, a.sample)
+        ok = run_generic(a.max_children, a.sample, a.mutants) == 0 and ok
     raise SystemExit(0 if ok else 1)
 
 
