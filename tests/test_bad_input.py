@@ -14,6 +14,9 @@ def test_malformed_yaml_names_the_file(tmp_path):
         load_yaml(f)
     with pytest.raises(ParameterError, match="cannot read parameter file"):
         load_yaml(tmp_path / "missing.yaml")
+    from marsis_sim.launch import Scenario       # a mistyped scenario path is told as one
+    with pytest.raises(ParameterError, match=r"cannot read scenario file .*missing.yaml: No such file"):
+        Scenario.load(tmp_path / "missing.yaml")
     f.write_text("plant: {not_ros_parameters: 1}\n")
     with pytest.raises(ParameterError, match="section 'plant' must hold 'ros__parameters'"):
         node_parameters(f, "plant")

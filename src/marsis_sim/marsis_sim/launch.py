@@ -78,7 +78,7 @@ class Scenario:
     @classmethod
     def load(cls, path: str | Path, out_dir: str | Path | None = None) -> "Scenario":
         path = Path(path).resolve()
-        d = load_yaml(path)
+        d = load_yaml(path, "scenario file")
         _check_keys(path, d, SCENARIO_KEYS)
         base = path.parent
         for key in ("params_dir", "out_dir", "name"):

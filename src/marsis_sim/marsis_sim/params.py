@@ -18,13 +18,14 @@ class ParameterError(ValueError):
     """A parameter is missing, malformed or out of its allowed range."""
 
 
-def load_yaml(path: str | Path) -> dict:
-    """Parse a YAML file into a dict, with a clear error for a missing or malformed file."""
+def load_yaml(path: str | Path, what: str = "parameter file") -> dict:
+    """Parse a YAML file into a dict, with a clear error for a missing or malformed file
+    (``what`` names the kind of file in that error: "scenario file", ...)."""
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as exc:
-        raise ParameterError(f"cannot read parameter file {path}: {exc.strerror}") from exc
+        raise ParameterError(f"cannot read {what} {path}: {exc.strerror}") from exc
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:            # one line: where and what, not the YAML excerpt

@@ -62,7 +62,7 @@ def scenario_path(s: str | Path | None) -> Path:
 
 def sil_scenario(scenario: Path, controller, faults: dict | None, out_dir: Path) -> Path:
     """The scenario file of a SIL run: the controller in place of ``adcs``, the faults added."""
-    d = load_yaml(scenario)
+    d = load_yaml(scenario, "scenario file")
     if not isinstance(d, dict) or not isinstance(d.get("nodes"), dict):
         raise ParameterError(f"{scenario}: not a scenario (no 'nodes' mapping)")
     d["params_dir"] = str((scenario.parent / d.get("params_dir", "../config")).resolve())
@@ -86,7 +86,7 @@ def load_faults(faults) -> dict | None:
     """A faults mapping, or the ``faults:`` of a YAML file (or the whole file)."""
     if faults is None or isinstance(faults, dict):
         return faults
-    doc = load_yaml(Path(faults))
+    doc = load_yaml(Path(faults), "fault file")
     if not isinstance(doc, dict):
         raise ParameterError(f"{faults}: a faults file holds a mapping (optionally under 'faults:')")
     return doc.get("faults", doc)

@@ -54,7 +54,7 @@ def load_requirements(path: str | Path | None = None) -> dict:
         if not alt.is_file():
             raise ParameterError(f"{path}: no such requirements file")
         path = alt
-    doc = load_yaml(path)
+    doc = load_yaml(path, "requirements file")
     if not isinstance(doc, dict) or not isinstance(doc.get("requirements"), dict):
         raise ParameterError(f"{path}: a requirements file holds one mapping 'requirements:'")
     _check_keys(path, doc, ("requirements",))
