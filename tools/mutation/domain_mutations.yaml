@@ -196,8 +196,8 @@ mutations:
     select: "sequences"
   - id: recorder_wall_clock
     file: src/marsis_sim/marsis_sim/nodes/recorder_node.py
-    find: "self.bag.write(topic, data, self.get_clock().now().nanoseconds)"
-    replace: "self.bag.write(topic, data, time.time_ns())"
+    find: "self.bag.write(topic, data, self.get_clock().now().nanoseconds, time.time_ns())"
+    replace: "self.bag.write(topic, data, time.time_ns(), time.time_ns())"
     checks: log times are ROS (simulation) time
     tests: integration
     select: "sequences"
