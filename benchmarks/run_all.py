@@ -109,6 +109,10 @@ def main():
               f"{rt:7.2f} x real time, {rate / pp:5.2f} of ping-pong; fixed start + shutdown "
               f"{fixed:5.2f} s" + (f" (goal 1.5 s: {'met' if fixed <= 1.5 else 'NOT met'})"
                                    if (scen, step_s) == ("paper_closed_loop_flex_2pct", 0.1) else ""))
+    fixed = sorted(loop(0.1, 100.0)[2] for _ in range(5))     # the paper scenario itself, 5 runs
+    print(f"  fixed start + shutdown, paper scenario (100 s at 10 Hz), 5 runs: min {fixed[0]:.2f} s, "
+          f"median {fixed[2]:.2f} s, max {fixed[-1]:.2f} s (goal 1.5 s in every run: "
+          f"{'met' if fixed[-1] <= 1.5 else 'NOT met'})")
     print("Bags (issue #8):")
     with tempfile.TemporaryDirectory() as tmp:
         bags.main(Path(tmp))

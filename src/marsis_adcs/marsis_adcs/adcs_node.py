@@ -9,6 +9,7 @@ It shares no code with the simulator: only marsis_msgs and the parameter files.
 """
 from __future__ import annotations
 
+import ctypes
 import gc
 import os
 import signal
@@ -135,6 +136,10 @@ def main(args=None):
     gc.collect()
     sys.stdout.flush()
     sys.stderr.flush()
+    try:                                    # rcutils logs through C stdio: fflush(NULL)
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):
+        pass
     os._exit(code)
 
 

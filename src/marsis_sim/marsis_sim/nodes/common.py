@@ -118,4 +118,14 @@ def exit_now(code: int) -> NoReturn:
     gc.collect()
     sys.stdout.flush()
     sys.stderr.flush()
+    _flush_c_stdio()
     os._exit(code)
+
+
+def _flush_c_stdio() -> None:
+    """``fflush(NULL)``: the middleware logs through C stdio, which ``os._exit`` does not flush."""
+    import ctypes
+    try:
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):
+        pass
