@@ -107,8 +107,7 @@ def main():
         kind = "flexible" if "flex" in scen else "rigid"
         print(f"  loop {int(round(1 / step_s)):>3} Hz, {kind:<8}, full system: {rate:8.1f} steps/s, "
               f"{rt:7.2f} x real time, {rate / pp:5.2f} of ping-pong; fixed start + shutdown "
-              f"{fixed:5.2f} s" + (f" (goal 1.5 s: {'met' if fixed <= 1.5 else 'NOT met'})"
-                                   if (scen, step_s) == ("paper_closed_loop_flex_2pct", 0.1) else ""))
+              f"{fixed:5.2f} s")
     fixed = sorted(loop(0.1, 100.0)[2] for _ in range(5))     # the paper scenario itself, 5 runs
     print(f"  fixed start + shutdown, paper scenario (100 s at 10 Hz), 5 runs: min {fixed[0]:.2f} s, "
           f"median {fixed[2]:.2f} s, max {fixed[-1]:.2f} s (goal 1.5 s in every run: "

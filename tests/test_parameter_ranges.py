@@ -27,16 +27,12 @@ PROFILE = {"profile": {"kind": "sine", "axis_body": [0.0, 0.0, 1.0], "amplitude_
 RIGID = {"plant.model": "rigid"}      # the same reader, without building the booms' modes
 
 
-def _plant(p):
-    return PlantModel(p)
-
-
-# (reader, base parameters, dotted key, lower bound, upper bound, index in a vector or None,
+# (which base parameters, reader, dotted key, lower bound, upper bound, index in a vector or None,
 #  other keys set so that only this rule decides)
 CASES = [
-    ("plant", _plant, "plant.initial.euler_lvlh_to_body_deg", -180.0, 180.0, 1, RIGID),
-    ("plant", _plant, "plant.initial.omega_body_lvlh_rad_s", -1.0, 1.0, 2, RIGID),
-    ("plant", _plant, "plant.t_start_s", -1e7, 1e7, None, RIGID),
+    ("plant", PlantModel, "plant.initial.euler_lvlh_to_body_deg", -180.0, 180.0, 1, RIGID),
+    ("plant", PlantModel, "plant.initial.omega_body_lvlh_rad_s", -1.0, 1.0, 2, RIGID),
+    ("plant", PlantModel, "plant.t_start_s", -1e7, 1e7, None, RIGID),
     ("orbit", OrbitParams.from_dict, "orbit.periapsis_altitude_m", 1.0, 1e9, None,
      {"orbit.apoapsis_altitude_m": 2e9}),
     ("orbit", OrbitParams.from_dict, "orbit.raan_deg", -360.0, 360.0, None, {}),
