@@ -85,3 +85,34 @@ def test_sigkill_of_the_launcher_leaves_no_node_and_the_next_command_reads_the_b
     steps = int(re.search(r"simulated, (\d+) steps", r.stdout).group(1))
     assert steps > 10
     assert (bag / "metadata.yaml").is_file()
+
+
+@pytest.mark.parametrize("delay_s", [0.2, 0.4])
+def test_a_recorder_stopped_while_it_starts_still_closes_its_bag(tmp_path, delay_s):
+    """A run interrupted in its first second stops nodes that are still importing: a stop
+    signal then is held (``nodes.hold_stop_signals``), and the recorder starts and closes a
+    (nearly empty) bag rather than dying with a KeyboardInterrupt and leaving none (seen once on a
+    loaded machine: an interrupted ``marsis report`` left a bag directory with no bag)."""
+    import sys
+    from marsis_sim.launch import acquire_domain_id
+    bag = tmp_path / "bag"
+    pf = tmp_path / "run.yaml"
+    pf.write_text(yaml.safe_dump({"recorder": {"ros__parameters": {"bag_dir": str(bag), "use_sim_time": True}}}))
+    dom, lock = acquire_domain_id()
+    try:
+        env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+        p = subprocess.Popen([sys.executable, "-m", "marsis_sim.nodes.recorder_node", "--ros-args",
+                              "-r", "__node:=recorder", "--params-file", str(CONFIG / "recorder.yaml"),
+                              "--params-file", str(pf)], env=env, stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+        time.sleep(delay_s)
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=30)
+    finally:
+        lock.close()
+    assert p.returncode == 0, out
+    assert "KeyboardInterrupt" not in out and "bag closed" in out
+    assert (bag / "metadata.yaml").is_file()
+    from marsis_sim.bag.reader import metadata
+    n = metadata(bag)["message_count"]
+    assert n == sum(t["message_count"] for t in metadata(bag)["topics_with_message_count"])   # closed whole

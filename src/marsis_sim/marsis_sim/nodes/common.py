@@ -14,6 +14,7 @@ from geometry_msgs.msg import Quaternion, Vector3
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from . import held_stop_signal
 from ..loop_params import HISTORY_DEPTH
 from ..params import nest
 from ..physics.epoch import ros_parts
@@ -83,6 +84,7 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
 
     signal.signal(signal.SIGINT, handler)
     signal.signal(signal.SIGTERM, handler)
+    stop["sig"] = held_stop_signal()          # one that came while the process started
     node = executor = None
     code = 0
     try:

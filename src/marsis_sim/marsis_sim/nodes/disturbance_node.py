@@ -6,6 +6,10 @@ the pitch (body Z) wheel, +0.33 N m for 6 s then -0.33 N m for 6 s.
 """
 from __future__ import annotations
 
+if __name__ == "__main__":      # launched: a stop during the imports below is kept (nodes.hold_stop_signals)
+    from marsis_sim.nodes import hold_stop_signals
+    hold_stop_signals()
+
 from marsis_msgs.msg import AttitudeState, DisturbanceTorque
 from rclpy.node import Node
 

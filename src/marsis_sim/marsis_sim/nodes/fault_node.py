@@ -11,6 +11,10 @@ fault applied is an ``Event`` on ``topics.events``.
 """
 from __future__ import annotations
 
+if __name__ == "__main__":      # launched: a stop during the imports below is kept (nodes.hold_stop_signals)
+    from marsis_sim.nodes import hold_stop_signals
+    hold_stop_signals()
+
 import numpy as np
 from marsis_msgs.msg import AttitudeState, Event, WheelTorqueCommand
 from rclpy.node import Node

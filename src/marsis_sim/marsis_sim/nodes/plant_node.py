@@ -21,6 +21,10 @@ wheel failure is an ``Event`` on ``topics.events``.
 """
 from __future__ import annotations
 
+if __name__ == "__main__":      # launched: a stop during the imports below is kept (nodes.hold_stop_signals)
+    from marsis_sim.nodes import hold_stop_signals
+    hold_stop_signals()
+
 import time
 
 import numpy as np

@@ -10,6 +10,10 @@ SIGTERM it drains what is still in flight, then closes the bag and writes metada
 """
 from __future__ import annotations
 
+if __name__ == "__main__":      # launched: a stop during the imports below is kept (nodes.hold_stop_signals)
+    from marsis_sim.nodes import hold_stop_signals
+    hold_stop_signals()
+
 import re
 import time
 
