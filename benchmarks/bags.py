@@ -16,9 +16,10 @@ import sys
 import time
 from pathlib import Path
 
+from benchmarks import ROOT, use_installed_packages
+
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
 LOAD_GOAL_S, LOAD_RATIO_GOAL, PLAY_P99_BOUND_S = 2.0, 3.0, 0.005
 
 
@@ -93,6 +94,6 @@ def main(tmp: Path) -> None:
 
 if __name__ == "__main__":
     import tempfile
-    sys.path[:0] = [str(ROOT / "src" / "marsis_sim"), str(ROOT / "src" / "marsis_adcs")]
+    use_installed_packages()
     with tempfile.TemporaryDirectory() as d:
         main(Path(d))

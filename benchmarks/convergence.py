@@ -7,13 +7,13 @@ torque-free tumbling vehicle's momentum and energy drift per step size.
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(ROOT / "src" / "marsis_sim"), str(ROOT / "src" / "marsis_adcs"),
-                str(ROOT / "tests" / "helpers"), str(ROOT / "tests")]
+from benchmarks import ROOT, use_installed_packages
+
+use_installed_packages()
+sys.path[:0] = [str(ROOT / "tests" / "helpers"), str(ROOT / "tests")]
 
 
 def main() -> None:

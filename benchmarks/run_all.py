@@ -23,11 +23,12 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchmarks import ROOT, use_installed_packages
+
 import numpy as np
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(ROOT / "src" / "marsis_sim"), str(ROOT / "src" / "marsis_adcs")]
+use_installed_packages()
 
 
 def pingpong(n: int = 5000) -> float:

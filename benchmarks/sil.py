@@ -3,12 +3,12 @@ run, the bag's analysis and the verdict) beside a plain launch of the same scena
 the shipped flight software, alternated, best of three each. Goal: at most 1.2 times."""
 from __future__ import annotations
 
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from benchmarks import ROOT, use_installed_packages
+
 GOAL = 1.2
 
 
@@ -35,5 +35,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    sys.path[:0] = [str(ROOT / "src" / "marsis_sim"), str(ROOT / "src" / "marsis_adcs")]
+    use_installed_packages()
     main()

@@ -7,9 +7,14 @@ import time
 from pathlib import Path
 
 
-def in_process(root: Path, model: str, closed: bool, dt: float = 0.1, repeats: int = 3) -> tuple[float, float]:
+def in_process(root: Path, model: str, closed: bool, dt: float = 0.1, repeats: int = 3,
+               kernel: str = "c") -> tuple[float, float]:
     """(sim seconds per wall second while stepping, one-off set-up seconds): the best of
-    ``repeats`` runs, as timeit reports (a shared machine only ever slows a run down)."""
+    ``repeats`` runs, as timeit reports (a shared machine only ever slows a run down).
+    ``kernel``: ``c`` (the compiled flexible step, as the plant node uses it) or ``python``
+    (its reference); see ``marsis_sim.physics.vehicle.kernel``."""
+    import os
+    os.environ["MARSIS_KERNEL"] = kernel
     sys.path.insert(0, str(root / "tests" / "helpers"))
     from inprocess import adcs_controller
     from marsis_sim.analysis.audit import doublet
@@ -19,6 +24,9 @@ def in_process(root: Path, model: str, closed: bool, dt: float = 0.1, repeats: i
     t0 = time.perf_counter()
     p = plant_parameters("physical", plant={"model": model})
     m = PlantModel(p)
+    if model == "flexible" and m.integrator != f"etdrk4-{kernel}":
+        raise SystemExit(f"benchmark: the {kernel} step is not available (integrator {m.integrator}; "
+                         f"is the compiled step built? see ros_ws/colcon_build.log)")
     m.prepare(dt)
     ctrl = adcs_controller(root / "ros_ws" / "config", dt) if closed else None
     t1 = time.perf_counter()
@@ -46,10 +54,12 @@ def main(root: Path) -> None:
           f"{eigen_solution_s():.3f} s")
     for closed in (False, True):
         cells = []
-        for model in ("flexible", "rigid"):
-            rate, setup = in_process(root, model, closed)
-            cells.append(f"{model} {rate:7.1f}x (set-up {setup:.2f} s)")
-            if model == "flexible":
+        for model, kernel in (("flexible", "c"), ("flexible", "python"), ("rigid", "c")):
+            rate, setup = in_process(root, model, closed, kernel=kernel)
+            label = {"c": "flexible (C step)", "python": "flexible (Python step)"}[kernel] \
+                if model == "flexible" else "rigid"
+            cells.append(f"{label} {rate:7.1f}x (set-up {setup:.2f} s)")
+            if kernel == "c" and model == "flexible":
                 verdict = "met" if rate >= 1000 else "NOT met"
         print(f"  100 s scenario in process, 10 Hz, {'closed' if closed else 'open  '} loop: "
               + " | ".join(cells) + f"  [x real time; goal 1000x flexible: {verdict}]")

@@ -1,4 +1,9 @@
-from setuptools import find_packages, setup
+from setuptools import Extension, find_packages, setup
+
+# The compiled ETDRK4 step of the flexible vehicle (marsis_sim/physics/vehicle/kernel.py).
+# optional: without a C compiler the build goes on and the plant uses the Python step.
+ETDRK4 = Extension("marsis_sim.physics.vehicle._etdrk4", ["marsis_sim/physics/vehicle/_etdrk4.c"],
+                   extra_compile_args=["-O3"], optional=True)
 
 package_name = "marsis_sim"
 setup(
@@ -6,6 +11,7 @@ setup(
     version="0.1.0",
     packages=find_packages(exclude=["test"]),
     py_modules=["marsis_sil_pytest"],
+    ext_modules=[ETDRK4],
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),

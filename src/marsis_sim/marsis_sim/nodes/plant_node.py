@@ -101,7 +101,7 @@ class PlantNode(Node):
         self.rt_timer = None
         self.get_logger().info(
             f"plant ready: {self.mode}, dt={self.dt} s, {self.n_steps} steps, "
-            f"inputs={list(self.required)}, recorder={'yes' if self.wait_recorder else 'no'}")
+            f"integrator={self.model.integrator}, inputs={list(self.required)}, recorder={'yes' if self.wait_recorder else 'no'}")
 
     # ---- inputs --------------------------------------------------------------------------
     def on_input(self, name: str, msg) -> None:

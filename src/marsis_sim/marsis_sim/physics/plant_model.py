@@ -107,6 +107,28 @@ class PlantModel:
         self._tau_dist = (0.0, 0.0, 0.0)
         self._no_booms = ((), np.zeros((0, 3)), np.zeros(0), np.zeros(0))
         self.wheel_failure = WheelFailure.from_dict(params, self.wheels.names)
+        # The compiled step (vehicle.kernel), where it computes this plant's external torque.
+        # pragma: no mutate start (tests/test_kernel.py holds this path against the Python
+        # reference; `make mutate` imports src/, which has no compiled module, so its tests
+        # never reach these lines)
+        self._compiled: dict = {}
+        self._kernel = None
+        if self.flexible and self.solar is None:
+            from .vehicle import kernel
+            if kernel.available():
+                self._kernel = kernel
+                self._orb_c = kernel.orbit_constants(self.orbit, self._J_rows, self.gravity_gradient)
+        # pragma: no mutate end
+
+    @property
+    def integrator(self) -> str:
+        """The integration method: ``etdrk4-c`` (the compiled step of :mod:`.vehicle.kernel`),
+        ``etdrk4-python`` (its reference) or ``rk4`` (the rigid bus)."""
+        # pragma: no mutate start (as above)
+        if not self.flexible:
+            return "rk4"
+        return "etdrk4-c" if self._kernel is not None else "etdrk4-python"
+        # pragma: no mutate end
 
     @property
     def n_wheels(self) -> int:
@@ -161,9 +183,19 @@ class PlantModel:
         self._tau_dist = (0.0, 0.0, 0.0) if disturbance_external_body_nm is None else \
             tuple(np.asarray(disturbance_external_body_nm, dtype=float).reshape(3).tolist())
         h = dt / self.substeps
-        for i in range(self.substeps):
-            self.x = self.sc.step(self.x, self.t + i * h, h, self.last_limits.applied_nm,
-                                  self.external_torque)
+        if self._kernel is not None:            # the same step, compiled (vehicle.kernel)
+            # pragma: no mutate start (as in __init__)
+            step = self._compiled.get(h)
+            if step is None:
+                step = self._compiled[h] = self._kernel.CompiledStep(self.sc, h, self._orb_c)
+            u, tau = self.last_limits.applied_nm, np.array(self._tau_dist)
+            for i in range(self.substeps):
+                self.x = step(self.x, self.t + i * h, u, tau)
+            # pragma: no mutate end
+        else:
+            for i in range(self.substeps):
+                self.x = self.sc.step(self.x, self.t + i * h, h, self.last_limits.applied_nm,
+                                      self.external_torque)
         self.x.flags.writeable = False          # outputs() hands out views of it
         self.t += dt
 

@@ -1,0 +1,262 @@
+/* One ETDRK4 step of the flexible vehicle under gravity gradient, compiled.
+ *
+ * The same arithmetic, in the same order, as FlexibleSpacecraft.step (dynamics.py) with the
+ * external torque of PlantModel.external_torque (the held disturbance plus the gravity
+ * gradient of orbit.gravity_gradient_torque_q at the position from KeplerOrbit._solve_kepler),
+ * so that the two agree to round-off (tests/test_kernel.py). The Python code is the reference
+ * and the documentation; kernel.py says when this one is used.
+ *
+ * step(S, EPT, RQ, RE2Q, A, x, u, out, t, h, orb, tau) -> None, all arrays float64 C-contiguous:
+ *   S (18, m), EPT (m + 9, m) = EP transposed, RQ and RE2Q (6, 3), A (3, N) wheel axes,
+ *   x and out (7 + N + m - 3,) states, u (N,) motor torques [N m], t and h [s],
+ *   orb (21,) = [gravity gradient on (1/0), mu, J (9, row-major), a, e, n, t_periapsis,
+ *   C (6: rows of the MCI-from-perifocal matrix, first two columns), b = a sqrt(1 - e^2)],
+ *   tau (3,) the held external disturbance [N m, body].
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <string.h>
+
+#define NORB 21
+
+typedef struct {
+    double mu, J[9], a, e, n, tp, C[6], b;
+    int gg;
+    double tau[3];
+} Ext;
+
+/* Python's float modulo (the result takes the sign of the divisor) */
+static double py_mod(double x, double w)
+{
+    double m = fmod(x, w);
+    if (m != 0.0) {
+        if ((w < 0) != (m < 0))
+            m += w;
+    } else {
+        m = copysign(0.0, w);
+    }
+    return m;
+}
+
+/* KeplerOrbit._solve_kepler and _position: Halley from Smith's starter, position in MCI */
+static void position_mci(const Ext *o, double t, double r[3])
+{
+    const double e = o->e, pi = 3.14159265358979311600;
+    double M = py_mod(o->n * (t - o->tp) + pi, 2.0 * pi) - pi;
+    double E;
+    if (e < 0.8) {
+        double sM = sin(M);
+        E = M + e * sM / (1.0 - sin(M + e) + sM);
+    } else {
+        E = (M != 0.0) ? copysign(pi, M) : 0.0;
+    }
+    for (int i = 0; i < 60; i++) {
+        double s = sin(E), c = cos(E);
+        double f = E - e * s - M, fp = 1.0 - e * c;
+        double dE = -f / (fp - 0.5 * f * e * s / fp);
+        E += dE;
+        if (fabs(dE) < 1e-6)
+            break;
+    }
+    double c = cos(E), s = sin(E);
+    double x = o->a * (c - e), y = o->b * s;
+    r[0] = o->C[0] * x + o->C[1] * y;
+    r[1] = o->C[2] * x + o->C[3] * y;
+    r[2] = o->C[4] * x + o->C[5] * y;
+}
+
+/* PlantModel.external_torque: the held disturbance plus gravity_gradient_torque_q */
+static void external(const Ext *o, const double r_[3], const double q[4], double out[3])
+{
+    double tx0 = o->tau[0], ty0 = o->tau[1], tz0 = o->tau[2];
+    if (!o->gg) {
+        out[0] = tx0; out[1] = ty0; out[2] = tz0;
+        return;
+    }
+    double x = q[0], y = q[1], z = q[2], w = q[3];
+    double rx = r_[0], ry = r_[1], rz = r_[2];
+    double tx = 2.0 * (y * rz - z * ry), ty = 2.0 * (z * rx - x * rz), tz = 2.0 * (x * ry - y * rx);
+    double bx = rx - w * tx + (y * tz - z * ty);
+    double by = ry - w * ty + (z * tx - x * tz);
+    double bz = rz - w * tz + (x * ty - y * tx);
+    double r2 = bx * bx + by * by + bz * bz;
+    double r = sqrt(r2);
+    double ux = bx / r, uy = by / r, uz = bz / r;
+    const double *J = o->J;
+    double jx = J[0] * ux + J[1] * uy + J[2] * uz;
+    double jy = J[3] * ux + J[4] * uy + J[5] * uz;
+    double jz = J[6] * ux + J[7] * uy + J[8] * uz;
+    double k = 3.0 * o->mu / (r2 * r);
+    out[0] = tx0 + k * (uy * jz - uz * jy);
+    out[1] = ty0 + k * (uz * jx - ux * jz);
+    out[2] = tz0 + k * (ux * jy - uy * jx);
+}
+
+/* -omega x H - A u + tau_ext for the reduced stage r = [Hz z, omega], wheels A (h + k u) */
+static void torque(const double r[6], double k, const double Au[3], const double Ah[3],
+                   const double ext[3], double f[3])
+{
+    double H0 = r[0] + Ah[0] + k * Au[0], H1 = r[1] + Ah[1] + k * Au[1], H2 = r[2] + Ah[2] + k * Au[2];
+    double w0 = r[3], w1 = r[4], w2 = r[5];
+    f[0] = w2 * H1 - w1 * H2 - Au[0] + ext[0];
+    f[1] = w0 * H2 - w2 * H0 - Au[1] + ext[1];
+    f[2] = w1 * H0 - w0 * H1 - Au[2] + ext[2];
+}
+
+/* base + M f for a 6 x 3 matrix M */
+static void stage(const double base[6], const double *M, const double f[3], double out[6])
+{
+    for (int i = 0; i < 6; i++)
+        out[i] = base[i] + M[3 * i] * f[0] + M[3 * i + 1] * f[1] + M[3 * i + 2] * f[2];
+}
+
+/* 0.5 qs * [omega, 0] */
+static void qdot(const double q[4], const double r[6], double d[4])
+{
+    double x = q[0], y = q[1], z = q[2], w = q[3];
+    double a = 0.5 * r[3], b = 0.5 * r[4], c = 0.5 * r[5];
+    d[0] = w * a + y * c - z * b;
+    d[1] = w * b - x * c + z * a;
+    d[2] = w * c + x * b - y * a;
+    d[3] = -x * a - y * b - z * c;
+}
+
+static int get(PyObject *o, Py_buffer *b, Py_ssize_t n, int writable, const char *name)
+{
+    if (PyObject_GetBuffer(o, b, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0)) < 0)
+        return -1;
+    if (b->itemsize != 8 || b->format == NULL || strcmp(b->format, "d") != 0
+        || (n >= 0 && b->len != n * 8)) {
+        PyErr_Format(PyExc_ValueError, "_etdrk4.step: %s must be float64 with %zd values", name, n);
+        PyBuffer_Release(b);
+        return -1;
+    }
+    return 0;
+}
+
+static PyObject *step(PyObject *self, PyObject *args)
+{
+    PyObject *oS, *oEPT, *oRQ, *oRE2Q, *oA, *ox, *ou, *oout, *oorb, *otau;
+    double t, h;
+    if (!PyArg_ParseTuple(args, "OOOOOOOOddOO", &oS, &oEPT, &oRQ, &oRE2Q, &oA, &ox, &ou, &oout,
+                          &t, &h, &oorb, &otau))
+        return NULL;
+    Py_buffer bS, bEPT, bRQ, bRE2Q, bA, bx, bu, bout, borb, btau;
+    int ok = 0;
+    if (get(oS, &bS, -1, 0, "S") < 0) return NULL;
+    Py_ssize_t m = bS.len / 8 / 18;
+    if (bS.len != 18 * m * 8) { PyErr_SetString(PyExc_ValueError, "_etdrk4.step: S must be 18 x m"); goto e0; }
+    if (get(oEPT, &bEPT, (m + 9) * m, 0, "EPT") < 0) goto e0;
+    if (get(oRQ, &bRQ, 18, 0, "RQ") < 0) goto e1;
+    if (get(oRE2Q, &bRE2Q, 18, 0, "RE2Q") < 0) goto e2;
+    if (get(oA, &bA, -1, 0, "A") < 0) goto e3;
+    Py_ssize_t N = bA.len / 8 / 3;
+    if (get(ox, &bx, 7 + N + m - 3, 0, "x") < 0) goto e4;
+    if (get(ou, &bu, N, 0, "u") < 0) goto e5;
+    if (get(oout, &bout, 7 + N + m - 3, 1, "out") < 0) goto e6;
+    if (get(oorb, &borb, NORB, 0, "orb") < 0) goto e7;
+    if (get(otau, &btau, 3, 0, "tau") < 0) goto e8;
+    {
+        const double *S = bS.buf, *EPT = bEPT.buf, *RQ = bRQ.buf, *RE2Q = bRE2Q.buf, *A = bA.buf;
+        const double *x = bx.buf, *u = bu.buf, *ob = borb.buf, *tau = btau.buf;
+        double *out = bout.buf;
+        Ext o;
+        o.gg = ob[0] != 0.0;
+        o.mu = ob[1];
+        for (int i = 0; i < 9; i++) o.J[i] = ob[2 + i];
+        o.a = ob[11]; o.e = ob[12]; o.n = ob[13]; o.tp = ob[14];
+        for (int i = 0; i < 6; i++) o.C[i] = ob[15 + i];
+        o.b = o.a * sqrt(1.0 - o.e * o.e);
+        o.tau[0] = tau[0]; o.tau[1] = tau[1]; o.tau[2] = tau[2];
+
+        double *zf = PyMem_Malloc(sizeof(double) * (2 * m + 9));
+        if (zf == NULL) { PyErr_NoMemory(); goto e9; }
+        double *zn = zf + m + 9;
+        const double *hw = x + 7;
+        zf[0] = x[4]; zf[1] = x[5]; zf[2] = x[6];
+        for (Py_ssize_t i = 3; i < m; i++) zf[i] = x[7 + N + i - 3];
+        double Au[3] = {0, 0, 0}, Ah[3] = {0, 0, 0};
+        for (int i = 0; i < 3; i++)
+            for (Py_ssize_t j = 0; j < N; j++) {
+                Au[i] += A[i * N + j] * u[j];
+                Ah[i] += A[i * N + j] * hw[j];
+            }
+        double y[18];
+        for (int i = 0; i < 18; i++) {
+            double s = 0.0;
+            const double *row = S + i * m;
+            for (Py_ssize_t j = 0; j < m; j++) s += row[j] * zf[j];
+            y[i] = s;
+        }
+        double hh = 0.5 * h;
+        double q0[4] = {x[0], x[1], x[2], x[3]};
+        double p0[3], p1[3], p2[3], ext[3];
+        position_mci(&o, t, p0);
+        position_mci(&o, t + hh, p1);
+        position_mci(&o, t + h, p2);
+        double f1[3], fa[3], fb[3], fc[3], d1[4], da[4], db[4], dc[4];
+        double ra[6], rb[6], rc[6], tmp[6], qa[4], qb[4], qc[4], g[3];
+        external(&o, p0, q0, ext);
+        torque(y, 0.0, Au, Ah, ext, f1);
+        qdot(q0, y, d1);
+        stage(y + 6, RQ, f1, ra);
+        for (int i = 0; i < 4; i++) qa[i] = q0[i] + hh * d1[i];
+        external(&o, p1, qa, ext);
+        torque(ra, hh, Au, Ah, ext, fa);
+        qdot(qa, ra, da);
+        stage(y + 6, RQ, fa, rb);
+        for (int i = 0; i < 4; i++) qb[i] = q0[i] + hh * da[i];
+        external(&o, p1, qb, ext);
+        torque(rb, hh, Au, Ah, ext, fb);
+        qdot(qb, rb, db);
+        stage(y + 12, RE2Q, f1, tmp);
+        for (int i = 0; i < 3; i++) g[i] = 2.0 * fb[i] - f1[i];
+        stage(tmp, RQ, g, rc);
+        for (int i = 0; i < 4; i++) qc[i] = q0[i] + h * db[i];
+        external(&o, p2, qc, ext);
+        torque(rc, h, Au, Ah, ext, fc);
+        qdot(qc, rc, dc);
+        for (int i = 0; i < 3; i++) {
+            zf[m + i] = f1[i];
+            zf[m + 3 + i] = fa[i] + fb[i];
+            zf[m + 6 + i] = fc[i];
+        }
+        for (Py_ssize_t i = 0; i < m; i++) zn[i] = 0.0;
+        for (Py_ssize_t j = 0; j < m + 9; j++) {      /* EP @ zf as columns: vectorises */
+            const double *col = EPT + j * m;
+            double v = zf[j];
+            for (Py_ssize_t i = 0; i < m; i++) zn[i] += col[i] * v;
+        }
+        double k = h / 6.0, qn[4];
+        for (int i = 0; i < 4; i++) qn[i] = q0[i] + k * (d1[i] + 2.0 * (da[i] + db[i]) + dc[i]);
+        double nq = sqrt(qn[0] * qn[0] + qn[1] * qn[1] + qn[2] * qn[2] + qn[3] * qn[3]);
+        for (int i = 0; i < 4; i++) out[i] = qn[i] / nq;
+        out[4] = zn[0]; out[5] = zn[1]; out[6] = zn[2];
+        for (Py_ssize_t j = 0; j < N; j++) out[7 + j] = hw[j] + h * u[j];
+        for (Py_ssize_t i = 3; i < m; i++) out[7 + N + i - 3] = zn[i];
+        PyMem_Free(zf);
+        ok = 1;
+    }
+e9: PyBuffer_Release(&btau);
+e8: PyBuffer_Release(&borb);
+e7: PyBuffer_Release(&bout);
+e6: PyBuffer_Release(&bu);
+e5: PyBuffer_Release(&bx);
+e4: PyBuffer_Release(&bA);
+e3: PyBuffer_Release(&bRE2Q);
+e2: PyBuffer_Release(&bRQ);
+e1: PyBuffer_Release(&bEPT);
+e0: PyBuffer_Release(&bS);
+    if (!ok) return NULL;
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"step", step, METH_VARARGS, "One ETDRK4 step of the flexible vehicle (see the module source)."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_etdrk4", NULL, -1, methods};
+
+PyMODINIT_FUNC PyInit__etdrk4(void) { return PyModule_Create(&module); }
