@@ -2,9 +2,10 @@
 
 1. Floor: a bare two-process rclpy ping-pong (same QoS as the nodes, rclpy's standard
    executor).
-2. The full system (plant, ADCS, disturbance, recorder as processes) in lock-step at
-   10 Hz (step 0.1 s) with the flexible and the rigid plant, and at 100 Hz (flexible), on the
-   paper's closed-loop scenario.
+2. The full system (plant, ADCS, disturbance, recorder) in lock-step at 10 Hz (step 0.1 s)
+   with the flexible and the rigid plant, and at 100 Hz (flexible), on the paper's
+   closed-loop scenario: every node its own process, and (flexible) the simulator's nodes
+   composed in one process beside the ADCS's (``layout: composed``).
 3. The flexible vehicle in process (no ROS) beside the rigid one, and one eigen-solution.
 4. Bags: loading a 100 Hz, 100 s bag into numpy beside the raw MCAP read; playback timing.
 5. SIL: a `marsis sil` run beside a plain launch of the same scenario.
@@ -48,13 +49,13 @@ def pingpong(n: int = 5000) -> float:
     return float(re.search(r"PINGPONG ([\d.]+)", out).group(1))
 
 
-def loop(step_s: float, duration_s: float,
-         scenario: str = "paper_closed_loop_flex_2pct") -> tuple[float, float, float]:
+def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_flex_2pct",
+         layout: str = "processes") -> tuple[float, float, float]:
     from marsis_sim.bag.summary import loop_stats
     from marsis_sim.launch import Scenario, run_scenario
     sc = yaml.safe_load((ROOT / f"ros_ws/scenarios/{scenario}.yaml").read_text())
     sc.update(name=f"bench_{int(round(1 / step_s))}hz", step_s=step_s, duration_s=duration_s,
-              params_dir=str(ROOT / "ros_ws/config"))
+              params_dir=str(ROOT / "ros_ws/config"), layout=layout)
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "s.yaml"
         f.write_text(yaml.safe_dump(sc))
@@ -101,14 +102,24 @@ def main():
         print(f"  {k:<34}: {v:8.1f}")
     pp = pingpong()
     print(f"  ping-pong floor                   : {pp:8.1f} round trips/s")
-    for scen, step_s, dur in (("paper_closed_loop_flex_2pct", 0.1, 200.0),
-                              ("paper_closed_loop_rigid", 0.1, 200.0),
-                              ("paper_closed_loop_flex_2pct", 0.01, 30.0)):
-        rt, rate, fixed = loop(step_s, dur, scen)
+    goal = {}
+    for scen, step_s, dur, layout in (("paper_closed_loop_flex_2pct", 0.1, 200.0, "processes"),
+                                      ("paper_closed_loop_flex_2pct", 0.1, 200.0, "composed"),
+                                      ("paper_closed_loop_rigid", 0.1, 200.0, "processes"),
+                                      ("paper_closed_loop_flex_2pct", 0.01, 30.0, "processes"),
+                                      ("paper_closed_loop_flex_2pct", 0.01, 30.0, "composed")):
+        rt, rate, fixed = loop(step_s, dur, scen, layout)
         kind = "flexible" if "flex" in scen else "rigid"
-        print(f"  loop {int(round(1 / step_s)):>3} Hz, {kind:<8}, full system: {rate:8.1f} steps/s, "
+        print(f"  loop {int(round(1 / step_s)):>3} Hz, {kind:<8}, {layout:<9}: {rate:8.1f} steps/s, "
               f"{rt:7.2f} x real time, {rate / pp:5.2f} of ping-pong; fixed start + shutdown "
               f"{fixed:5.2f} s")
+        if kind == "flexible" and step_s == 0.1:
+            goal[layout] = rt
+    print(f"  goal 50x real time at 10 Hz (flexible, full system): composed {goal['composed']:.1f}x "
+          f"{'met' if goal['composed'] >= 50 else 'NOT met'}; every node its own process "
+          f"{goal['processes']:.1f}x {'met' if goal['processes'] >= 50 else 'NOT met'} (that layout runs at "
+          f"{goal['processes'] * 10 / pp:.2f} of the ping-pong rate: 50x needs a ping-pong of "
+          f"{500 / max(goal['processes'] * 10 / pp, 1e-9):.0f} round trips/s)")
     fixed = sorted(loop(0.1, 100.0)[2] for _ in range(5))     # the paper scenario itself, 5 runs
     print(f"  fixed start + shutdown, paper scenario (100 s at 10 Hz), 5 runs: min {fixed[0]:.2f} s, "
           f"median {fixed[2]:.2f} s, max {fixed[-1]:.2f} s (goal 1.5 s in every run: "

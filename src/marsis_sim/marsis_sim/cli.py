@@ -1,6 +1,6 @@
 """The ``marsis`` command: front door of the MARSIS workspace.
 
-    marsis launch SCENARIO.yaml [--out DIR] [--domain-id N] [--quiet]   run a scenario, print a summary
+    marsis launch SCENARIO.yaml [--out DIR] [--domain-id N] [--quiet] [--layout L]   run a scenario, print a summary
     marsis check SCENARIO.yaml                                 its pre-flight check alone
     marsis summary BAG                                         summary of a recorded bag
     marsis info BAG                                            what ros2 bag info prints
@@ -26,6 +26,8 @@ def cmd_launch(a) -> int:
     from .bag.summary import summarize
     from .launch import Scenario, run_scenario
     sc = Scenario.load(a.scenario, a.out)
+    if a.layout:
+        sc.layout = a.layout
     res = run_scenario(sc, a.domain_id, show_progress=not a.quiet)
     if res.code == 0 and "recorder" not in sc.nodes:
         print(f"run complete; no recorder in this scenario, so no bag to summarise "
@@ -86,11 +88,15 @@ def cmd_modes(a) -> int:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="marsis", description="MARSIS flexible-spacecraft simulator")
     sub = ap.add_subparsers(dest="cmd", required=True)
-    p = sub.add_parser("launch", help="run a scenario with every node as its own process")
+    p = sub.add_parser("launch", help="run a scenario (nodes as processes; see --layout)")
     p.add_argument("scenario")
     p.add_argument("--out", help="directory for the bag (default: the scenario's out_dir)")
     p.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID (default: a free one)")
     p.add_argument("--quiet", action="store_true", help="no progress lines while the run steps")
+    p.add_argument("--layout", choices=("processes", "composed"), default=None,
+                   help="processes: every node its own process; composed: the simulator's nodes "
+                        "(plant, disturbance, recorder, faults) in one, the flight software in its "
+                        "own (default: the scenario's 'layout', else processes)")
     p.set_defaults(fn=cmd_launch)
     p = sub.add_parser("check", help="pre-flight check of a scenario (keys, duration, files) without running it")
     p.add_argument("scenario")

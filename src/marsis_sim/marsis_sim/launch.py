@@ -10,6 +10,11 @@ when a disturbance node does). The launcher
   (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``);
 * starts the recorder first, then the plant, then the other nodes, with standard ROS
   arguments (``--ros-args --params-file ...``) and their output in ``<bag>/launch/<node>.log``;
+* with ``layout: composed`` (or ``marsis launch --layout composed``) runs the simulator's own
+  nodes (recorder, plant, faults, disturbance) in one process, ``nodes.container``, with the
+  same arguments each (log ``sim.log``; ``<node>.log`` links to it), while the flight software
+  and any user node keep their own processes: messages between the simulator's nodes then
+  stay in the process, and the lock-step loop runs about 1.5 times faster (README, "Speed");
 * waits for the plant to finish the scenario, then stops every node with SIGINT (the
   recorder last, so it drains and closes the bag);
 * if any node dies first, stops the run, names the node and its exit status, keeps the bag
@@ -57,7 +62,8 @@ class NodeSpec:
 
 DOMAIN_IDS = (0, 101)           # the range ROS 2 recommends on Linux (Fast DDS ports)
 SCENARIO_KEYS = ("name", "duration_s", "step_s", "mode", "out_dir", "params_dir", "nodes",
-                 "required_inputs", "domain_id", "wall_timeout_s", "faults", "epoch_utc")
+                 "required_inputs", "domain_id", "wall_timeout_s", "faults", "epoch_utc", "layout")
+LAYOUTS = ("processes", "composed")
 NODE_KEYS = ("params", "overrides", "command")
 
 
@@ -74,6 +80,7 @@ class Scenario:
     required_inputs: list[str] | None = None   # None: command if an adcs/controller node runs
     faults: dict | None = None                 # the fault injection of issue #9 (sil/faults.py)
     epoch_utc: str | None = None               # None: the parameter files' (timing.yaml)
+    layout: str = "processes"                  # or composed: the simulator's nodes in one process
 
     @classmethod
     def load(cls, path: str | Path, out_dir: str | Path | None = None) -> "Scenario":
@@ -169,11 +176,14 @@ class Scenario:
                                        WheelParams.from_dict(merged["plant"]).names)
             except ParameterError as exc:
                 raise ParameterError(f"{path}: faults.wheel_failure: {exc}") from None
+        layout = d.get("layout", "processes")
+        if layout not in LAYOUTS:
+            raise ParameterError(f"{path}: 'layout' = {layout!r}: allowed {', '.join(LAYOUTS)}")
         return cls(require(d, "name", kind=str), duration,
                    step, mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
                    None if dom is None else int(require(d, "domain_id", *DOMAIN_IDS, kind=int)), req,
-                   faults or None, epoch)
+                   faults or None, epoch, layout)
 
 
 class DomainLock:
@@ -320,14 +330,16 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         # tiny, and five thread pools starting at once on two cores slow the start-up
         OPENBLAS_NUM_THREADS=os.environ.get("OPENBLAS_NUM_THREADS", "1"))
     say = (lambda *a: None) if quiet else (lambda *a: print("[marsis launch]", *a, flush=True))
-    procs: dict[str, subprocess.Popen] = {}
-    logs = {}
+    procs: dict[str, subprocess.Popen] = {}     # node -> its process (composed nodes share one)
+    logs = {}                                   # process log name -> open file
     order = [n for n in START_ORDER if n in nodes] + [n for n in nodes if n not in START_ORDER]
+    composed = _composed(sc, nodes, order)
     t0 = time.monotonic()
     code, message = 0, ""
     previous = _set_stop_handlers(_raise_interrupted)
     progress = None
     try:
+        container = []
         for name in order:
             spec = nodes[name]
             node_p = deep_update(copy.deepcopy(node_run.get(name, {"use_sim_time": True})),
@@ -336,12 +348,15 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             params.update(run_params)
             pf = launch_dir / f"{name}.run.yaml"
             pf.write_text(yaml.safe_dump(params, sort_keys=False))
-            logs[name] = open(launch_dir / f"{name}.log", "wb")
-            procs[name] = subprocess.Popen(spec.command + _ros_args(spec, pf), env=env,
-                                           stdout=logs[name], stderr=subprocess.STDOUT,
-                                           stdin=subprocess.DEVNULL, start_new_session=True,
-                                           preexec_fn=_die_with_launcher(os.getpid()))
-            say(f"started {name} (pid {procs[name].pid})")
+            if name not in composed:
+                procs[name] = _start(spec.command + _ros_args(spec, pf), name, launch_dir, logs, env)
+                say(f"started {name} (pid {procs[name].pid})")
+                continue
+            container.append({"name": name, "ros_args": _ros_args(spec, pf)})
+            if len(container) == len(composed):          # at its last node's turn in the order
+                p = _start_container(container, launch_dir, logs, env)
+                procs.update({n: p for n in composed})
+                say(f"started {', '.join(composed)} in one process (pid {p.pid})")
         say(f"ROS_DOMAIN_ID={dom}, {sc.mode}, {sc.duration_s} s at {sc.step_s} s steps, bag {bag_dir}")
         progress = _Progress(launch_dir / "plant.log", quiet or not show_progress)
         while True:
@@ -352,7 +367,8 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
                 if rc != 0:
                     code, message = 1, f"node 'plant' {_exit_words(rc)}"
                 break
-            dead = [(n, p.returncode) for n, p in procs.items() if n != "plant" and p.poll() is not None]
+            dead = [(n, p.returncode) for n, p in procs.items()
+                    if p is not procs["plant"] and p.poll() is not None]
             if dead:
                 n, rc = dead[0]
                 code, message = 1, f"node '{n}' {_exit_words(rc)} before the end of the run"
@@ -375,10 +391,11 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             # down), then the recorder, so that it drains what they sent last and closes the bag.
             # A run that completed has nothing left to send (the plant saw its final step
             # recorded): then all at once, the recorder still draining what is in flight.
+            unique = list({id(p): p for p in procs.values()}.values())
             if code == 0:
-                _stop_all(list(procs.values()))
-            else:
-                _stop_all([p for n, p in procs.items() if n != "recorder"])
+                _stop_all(unique)
+            else:       # (a composed recorder stops with its process, draining last in it)
+                _stop_all([p for p in unique if p is not procs.get("recorder")])
                 if "recorder" in procs:
                     _stop(procs["recorder"])
             for fh in logs.values():
@@ -396,12 +413,41 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         message = message or "the recorder did not close the bag"
         say(f"recorder did not close the bag: recovered {n_kept} messages into {bag_dir}")
     if code:
+        shown = set()
         for n, p in procs.items():
-            if (p.returncode not in (0, None, -signal.SIGINT)) or n in message:
-                tail = (launch_dir / f"{n}.log").read_text(errors="replace").splitlines()[-15:]
-                say(f"--- last lines of {n}.log ---\n" + "\n".join(tail))
+            log = (launch_dir / f"{n}.log").resolve()
+            if ((p.returncode not in (0, None, -signal.SIGINT)) or n in message) and log not in shown:
+                shown.add(log)
+                tail = log.read_text(errors="replace").splitlines()[-15:]
+                say(f"--- last lines of {log.name} ---\n" + "\n".join(tail))
         say(f"ERROR: {message}; bag kept at {bag_dir}")
     return RunResult(code, bag_dir, message, time.monotonic() - t0)
+
+
+def _composed(sc: Scenario, nodes: dict, order: list[str]) -> list[str]:
+    """The nodes that share the container process under ``layout: composed``: the simulator's
+    own nodes, each as the launcher would run it (not a scenario's own ``command``)."""
+    if sc.layout != "composed":
+        return []
+    from .nodes.container import COMPOSABLE
+    return [n for n in order if n in COMPOSABLE and nodes[n].command == [sys.executable, "-m", MODULES[n]]]
+
+
+def _start(cmd: list[str], log_name: str, launch_dir: Path, logs: dict, env: dict) -> subprocess.Popen:
+    logs[log_name] = open(launch_dir / f"{log_name}.log", "wb")
+    return subprocess.Popen(cmd, env=env, stdout=logs[log_name], stderr=subprocess.STDOUT,
+                            stdin=subprocess.DEVNULL, start_new_session=True,
+                            preexec_fn=_die_with_launcher(os.getpid()))
+
+
+def _start_container(entries: list[dict], launch_dir: Path, logs: dict, env: dict) -> subprocess.Popen:
+    """``nodes.container`` with these nodes; its output in ``sim.log``, which each node's
+    ``<node>.log`` links to (readers of ``plant.log`` find the plant's lines there)."""
+    spec = launch_dir / "sim.container.yaml"
+    spec.write_text(yaml.safe_dump({"nodes": entries}, sort_keys=False))
+    for e in entries:
+        (launch_dir / f"{e['name']}.log").symlink_to("sim.log")
+    return _start([sys.executable, "-m", "marsis_sim.nodes.container", str(spec)], "sim", launch_dir, logs, env)
 
 
 def _insert_faults(sc: Scenario, nodes: dict, node_run: dict) -> None:

@@ -76,6 +76,14 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
     rclpy's own signal handler is off so that a node can finish cleanly after a signal
     (the recorder drains and closes its bag). ``node.on_shutdown()`` runs if defined.
     """
+    return run_nodes([node_factory], args)
+
+
+def run_nodes(node_factories: list[Callable[[], Node]], args=None) -> int:
+    """:func:`run` for several nodes in one process (``nodes.container``) on one executor:
+    until a signal, or until any node sets ``exit_code`` (the first non-zero one is returned).
+    The ``on_shutdown`` hooks then run in the reverse of the factories' order (the recorder,
+    built first, drains last), even after an error."""
     rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     stop = {"sig": None}
 
@@ -85,24 +93,36 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
     signal.signal(signal.SIGINT, handler)
     signal.signal(signal.SIGTERM, handler)
     stop["sig"] = held_stop_signal()          # one that came while the process started
-    node = executor = None
+    nodes: list[Node] = []
+    executor = None
     code = 0
+
+    def codes():
+        return [c for c in (getattr(n, "exit_code", None) for n in nodes) if c is not None]
     try:
-        node = node_factory()
+        for factory in node_factories:
+            nodes.append(factory())
         executor = make_executor()
-        executor.add_node(node)
-        while stop["sig"] is None and getattr(node, "exit_code", None) is None:
+        for node in nodes:
+            executor.add_node(node)
+        while stop["sig"] is None and not codes():
             executor.spin_once(timeout_sec=0.02)      # a signal is seen within 20 ms
-        code = getattr(node, "exit_code", None) or 0
+        code = next((c for c in codes() if c), 0)
     except Exception as exc:  # a clear one-line error, non-zero exit
         import traceback
         traceback.print_exc()
         print(f"[FATAL] {type(exc).__name__}: {exc}", flush=True)
         code = 2
     finally:
-        if node is not None and executor is not None and hasattr(node, "on_shutdown"):
-            node.on_shutdown(executor)      # e.g. the recorder closes its bag, even after an error
-        if node is not None:
+        if executor is None and nodes:        # a later node failed to build: the built ones still shut down
+            executor = make_executor()
+            for node in nodes:
+                executor.add_node(node)
+        if executor is not None:
+            for node in reversed(nodes):
+                if hasattr(node, "on_shutdown"):
+                    node.on_shutdown(executor)      # e.g. the recorder closes its bag, even after an error
+        for node in nodes:
             node.destroy_node()
         if executor is not None:
             executor.shutdown()

@@ -22,8 +22,8 @@ ROUTE = {"wheels": DisturbanceTorque.ROUTE_WHEELS, "external": DisturbanceTorque
 
 
 class DisturbanceNode(Node):
-    def __init__(self):
-        super().__init__("disturbance", automatically_declare_parameters_from_overrides=True)
+    def __init__(self, **node_options):
+        super().__init__("disturbance", automatically_declare_parameters_from_overrides=True, **node_options)
         self.exit_code = None
         p = node_params(self)
         self.profile = TorqueProfile.from_dict(p)

@@ -26,8 +26,8 @@ from .common import DATA_QOS, node_params, quat, exit_now, run, to_array, vec3
 
 
 class FaultNode(Node):
-    def __init__(self):
-        super().__init__("faults", automatically_declare_parameters_from_overrides=True)
+    def __init__(self, **node_options):
+        super().__init__("faults", automatically_declare_parameters_from_overrides=True, **node_options)
         self.exit_code = None
         p = node_params(self)
         import json

@@ -44,8 +44,8 @@ IGNORED_TOPICS = ("/rosout", "/parameter_events")
 
 
 class PlantNode(Node):
-    def __init__(self):
-        super().__init__("plant", automatically_declare_parameters_from_overrides=True)
+    def __init__(self, **node_options):
+        super().__init__("plant", automatically_declare_parameters_from_overrides=True, **node_options)
         self.exit_code = None
         p = node_params(self)
         self.model = PlantModel(p)

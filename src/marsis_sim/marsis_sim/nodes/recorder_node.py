@@ -35,8 +35,8 @@ _NAMES = {
 
 
 class RecorderNode(Node):
-    def __init__(self):
-        super().__init__("recorder", automatically_declare_parameters_from_overrides=True)
+    def __init__(self, **node_options):
+        super().__init__("recorder", automatically_declare_parameters_from_overrides=True, **node_options)
         self.exit_code = None
         p = node_params(self)
         self.bag = BagWriter(require(p, "bag_dir", kind=str))

@@ -1,0 +1,105 @@
+"""``layout: composed``: the simulator's nodes (recorder, plant, disturbance) in one process
+(``nodes.container``), the flight software in its own. The same bag to the byte as with every
+node in its own process; stops, signals and a dead flight software handled as there."""
+from __future__ import annotations
+
+import os
+import re
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from conftest import CONFIG, ROOT
+from test_loop_integration import DATA_TOPICS, N, launch, scenario
+
+pytestmark = pytest.mark.integration
+
+
+def payloads(bag_dir):
+    from marsis_sim.bag.reader import raw_messages
+    out: dict[str, list] = {}
+    for topic, _t, data in raw_messages(bag_dir, topics=DATA_TOPICS):
+        out.setdefault(topic, []).append(data)
+    return out
+
+
+def test_composed_run_records_the_same_bag_as_separate_processes(tmp_path):
+    shm = Path("/dev/shm")
+    before = set(p.name for p in shm.iterdir()) if shm.is_dir() else set()
+    sep = launch(scenario(tmp_path, "separate"), tmp_path)
+    comp = launch(scenario(tmp_path, "composed", layout="composed"), tmp_path)
+    assert sep.code == 0 and comp.code == 0, (sep.message, comp.message)
+    a, b = payloads(sep.bag_dir), payloads(comp.bag_dir)
+    for topic in DATA_TOPICS:
+        assert len(b[topic]) == N + 1 and a[topic] == b[topic], topic
+    d = comp.bag_dir / "launch"
+    spec = yaml.safe_load((d / "sim.container.yaml").read_text())
+    assert [e["name"] for e in spec["nodes"]] == ["recorder", "plant", "disturbance"]
+    assert (d / "plant.log").is_symlink() and (d / "plant.log").resolve() == (d / "sim.log").resolve()
+    assert not (d / "adcs.log").is_symlink()                 # the flight software: its own process
+    log = (d / "sim.log").read_text()
+    assert f"run complete: {N} steps" in log and "bag closed:" in log.splitlines()[-1]
+    assert "integrator=etdrk4-c" in log and "Traceback" not in log
+    if shm.is_dir():
+        left = sorted(p.name for p in shm.iterdir() if "fastrtps" in p.name and p.name not in before)
+        assert left == []
+
+
+def test_sigterm_stops_a_composed_run_and_closes_the_bag(tmp_path):
+    sc = yaml.safe_load((ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text())
+    sc.update(name="sig", duration_s=600.0, params_dir=str(CONFIG))
+    f = tmp_path / "sig.yaml"
+    f.write_text(yaml.safe_dump(sc))
+    p = subprocess.Popen([str(ROOT / ".venv/bin/marsis"), "launch", str(f), "--out", str(tmp_path / "bags"),
+                          "--layout", "composed"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    lines = []
+    for line in p.stdout:
+        lines.append(line)
+        if "ROS_DOMAIN_ID=" in line:
+            break
+    time.sleep(3.0)                                   # stepping by now
+    p.send_signal(signal.SIGTERM)
+    out = "".join(lines) + p.communicate(timeout=60)[0]
+    assert p.returncode == 128 + signal.SIGTERM, out
+    assert "started recorder, plant, disturbance in one process" in out
+    pids = [int(x) for x in re.findall(r"\(pid (\d+)\)", out)]
+    assert len(pids) == 2
+    for q in pids:
+        assert not os.path.exists(f"/proc/{q}") or open(f"/proc/{q}/stat").read().split()[2] == "Z"
+    assert "did not close the bag" not in out         # closed by the recorder, not repaired
+    assert "bag closed:" in (tmp_path / "bags/sig/launch/sim.log").read_text()
+    meta = yaml.safe_load((tmp_path / "bags/sig/metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["message_count"] > 1000               # after 3 s of stepping
+
+
+def test_a_dead_controller_stops_a_composed_run_and_keeps_the_bag(tmp_path):
+    from marsis_sim.bag.reader import decoded
+    res = launch(scenario(tmp_path, "dies", adcs=False, controller=["--after", "30", "--then", "exit"],
+                          layout="composed"), tmp_path)
+    assert res.code != 0
+    assert "node 'controller' exited with status 7 before the end of the run" in res.message
+    att = decoded(res.bag_dir, topics=["/marsis/attitude"])["/marsis/attitude"]
+    assert [m.step for m in att] == list(range(31))
+
+
+def test_a_bad_layout_is_named_with_the_allowed_values(tmp_path):
+    from marsis_sim.launch import Scenario
+    from marsis_sim.params import ParameterError
+    with pytest.raises(ParameterError, match=r"'layout' = 'compose': allowed processes, composed"):
+        Scenario.load(scenario(tmp_path, "bad", layout="compose"))
+
+
+@pytest.mark.parametrize("spec, message", [
+    ({"nodes": []}, "'nodes' must be a non-empty list"),
+    ({"nodes": [{"name": "adcs", "ros_args": []}]}, "node 'adcs': allowed"),
+    ({"nodes": [{"name": "plant", "ros_args": "--ros-args"}]}, "'ros_args' must be a list of strings"),
+])
+def test_container_file_errors_name_the_field(spec, message):
+    from marsis_sim.nodes.container import factories
+    from marsis_sim.params import ParameterError
+    with pytest.raises(ParameterError, match=re.escape(message)):
+        factories(spec)
