@@ -64,3 +64,27 @@ def marsis_cli(*args, timeout=120):
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([pkg, os.environ.get("PYTHONPATH", "")]))
     return subprocess.run([sys.executable, "-m", "marsis_sim.cli", *args], capture_output=True,
                           text=True, timeout=timeout, cwd=ROOT, env=env)
+
+
+@pytest.fixture
+def installed_kernel(monkeypatch):
+    """The compiled ETDRK4 step that the bootstrap built into ros_ws/install, plugged into
+    ``marsis_sim.physics.vehicle.kernel`` (the library tests import ``src/``, which has no
+    compiled module): an in-process plant then steps exactly as the plant node does."""
+    import glob
+    import importlib.util
+    import shutil
+    from marsis_sim.physics.vehicle import kernel
+    so = sorted(glob.glob(str(ROOT / "ros_ws/install/marsis_sim/lib/python3*/site-packages/marsis_sim/"
+                              "physics/vehicle/_etdrk4*.so")))
+    if not so:
+        if shutil.which("cc") or shutil.which("gcc"):
+            pytest.fail("a C compiler is present but the bootstrap built no _etdrk4 extension "
+                        "(see ros_ws/colcon_build.log)")
+        pytest.skip("no C compiler: the plant uses the Python step")
+    spec = importlib.util.spec_from_file_location("marsis_sim.physics.vehicle._etdrk4", so[0])
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    monkeypatch.setattr(kernel, "_etdrk4", mod)
+    monkeypatch.delenv("MARSIS_KERNEL", raising=False)
+    return mod

@@ -3,10 +3,10 @@ ros_ws/install) against its Python reference, ``FlexibleSpacecraft.step`` with t
 external torque: the same states to round-off, the same conservation, the same runs.
 
 The library tests import ``marsis_sim`` from ``src/`` (no compiled module there), so they
-hold the reference; these load the installed extension explicitly."""
-import glob
-import importlib.util
-import shutil
+hold the reference; these load the installed extension explicitly. Marked integration,
+as the tests of the installed workspace are: ``make mutate`` copies src/ and tests/ only,
+and runs the others."""
+import sys
 
 import numpy as np
 import pytest
@@ -15,32 +15,18 @@ from marsis_sim.analysis.audit import doublet
 from marsis_sim.physics.frames import axis_angle
 from marsis_sim.physics.plant_model import PlantModel
 from marsis_sim.physics.simulate import simulate
-from marsis_sim.physics.vehicle import kernel
 
 from conftest import CONFIG, ROOT, plant_params
 
-import sys
 sys.path.insert(0, str(ROOT / "tests" / "helpers"))
 from inprocess import adcs_controller  # noqa: E402
 
-SO = sorted(glob.glob(str(ROOT / "ros_ws/install/marsis_sim/lib/python3*/site-packages/marsis_sim/"
-                          "physics/vehicle/_etdrk4*.so")))
+pytestmark = pytest.mark.integration
 
 
 @pytest.fixture
-def compiled(monkeypatch):
-    """The installed extension, plugged into ``vehicle.kernel``."""
-    if not SO:
-        if shutil.which("cc") or shutil.which("gcc"):
-            pytest.fail("a C compiler is present but the bootstrap built no _etdrk4 extension "
-                        "(see ros_ws/colcon_build.log)")
-        pytest.skip("no C compiler: the plant uses the Python step")
-    spec = importlib.util.spec_from_file_location("marsis_sim.physics.vehicle._etdrk4", SO[0])
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    monkeypatch.setattr(kernel, "_etdrk4", mod)
-    monkeypatch.delenv("MARSIS_KERNEL", raising=False)
-    return mod
+def compiled(installed_kernel):
+    return installed_kernel
 
 
 def pair(monkeypatch, **overrides):

@@ -111,9 +111,10 @@ def test_decoded_values_and_step_indices(closed_loop_runs):
     np.testing.assert_array_equal(clock, np.arange(N + 1) * int(round(DT * 1e9)))
 
 
-def test_bag_replays_exactly_through_an_independent_plant(closed_loop_runs):
-    """Feed the recorded commands and disturbances to a fresh in-process truth model: every
-    recorded state must be reproduced bit for bit (decoded values are the published ones)."""
+def test_bag_replays_exactly_through_an_independent_plant(closed_loop_runs, installed_kernel):
+    """Feed the recorded commands and disturbances to a fresh in-process truth model (with
+    the node's compiled step): every recorded state must be reproduced bit for bit (decoded
+    values are the published ones)."""
     from marsis_sim.bag.reader import decoded
     from marsis_sim.physics.plant_model import PlantModel
     msgs = decoded(closed_loop_runs[0].bag_dir, topics=DATA_TOPICS)
@@ -230,11 +231,11 @@ def test_flow_control_window_counts_only_the_progress_topic(tmp_path):
     assert max(progress) >= N - 5         # it did count, up to the end
 
 
-def test_recorded_run_equals_the_in_process_simulation_with_an_external_torque(tmp_path):
+def test_recorded_run_equals_the_in_process_simulation_with_an_external_torque(tmp_path, installed_kernel):
     """A 3 Hz sinusoidal torque on the bus (ROUTE_EXTERNAL) about an oblique axis, the flight
     software closing the loop: the recorded disturbance, attitude and wheel momenta are
-    exactly (bit for bit) those of the in-process loop of the same parameters, which samples
-    the profile at mid-step as the disturbance node does."""
+    exactly (bit for bit) those of the in-process loop of the same parameters and the same
+    compiled step, which samples the profile at mid-step as the disturbance node does."""
     from marsis_sim.bag.reader import decoded
     from marsis_sim.physics.disturbance import TorqueProfile
     from marsis_sim.physics.plant_model import PlantModel
