@@ -323,8 +323,14 @@ def test_plant_alone_with_standard_ros_args_and_a_user_controller(tmp_path):
         res = subprocess.run(args, env=env, capture_output=True, text=True, timeout=60)
     finally:
         ctrl.terminate()
-        ctrl.wait(timeout=10)
+        try:
+            rc = ctrl.wait(timeout=10)
+        except subprocess.TimeoutExpired:       # never leave it behind; the assert says why
+            ctrl.kill()
+            ctrl.wait()
+            rc = None
         lock.close()
+    assert rc == 0, "the controller did not stop on SIGTERM"
     assert res.returncode == 0, res.stdout + res.stderr
     assert "run complete: 50 steps" in res.stdout + res.stderr
 

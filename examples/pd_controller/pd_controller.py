@@ -17,6 +17,7 @@ Run it against the plant and the paper's requirements:
 """
 import argparse
 import pathlib
+import signal
 
 import numpy as np
 import rclpy
@@ -66,12 +67,21 @@ def main():
     ap.add_argument("--gains", default=str(pathlib.Path(__file__).with_name("gains.yaml")))
     args, ros_args = ap.parse_known_args()      # the launcher appends --ros-args ...
     g = yaml.safe_load(pathlib.Path(args.gains).read_text())
-    rclpy.init(args=ros_args)
+    # SIGINT/SIGTERM handled in Python and checked by the loop: with rclpy's own handler and
+    # rclpy.spin, a stop that arrives just as the plant leaves the graph is lost about one
+    # time in ten here (measured), and the launcher has to SIGKILL the controller 10 s later
+    rclpy.init(args=ros_args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop = []
+    signal.signal(signal.SIGINT, lambda *_: stop.append(1))
+    signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     node = PdController(g["kp_nm_per_rad"], g["kd_nms_per_rad"])
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-        pass
+    ex = rclpy.executors.SingleThreadedExecutor()
+    ex.add_node(node)
+    while not stop:
+        ex.spin_once(timeout_sec=0.05)
+    ex.shutdown()
+    node.destroy_node()
+    rclpy.shutdown()
 
 
 if __name__ == "__main__":

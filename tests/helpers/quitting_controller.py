@@ -7,6 +7,7 @@
 never apply it to the step it is waiting for, and time out).
 """
 import argparse
+import signal
 import sys
 
 import rclpy
@@ -21,7 +22,7 @@ ap.add_argument("--late-topic", action="store_true", help="publish /late_topic f
 ap.add_argument("--torque", type=float, default=0.0, help="the pitch-wheel torque of its normal answers [N m]")
 args, ros_args = ap.parse_known_args()
 
-rclpy.init(args=ros_args)
+rclpy.init(args=ros_args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
 node = Node("controller")
 qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 pub = node.create_publisher(WheelTorqueCommand, "/marsis/wheel_cmd", qos)
@@ -48,7 +49,16 @@ def on_state(m: AttitudeState):
 
 
 node.create_subscription(AttitudeState, "/marsis/attitude", on_state, qos)
-try:
-    rclpy.spin(node)
-except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-    pass
+# signals handled in Python, the loop checking them (as the shipped nodes do): rclpy's own
+# handler with rclpy.spin loses a SIGINT/SIGTERM that arrives as the plant's participant
+# leaves, about one time in ten here (measured), and the process then never exits
+stop = []
+signal.signal(signal.SIGINT, lambda *_: stop.append(1))
+signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+ex = rclpy.executors.SingleThreadedExecutor()
+ex.add_node(node)
+while not stop:
+    ex.spin_once(timeout_sec=0.05)
+ex.shutdown()
+node.destroy_node()
+rclpy.shutdown()
