@@ -70,11 +70,14 @@ def marsis_cli(*args, timeout=120):
 def installed_kernel(monkeypatch):
     """The compiled ETDRK4 step that the bootstrap built into ros_ws/install, plugged into
     ``marsis_sim.physics.vehicle.kernel`` (the library tests import ``src/``, which has no
-    compiled module): an in-process plant then steps exactly as the plant node does."""
+    compiled module): an in-process plant then steps exactly as the plant node does. In a tree
+    with no ros_ws/install (``make mutate``'s copy) the nodes run ``src/`` too: nothing to plug."""
     import glob
     import importlib.util
     import shutil
     from marsis_sim.physics.vehicle import kernel
+    if not (ROOT / "ros_ws/install").is_dir():    # a tree without a build (make mutate's copy):
+        return None                              # its nodes run src/, the Python step, as here
     so = sorted(glob.glob(str(ROOT / "ros_ws/install/marsis_sim/lib/python3*/site-packages/marsis_sim/"
                               "physics/vehicle/_etdrk4*.so")))
     if not so:

@@ -26,6 +26,8 @@ pytestmark = pytest.mark.integration
 
 @pytest.fixture
 def compiled(installed_kernel):
+    if installed_kernel is None:
+        pytest.skip("no ros_ws/install in this tree: nothing compiled to compare")
     return installed_kernel
 
 

@@ -14,7 +14,7 @@ when a disturbance node does). The launcher
   nodes (recorder, plant, faults, disturbance) in one process, ``nodes.container``, with the
   same arguments each (log ``sim.log``; ``<node>.log`` links to it), while the flight software
   and any user node keep their own processes: messages between the simulator's nodes then
-  stay in the process, and the lock-step loop runs about 1.5 times faster (README, "Speed");
+  stay in the process, and the lock-step loop runs 1.2-1.6 times faster (README, Benchmarks);
 * waits for the plant to finish the scenario, then stops every node with SIGINT (the
   recorder last, so it drains and closes the bag);
 * if any node dies first, stops the run, names the node and its exit status, keeps the bag

@@ -5,7 +5,7 @@ the nodes, ``nodes: [{name: plant, ros_args: [--ros-args, -r, __node:=plant, --p
 ...]}, ...]``; each is built with its own arguments (as its own process would get them) and
 all spin on one executor (:func:`.common.run_nodes`). Messages between them then stay in the
 process (Fast DDS's intra-process delivery) instead of crossing to another process for
-every publish and every delivery, which is what bounds the lock-step loop (README, "Speed").
+every publish and every delivery, which is what bounds the lock-step loop (README, Benchmarks).
 Only the simulator's own nodes are composed: the flight software, or a user's controller,
 keeps its own process and meets the plant through the topics alone.
 """
