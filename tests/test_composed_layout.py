@@ -1,19 +1,15 @@
 """``layout: composed``: the simulator's nodes (recorder, plant, disturbance) in one process
 (``nodes.container``), the flight software in its own. The same bag to the byte as with every
-node in its own process; stops, signals and a dead flight software handled as there."""
+node in its own process; a dead flight software handled as there (signals:
+test_launcher_signals)."""
 from __future__ import annotations
 
-import os
 import re
-import signal
-import subprocess
-import time
 from pathlib import Path
 
 import pytest
 import yaml
 
-from conftest import CONFIG, ROOT
 from test_loop_integration import DATA_TOPICS, N, launch, scenario
 
 pytestmark = pytest.mark.integration
@@ -47,33 +43,6 @@ def test_composed_run_records_the_same_bag_as_separate_processes(tmp_path):
     if shm.is_dir():
         left = sorted(p.name for p in shm.iterdir() if "fastrtps" in p.name and p.name not in before)
         assert left == []
-
-
-def test_sigterm_stops_a_composed_run_and_closes_the_bag(tmp_path):
-    sc = yaml.safe_load((ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text())
-    sc.update(name="sig", duration_s=600.0, params_dir=str(CONFIG))
-    f = tmp_path / "sig.yaml"
-    f.write_text(yaml.safe_dump(sc))
-    p = subprocess.Popen([str(ROOT / ".venv/bin/marsis"), "launch", str(f), "--out", str(tmp_path / "bags"),
-                          "--layout", "composed"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    lines = []
-    for line in p.stdout:
-        lines.append(line)
-        if "ROS_DOMAIN_ID=" in line:
-            break
-    time.sleep(3.0)                                   # stepping by now
-    p.send_signal(signal.SIGTERM)
-    out = "".join(lines) + p.communicate(timeout=60)[0]
-    assert p.returncode == 128 + signal.SIGTERM, out
-    assert "started recorder, plant, disturbance in one process" in out
-    pids = [int(x) for x in re.findall(r"\(pid (\d+)\)", out)]
-    assert len(pids) == 2
-    for q in pids:
-        assert not os.path.exists(f"/proc/{q}") or open(f"/proc/{q}/stat").read().split()[2] == "Z"
-    assert "did not close the bag" not in out         # closed by the recorder, not repaired
-    assert "bag closed:" in (tmp_path / "bags/sig/launch/sim.log").read_text()
-    meta = yaml.safe_load((tmp_path / "bags/sig/metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    assert meta["message_count"] > 1000               # after 3 s of stepping
 
 
 def test_a_dead_controller_stops_a_composed_run_and_keeps_the_bag(tmp_path):

@@ -26,10 +26,13 @@ def _alive(pid: int) -> bool:
         return fh.read().split()[2] != "Z"
 
 
-@pytest.mark.parametrize("signum, ignore_sigint", [(signal.SIGTERM, False), (signal.SIGINT, True)])
-def test_signal_stops_every_node_and_closes_the_bag(tmp_path, signum, ignore_sigint):
+@pytest.mark.parametrize("signum, ignore_sigint, layout", [(signal.SIGTERM, False, "processes"),
+                                                        (signal.SIGINT, True, "processes"),
+                                                        (signal.SIGTERM, False, "composed")])
+def test_signal_stops_every_node_and_closes_the_bag(tmp_path, signum, ignore_sigint, layout):
+    """Also with the simulator's nodes composed in one process (``layout: composed``)."""
     sc = yaml.safe_load((ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text())
-    sc.update(name="sig", duration_s=600.0, params_dir=str(CONFIG))
+    sc.update(name="sig", duration_s=600.0, params_dir=str(CONFIG), layout=layout)
     f = tmp_path / "sig.yaml"
     f.write_text(yaml.safe_dump(sc))
     pre = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if ignore_sigint else None
@@ -45,13 +48,14 @@ def test_signal_stops_every_node_and_closes_the_bag(tmp_path, signum, ignore_sig
     out = "".join(lines) + p.communicate(timeout=60)[0]
     assert p.returncode == 128 + signum, out
     assert f"interrupted by {signal.Signals(signum).name}" in out
-    pids = [int(x) for x in re.findall(r"started \w+ \(pid (\d+)\)", out)]
-    assert len(pids) == 4
+    pids = [int(x) for x in re.findall(r"started [\w, ]+ \(pid (\d+)\)", out)]
+    assert len(pids) == (4 if layout == "processes" else 2)
     assert not [q for q in pids if _alive(q)]
     bag = tmp_path / "bags" / "sig"
-    assert (bag / "metadata.yaml").is_file()          # closed by the recorder itself
+    assert "did not close the bag" not in out          # closed by the recorder itself, not repaired
+    assert "bag closed:" in (bag / "launch" / "recorder.log").read_text()
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    assert meta["message_count"] > 0
+    assert meta["message_count"] > 1000               # after 3 s of stepping
 
 
 def test_sigkill_of_the_launcher_leaves_no_node_and_the_next_command_reads_the_bag(tmp_path):

@@ -67,14 +67,19 @@ def main():
     ap.add_argument("--gains", default=str(pathlib.Path(__file__).with_name("gains.yaml")))
     args, ros_args = ap.parse_known_args()      # the launcher appends --ros-args ...
     g = yaml.safe_load(pathlib.Path(args.gains).read_text())
-    # SIGINT/SIGTERM handled in Python and checked by the loop: with rclpy's own handler and
-    # rclpy.spin, a stop that arrives just as the plant leaves the graph is lost about one
-    # time in ten here (measured), and the launcher has to SIGKILL the controller 10 s later
     rclpy.init(args=ros_args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    spin_until_stopped(PdController(g["kp_nm_per_rad"], g["kd_nms_per_rad"]))
+
+
+def spin_until_stopped(node) -> None:
+    """Spin ``node`` until SIGINT or SIGTERM, then shut rclpy down (``rclpy.init`` called with
+    ``SignalHandlerOptions.NO``). The signal is handled in Python and checked by the loop:
+    with rclpy's own handler and ``rclpy.spin``, a stop that arrives just as the plant leaves
+    the graph is lost about one time in ten here (measured), and the launcher then has to
+    SIGKILL the controller 10 s later."""
     stop = []
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
-    node = PdController(g["kp_nm_per_rad"], g["kd_nms_per_rad"])
     ex = rclpy.executors.SingleThreadedExecutor()
     ex.add_node(node)
     while not stop:

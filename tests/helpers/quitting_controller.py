@@ -7,13 +7,16 @@
 never apply it to the step it is waiting for, and time out).
 """
 import argparse
-import signal
 import sys
+from pathlib import Path
 
 import rclpy
 from marsis_msgs.msg import AttitudeState, WheelTorqueCommand
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "examples" / "pd_controller"))
+from pd_controller import spin_until_stopped  # noqa: E402  (the template's shutdown, shared)
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--after", type=int, default=50)
@@ -49,16 +52,4 @@ def on_state(m: AttitudeState):
 
 
 node.create_subscription(AttitudeState, "/marsis/attitude", on_state, qos)
-# signals handled in Python, the loop checking them (as the shipped nodes do): rclpy's own
-# handler with rclpy.spin loses a SIGINT/SIGTERM that arrives as the plant's participant
-# leaves, about one time in ten here (measured), and the process then never exits
-stop = []
-signal.signal(signal.SIGINT, lambda *_: stop.append(1))
-signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
-ex = rclpy.executors.SingleThreadedExecutor()
-ex.add_node(node)
-while not stop:
-    ex.spin_once(timeout_sec=0.05)
-ex.shutdown()
-node.destroy_node()
-rclpy.shutdown()
+spin_until_stopped(node)        # (rclpy's own signal handler loses a stop now and then: see there)
