@@ -94,3 +94,15 @@ def test_wheel_axes_that_nearly_share_a_plane_are_rejected():
     a["wheels"]["axes_body"] = axes(1e-7)
     with pytest.raises(ConfigError, match="wheels.axes_body.*span"):
         WheelConfig.from_dict(a)
+
+
+def test_an_inertia_or_wheel_list_of_the_wrong_length_is_named():
+    """A clear ParameterError naming the field, not a numpy reshape or index error."""
+    from marsis_sim.physics.spacecraft import require_inertia
+    with pytest.raises(ParameterError, match=r"spacecraft\.inertia_kgm2"):
+        require_inertia({"spacecraft": {"inertia_kgm2": [1000.0, 0, 0, 0, 1000.0, 0, 0, 0]}},
+                        "spacecraft.inertia_kgm2")
+    p = copy.deepcopy(plant_params())
+    p["wheels"]["names"] = ["roll", "pitch"]
+    with pytest.raises(ParameterError, match=r"parameter 'wheels.names' must name 3 wheels"):
+        WheelParams.from_dict(p)

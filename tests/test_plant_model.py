@@ -216,3 +216,25 @@ def test_doublet_and_sine_profiles_at_their_switching_instants():
                                              "start_s": 1.0, "frequency_hz": 0.2, "cycles": 2.0}})
     assert s.magnitude(2.3) == pytest.approx(0.1 * np.sin(2 * np.pi * 0.2 * 1.3), rel=1e-15)
     assert s.magnitude(10.9) != 0.0 and s.magnitude(11.0) == 0.0
+
+
+def test_without_an_initial_section_the_plant_starts_at_nadir_hold():
+    """The documented defaults of ``plant.initial``: attitude and rate of LVLH, wheels at rest."""
+    import copy
+    p = copy.deepcopy(plant_params())
+    del p["plant"]["initial"]
+    out = PlantModel(p).outputs()
+    assert np.abs(out.euler_rad).max() < 1e-15
+    assert np.abs(out.omega_body_lvlh_rad_s).max() < 1e-15
+    assert np.abs(out.wheel_speed_rad_s).max() == 0.0
+
+
+def test_a_failed_wheels_applied_torque_is_read_only_like_the_others():
+    """outputs() hands out views of the limit report: under a wheel failure too they must not
+    be writable (a consumer writing into one would change the plant's record of the step)."""
+    m = PlantModel(plant_params(plant={"wheel_failure": {"wheel": "yaw", "from_s": 0.0, "kind": "stuck"}}))
+    m.step(0.1, np.array([0.01, 0.02, 0.03]))
+    out = m.outputs()
+    for a in (out.wheel_applied_torque_nm, out.wheel_torque_saturated, out.wheel_momentum_saturated):
+        with pytest.raises(ValueError):
+            a[0] = 0

@@ -117,3 +117,28 @@ def test_a_flat_plate_inertia_is_physical_within_round_off_and_not_beyond():
         else:
             with pytest.raises(ParameterError, match="triangle inequality"):
                 require_inertia({"spacecraft": {"inertia_kgm2": J}}, "spacecraft.inertia_kgm2")
+
+
+def test_rk4_step_is_the_classical_tableau_and_normalises_only_the_quaternion():
+    """One step written out from the derivatives (Kutta's 1/6, 1/3, 1/3, 1/6 weights) for a
+    fast tumble (1 rad/s, 0.1 s: the RK4 quaternion leaves the unit sphere by 1.1e-9, so a
+    normalisation that reached the rates would show): rates and wheel momenta exactly as the
+    tableau gives them, the quaternion that result normalised."""
+    sc = spacecraft()
+    x = sc.initial_state(axis_angle([1, -2, 0.5], 0.7), [1.0, -0.6, 0.8], [20.0, -30.0, 10.0])
+    u = np.array([0.05, -0.02, 0.03])
+
+    def tau(t, xs):
+        return np.array([1e-3 * t, -2e-3, 0.5e-3]) * xs[3]
+
+    dt = 0.1
+    f = sc.derivatives
+    k1 = f(x, u, tau(0.0, x))
+    k2 = f(x + 0.5 * dt * k1, u, tau(0.05, x + 0.5 * dt * k1))
+    k3 = f(x + 0.5 * dt * k2, u, tau(0.05, x + 0.5 * dt * k2))
+    k4 = f(x + dt * k3, u, tau(0.1, x + dt * k3))
+    want = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    assert abs(np.linalg.norm(want[0:4]) - 1.0) > 1e-10          # the normalisation matters here
+    got = sc.rk4_step(x, 0.0, dt, u, tau)
+    np.testing.assert_allclose(got[4:], want[4:], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(got[0:4], want[0:4] / np.linalg.norm(want[0:4]), rtol=0, atol=1e-15)

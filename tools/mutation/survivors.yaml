@@ -31,6 +31,18 @@ survivors:
     kind: equivalent
     why: the unit-vector check bounds every component below by -1 - 1e-9, as for mutant 32.
 
+  - mutant: "marsis_sim.physics.disturbance.xǁTorqueProfileǁfrom_dict__mutmut_43"
+    line: "axis = require_vector(p, \"profile.axis_body\", 3, -1.0, 2.0)"
+    kind: equivalent
+    why: the unit-vector check bounds every component above by 1 + 1e-9, as for mutant 32.
+
+  - mutant: "marsis_sim.physics.orbit.xǁKeplerOrbitǁposition_mci__mutmut_1"
+    line: "hit = None"
+    kind: equivalent
+    why: >-
+      the cache only saves time: it holds exactly what _position(t) returns for the same t (a
+      pure function of t), so skipping it computes the same position again.
+
   - mutant: "marsis_sim.physics.disturbance.xǁTorqueProfileǁmagnitude__mutmut_46"
     line: "raise AssertionError(None)"
     kind: not observable
