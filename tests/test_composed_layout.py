@@ -72,3 +72,34 @@ def test_container_file_errors_name_the_field(spec, message):
     from marsis_sim.params import ParameterError
     with pytest.raises(ParameterError, match=re.escape(message)):
         factories(spec)
+
+
+def test_a_killed_simulator_process_is_named_and_its_bag_recovered(tmp_path):
+    """SIGKILL to the composed process: the launcher names it with its nodes, ends the run
+    non-zero and recovers the bag its recorder could not close."""
+    import signal
+    import threading
+    import time
+    from marsis_sim.bag.reader import metadata
+    f = scenario(tmp_path, "killed", layout="composed")
+    sc = yaml.safe_load(f.read_text())
+    sc["duration_s"] = 600.0
+    f.write_text(yaml.safe_dump(sc))
+
+    def kill_later():
+        d = tmp_path / "bags" / "killed" / "launch"
+        t_end = time.monotonic() + 60
+        while time.monotonic() < t_end:
+            log = d / "sim.log"
+            if log.is_file() and "progress: step" in log.read_text():
+                break
+            time.sleep(0.1)
+        time.sleep(2.0)                  # a few chunks of the bag written by then
+        import subprocess
+        subprocess.run(["pkill", "-KILL", "-f", f"marsis_sim.nodes.container {d}"])
+    threading.Thread(target=kill_later, daemon=True).start()
+    res = launch(f, tmp_path)
+    assert res.code == 1
+    assert res.message == ("the simulator's process (nodes recorder, plant, disturbance) was killed by "
+                           f"{signal.Signals.SIGKILL.name}")
+    assert metadata(res.bag_dir)["message_count"] > 1000      # recovered, all but its last chunk

@@ -334,6 +334,9 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     logs = {}                                   # process log name -> open file
     order = [n for n in START_ORDER if n in nodes] + [n for n in nodes if n not in START_ORDER]
     composed = _composed(sc, nodes, order)
+
+    def who(name: str) -> str:
+        return f"the simulator's process (nodes {', '.join(composed)})" if name in composed else f"node '{name}'"
     t0 = time.monotonic()
     code, message = 0, ""
     previous = _set_stop_handlers(_raise_interrupted)
@@ -365,13 +368,13 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             rc = procs["plant"].poll()
             if rc is not None:
                 if rc != 0:
-                    code, message = 1, f"node 'plant' {_exit_words(rc)}"
+                    code, message = 1, f"{who('plant')} {_exit_words(rc)}"
                 break
             dead = [(n, p.returncode) for n, p in procs.items()
                     if p is not procs["plant"] and p.poll() is not None]
             if dead:
                 n, rc = dead[0]
-                code, message = 1, f"node '{n}' {_exit_words(rc)} before the end of the run"
+                code, message = 1, f"{who(n)} {_exit_words(rc)} before the end of the run"
                 break
             if time.monotonic() - t0 > sc.wall_timeout_s:
                 code, message = 1, f"run exceeded wall_timeout_s = {sc.wall_timeout_s} s"
