@@ -37,16 +37,17 @@ from pathlib import Path
 
 import yaml
 
+from .nodes import NODE_CLASSES
 from .params import ParameterError, config_dir, deep_update, load_yaml, require
 from .preflight import check_keys as _check_keys, check_node
 
-MODULES = {
-    "plant": "marsis_sim.nodes.plant_node",
-    "disturbance": "marsis_sim.nodes.disturbance_node",
-    "recorder": "marsis_sim.nodes.recorder_node",
-    "adcs": "marsis_adcs.adcs_node",
-    "faults": "marsis_sim.nodes.fault_node",
-}
+MODULES = {**{name: module for name, (module, _cls) in NODE_CLASSES.items()},
+           "adcs": "marsis_adcs.adcs_node"}
+
+
+def _default_command(name: str) -> list[str]:
+    """How the launcher runs a shipped node: its module, with this Python."""
+    return [sys.executable, "-m", MODULES[name]]
 START_ORDER = ("recorder", "plant", "faults", "disturbance", "adcs")
 #: with faults, the plant's truth and command topics move and the fault node bridges them
 TRUTH_ATTITUDE, PLANT_COMMAND = "/marsis/truth/attitude", "/marsis/faults/wheel_cmd"
@@ -116,7 +117,7 @@ class Scenario:
                     raise ParameterError(f"{path}: 'nodes.{name}.command': executable "
                                          f"{cmd[0] if cmd else ''!r} not found (on PATH or as an executable file)")
             elif name in MODULES:
-                cmd = [sys.executable, "-m", MODULES[name]]
+                cmd = _default_command(name)
             else:
                 raise ParameterError(f"{path}: node '{name}' needs a 'command' (known nodes: "
                                      f"{sorted(MODULES)})")
@@ -432,8 +433,7 @@ def _composed(sc: Scenario, nodes: dict, order: list[str]) -> list[str]:
     own nodes, each as the launcher would run it (not a scenario's own ``command``)."""
     if sc.layout != "composed":
         return []
-    from .nodes.container import COMPOSABLE
-    return [n for n in order if n in COMPOSABLE and nodes[n].command == [sys.executable, "-m", MODULES[n]]]
+    return [n for n in order if n in NODE_CLASSES and nodes[n].command == _default_command(n)]
 
 
 def _start(cmd: list[str], log_name: str, launch_dir: Path, logs: dict, env: dict) -> subprocess.Popen:
@@ -460,7 +460,7 @@ def _insert_faults(sc: Scenario, nodes: dict, node_run: dict) -> None:
     f = dict(sc.faults)
     wf = f.pop("wheel_failure", None)
     import json      # as one JSON string: ROS parameters have no empty lists, and read nan as a float
-    nodes["faults"] = NodeSpec("faults", [sys.executable, "-m", MODULES["faults"]], [],
+    nodes["faults"] = NodeSpec("faults", _default_command("faults"), [],
                                {"faults_json": json.dumps(f), "loop_mode": sc.mode})
     node_run["faults"] = {"use_sim_time": False}
     plant = node_run["plant"]

@@ -1,7 +1,17 @@
-"""The simulator's ROS nodes, one process each (thin layers over the libraries)."""
+"""The simulator's ROS nodes (thin layers over the libraries): one process each, or several in
+one (``nodes.container``)."""
 from __future__ import annotations
 
 import signal
+
+#: the simulator's nodes: module and node class (the launcher runs the module as a process;
+#: ``nodes.container`` builds the classes in one process, ``layout: composed``)
+NODE_CLASSES = {
+    "recorder": ("marsis_sim.nodes.recorder_node", "RecorderNode"),
+    "plant": ("marsis_sim.nodes.plant_node", "PlantNode"),
+    "faults": ("marsis_sim.nodes.fault_node", "FaultNode"),
+    "disturbance": ("marsis_sim.nodes.disturbance_node", "DisturbanceNode"),
+}
 
 _held: list[int] = []
 

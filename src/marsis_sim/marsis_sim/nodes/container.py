@@ -20,15 +20,8 @@ import sys
 from pathlib import Path
 
 from ..params import ParameterError, load_yaml
+from . import NODE_CLASSES
 from .common import exit_now, run_nodes
-
-#: the nodes that can share the simulator's process: module and class
-COMPOSABLE = {
-    "recorder": ("marsis_sim.nodes.recorder_node", "RecorderNode"),
-    "plant": ("marsis_sim.nodes.plant_node", "PlantNode"),
-    "faults": ("marsis_sim.nodes.fault_node", "FaultNode"),
-    "disturbance": ("marsis_sim.nodes.disturbance_node", "DisturbanceNode"),
-}
 
 
 def factories(spec: dict) -> list:
@@ -40,12 +33,12 @@ def factories(spec: dict) -> list:
     out = []
     for e in entries:
         name = e.get("name") if isinstance(e, dict) else None
-        if name not in COMPOSABLE:
-            raise ParameterError(f"container file: node {name!r}: allowed {sorted(COMPOSABLE)}")
+        if name not in NODE_CLASSES:
+            raise ParameterError(f"container file: node {name!r}: allowed {sorted(NODE_CLASSES)}")
         args = e.get("ros_args")
         if not isinstance(args, list) or not all(isinstance(a, str) for a in args):
             raise ParameterError(f"container file: node {name!r}: 'ros_args' must be a list of strings")
-        module, cls = COMPOSABLE[name]
+        module, cls = NODE_CLASSES[name]
         node_class = getattr(importlib.import_module(module), cls)
         out.append(lambda c=node_class, a=args: c(cli_args=a, use_global_arguments=False))
     return out

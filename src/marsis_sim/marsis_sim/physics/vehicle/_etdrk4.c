@@ -128,7 +128,10 @@ static int get(PyObject *o, Py_buffer *b, Py_ssize_t n, int writable, const char
         return -1;
     if (b->itemsize != 8 || b->format == NULL || strcmp(b->format, "d") != 0
         || (n >= 0 && b->len != n * 8)) {
-        PyErr_Format(PyExc_ValueError, "_etdrk4.step: %s must be float64 with %zd values", name, n);
+        if (n >= 0)
+            PyErr_Format(PyExc_ValueError, "_etdrk4.step: %s must be float64 with %zd values", name, n);
+        else
+            PyErr_Format(PyExc_ValueError, "_etdrk4.step: %s must be float64", name);
         PyBuffer_Release(b);
         return -1;
     }
