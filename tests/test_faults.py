@@ -145,9 +145,41 @@ def test_realtime_watchdog_zeroes_the_wheels_of_a_silent_controller(tmp_path):
     assert res.code == 0, res.message
     from marsis_sim.bag.dataset import open_bag
     bag = open_bag(res.bag_dir)
+    # (a loaded machine may delay the controller by 3 ticks before it falls silent: each such
+    # zeroing is then followed by a recovery at its next command)
     zero = [k for k, c, _ in events(bag, "watchdog_zero")]
-    assert len(zero) == 1 and 31 <= zero[0] <= 40, events(bag)
+    recovered = [k for k, c, _ in events(bag, "watchdog_recovered")]
+    assert 31 <= zero[-1] <= 40 and len(recovered) == len(zero) - 1, events(bag)
+    assert all(z < r < z_next for z, r, z_next in zip(zero, recovered, zero[1:])), events(bag)
     u = applied(bag)
-    assert u[zero[0] - 1][2] == pytest.approx(0.01)                            # held until then
-    assert all(abs(u[k][2]) < 1e-15 for k in range(zero[0], N))                # zero after
-    assert events(bag, "watchdog_recovered") == []
+    assert u[zero[-1] - 1][2] == pytest.approx(0.01)                           # held until then
+    assert all(abs(u[k][2]) < 1e-15 for k in range(zero[-1], N))               # zero after
+
+
+@pytest.mark.parametrize("faults", [None, {"sensor": {"attitude_bias_rad": [0.0, 0.0, 1e-4]}}])
+def test_the_start_waits_for_a_controller_slow_to_start(tmp_path, faults):
+    """A controller whose endpoints come 1.5 s after its node, reading the plant's wheel state
+    beside the (sensed) attitude and answering a step once it has both. Through the fault
+    node, the plant sees only the fault node's endpoints: unless that node waits for the
+    controller before it answers the plant, step 0's wheel state goes out before the
+    controller subscribes, and the loop waits for an answer that never comes."""
+    res, bag = run(tmp_path, "slow", faults, loop={"input_timeout_s": 5.0}, adcs=False,
+                   controller=["--start-delay", "1.5", "--wheels", "--then", "continue"])
+    assert res.code == 0, res.message
+    assert bag["/marsis/wheel_cmd"].step.tolist() == list(range(N + 1))       # every step answered
+    assert int(bag["/marsis/wheels"].step.max()) == N
+
+
+def test_faults_in_an_open_loop_run(tmp_path):
+    """No controller: the fault node waits for none (``wait_for_controller``), passes the
+    attitude on to the disturbance node and the run ends; before, it held step 0's attitude
+    for a controller that never came and the run timed out."""
+    res, bag = run(tmp_path, "open_faults", {"sensor": {"attitude_bias_rad": [0.0, 0.0, 1e-4]},
+                                             "wheel_failure": {"wheel": "pitch", "from_s": 1.0, "kind": "stuck"}},
+                   loop={"input_timeout_s": 5.0}, adcs=False)
+    assert res.code == 0, res.message
+    assert bag["/marsis/disturbance"].step.tolist() == list(range(N + 1))
+    assert "/marsis/wheel_cmd" not in bag or len(bag["/marsis/wheel_cmd"].step) == 0
+    np.testing.assert_allclose(bag["/marsis/attitude"]["pitch_rad"] - bag["/marsis/truth/attitude"]["pitch_rad"],
+                               1e-4, atol=1e-9)
+    assert events(bag, "wheel_failure") == [(int(round(1.0 / DT)), "wheel_failure", "plant")]

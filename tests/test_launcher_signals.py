@@ -120,3 +120,35 @@ def test_a_recorder_stopped_while_it_starts_still_closes_its_bag(tmp_path, delay
     from marsis_sim.bag.reader import metadata
     n = metadata(bag)["message_count"]
     assert n == sum(t["message_count"] for t in metadata(bag)["topics_with_message_count"])   # closed whole
+
+
+def test_the_recorder_drains_until_the_other_processes_writers_have_left(tmp_path):
+    """At a run's end every node gets its stop at once. A writer in another process that
+    still sends (its last message 0.5 s after the stop, well past the recorder's 0.1 s of
+    quiet) is waited for while it is on the graph: its message is in the bag."""
+    import sys
+    from marsis_sim.launch import acquire_domain_id
+    from marsis_sim.bag.dataset import open_bag
+    bag = tmp_path / "bag"
+    pf = tmp_path / "run.yaml"
+    pf.write_text(yaml.safe_dump({"recorder": {"ros__parameters": {"bag_dir": str(bag), "use_sim_time": False}}}))
+    dom, lock = acquire_domain_id()
+    try:
+        env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+        rec = subprocess.Popen([sys.executable, "-m", "marsis_sim.nodes.recorder_node", "--ros-args",
+                                "-r", "__node:=recorder", "--params-file", str(CONFIG / "recorder.yaml"),
+                                "--params-file", str(pf)], env=env, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True)
+        wr = subprocess.Popen([sys.executable, str(ROOT / "tests/helpers/late_writer.py")], env=env,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        time.sleep(3.0)                         # both up, the topic discovered and recorded
+        rec.send_signal(signal.SIGINT)
+        wr.send_signal(signal.SIGINT)
+        out_w, _ = wr.communicate(timeout=30)
+        out_r, _ = rec.communicate(timeout=30)
+    finally:
+        lock.close()
+    assert rec.returncode == 0 and "bag closed" in out_r, out_r
+    assert "sent 999" in out_w, out_w
+    data = [int(x) for x in open_bag(bag)["/drain_test"]["data"]]
+    assert len(data) > 20 and data[-1] == 999, data[-5:]

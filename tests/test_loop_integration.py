@@ -76,7 +76,8 @@ def test_bag_layout_and_rosbag2_metadata(closed_loop_runs):
                 "MSG: geometry_msgs/Vector3"):
         assert text.count("\n" + "=" * 80 + "\n" + dep + "\n") == 1, dep
     qos = yaml.safe_load(att["metadata"]["offered_qos_profiles"])
-    assert qos[0]["reliability"] == "reliable" and qos[0]["durability"] == "volatile"
+    # offered transient-local (a reader matched after step 0 went out still gets it)
+    assert qos[0]["reliability"] == "reliable" and qos[0]["durability"] == "transient_local"
     # copied from the discovered offers: /rosout offers a 10 s lifespan (issue #7, point 9)
     rosout = yaml.safe_load(ch["/rosout"]["metadata"]["offered_qos_profiles"])
     assert rosout and all(q["lifespan"] == {"sec": 10, "nsec": 0} for q in rosout), rosout

@@ -24,10 +24,12 @@ import rclpy
 import yaml
 from marsis_msgs.msg import AttitudeState, WheelState, WheelTorqueCommand
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-# the interface's QoS: reliable, keep-last 1000 (the plant never runs that far ahead)
-QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+# the interface's QoS: reliable, keep-last 1000 (the plant never runs that far ahead), and
+# transient-local: a state published before this node was matched to the plant still reaches it
+QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class PdController(Node):
@@ -36,9 +38,11 @@ class PdController(Node):
         self.kp, self.kd = np.asarray(kp, float), np.asarray(kd, float)
         self.axes_pinv = None                  # from the first WheelState
         self.waiting = []                      # attitude messages that came before it
-        self.pub = self.create_publisher(WheelTorqueCommand, "/marsis/wheel_cmd", QOS)
         self.create_subscription(WheelState, "/marsis/wheels", self.on_wheels, QOS)
         self.create_subscription(AttitudeState, "/marsis/attitude", self.on_attitude, QOS)
+        # last, once it can answer: the plant starts when it sees this publisher, and a state
+        # sent before a subscription above exists is lost (docs/controller_interface.md)
+        self.pub = self.create_publisher(WheelTorqueCommand, "/marsis/wheel_cmd", QOS)
 
     def on_wheels(self, m: WheelState) -> None:
         if self.axes_pinv is None:

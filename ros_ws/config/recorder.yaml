@@ -7,3 +7,4 @@ recorder:
     progress_topic: /marsis/attitude # counted for the plant's flow control
     status_every_n: 20               # publish progress every n messages on that topic
     drain_quiet_s: 0.1               # at shutdown: drain until this long without a message
+    drain_writers_s: 3.0             # ... and first while a node of another process still publishes (at most this long)

@@ -26,8 +26,10 @@ from .allocation import WheelConfig, allocate
 from .config import ConfigError, from_ros_parameters, number
 from .control_law import NadirHoldLaw
 
+# reliable, keep-last 1000, transient-local: the states of a step published before this node
+# was matched to their writer still reach it (docs/controller_interface.md, "Starting")
 QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                 reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+                 reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def _v(v: Vector3) -> np.ndarray:
@@ -49,13 +51,15 @@ class AdcsNode(Node):
         self.dt = number(p, "step_s", 1e-4, 10.0)
         topics = p.get("topics", {})
         t = lambda k, d: str(topics.get(k, d))  # noqa: E731
-        self.pub_cmd = self.create_publisher(WheelTorqueCommand, t("command", "/marsis/wheel_cmd"), QOS)
-        self.pub_status = self.create_publisher(AdcsStatus, t("status", "/marsis/adcs/status"), QOS)
         self.inbox: dict[int, dict] = {}
         for key, typ, default in (("attitude", AttitudeState, "/marsis/attitude"),
                                   ("wheels", WheelState, "/marsis/wheels"),
                                   ("orbit", OrbitState, "/marsis/orbit")):
             self.create_subscription(typ, t(key, default), lambda m, k=key: self.on_input(k, m), QOS)
+        # the start contract: the command publisher last, once every input is subscribed (the
+        # plant starts when it sees it; a state sent before a subscription exists is lost)
+        self.pub_status = self.create_publisher(AdcsStatus, t("status", "/marsis/adcs/status"), QOS)
+        self.pub_cmd = self.create_publisher(WheelTorqueCommand, t("command", "/marsis/wheel_cmd"), QOS)
         self.get_logger().info(f"adcs ready: dt={self.dt} s, {self.wheels.axes_body.shape[1]} wheels")
 
     def on_input(self, key: str, msg) -> None:

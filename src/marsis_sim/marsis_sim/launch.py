@@ -323,7 +323,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     }
     nodes = dict(sc.nodes)
     if sc.faults:
-        _insert_faults(sc, nodes, node_run)
+        _insert_faults(sc, nodes, node_run, controller="command" in required)
     env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get(
         "ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"), PYTHONUNBUFFERED="1",
         _ROS_WHEELS_BOOTSTRAP_COMPLETE=os.environ.get("_ROS_WHEELS_BOOTSTRAP_COMPLETE", "1"),
@@ -369,13 +369,15 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             rc = procs["plant"].poll()
             if rc is not None:
                 if rc != 0:
-                    code, message = 1, f"{who('plant')} {_exit_words(rc)}"
+                    why = _last_error(launch_dir / "plant.log", "plant")
+                    code, message = 1, f"{who('plant')} {_exit_words(rc)}{why}"
                 break
             dead = [(n, p.returncode) for n, p in procs.items()
                     if p is not procs["plant"] and p.poll() is not None]
             if dead:
                 n, rc = dead[0]
-                code, message = 1, f"{who(n)} {_exit_words(rc)} before the end of the run"
+                why = "" if n in composed else _last_error(launch_dir / f"{n}.log", n)
+                code, message = 1, f"{who(n)} {_exit_words(rc)} before the end of the run{why}"
                 break
             if time.monotonic() - t0 > sc.wall_timeout_s:
                 code, message = 1, f"run exceeded wall_timeout_s = {sc.wall_timeout_s} s"
@@ -453,7 +455,7 @@ def _start_container(entries: list[dict], launch_dir: Path, logs: dict, env: dic
     return _start([sys.executable, "-m", "marsis_sim.nodes.container", str(spec)], "sim", launch_dir, logs, env)
 
 
-def _insert_faults(sc: Scenario, nodes: dict, node_run: dict) -> None:
+def _insert_faults(sc: Scenario, nodes: dict, node_run: dict, controller: bool) -> None:
     """Put the fault node between the flight software and the plant: the plant publishes its
     truth attitude on TRUTH_ATTITUDE and takes commands from PLANT_COMMAND; the controller
     keeps the standard topics; the recorder counts the truth for flow control."""
@@ -461,13 +463,28 @@ def _insert_faults(sc: Scenario, nodes: dict, node_run: dict) -> None:
     wf = f.pop("wheel_failure", None)
     import json      # as one JSON string: ROS parameters have no empty lists, and read nan as a float
     nodes["faults"] = NodeSpec("faults", _default_command("faults"), [],
-                               {"faults_json": json.dumps(f), "loop_mode": sc.mode})
+                               {"faults_json": json.dumps(f), "loop_mode": sc.mode,
+                                "wait_for_controller": controller})
     node_run["faults"] = {"use_sim_time": False}
     plant = node_run["plant"]
     plant["topics"] = {"attitude": TRUTH_ATTITUDE, "command": PLANT_COMMAND}
     if wf:
         plant["plant"] = {"wheel_failure": wf}
     node_run["recorder"]["progress_topic"] = TRUTH_ATTITUDE
+
+
+def _last_error(log: Path, node: str) -> str:
+    """``: <what>`` of the last ``[ERROR]`` or ``[FATAL]`` line the node logged (why it
+    stopped), or nothing."""
+    try:
+        lines = log.read_text(errors="replace").splitlines()
+    except OSError:
+        return ""
+    for line in reversed(lines):
+        m = re.match(rf"\[ERROR\] \[[\d.]+\] \[{re.escape(node)}\]: (.*)|\[FATAL\] (.*)", line)
+        if m:
+            return f": {m[1] or m[2]}"
+    return ""
 
 
 def _exit_words(rc: int) -> str:

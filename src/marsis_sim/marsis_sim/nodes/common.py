@@ -19,13 +19,48 @@ from ..loop_params import HISTORY_DEPTH
 from ..params import nest
 from ..physics.epoch import ros_parts
 
-#: Data topics: reliable, deep enough for the recorder's flow-control window.
+#: Data topics: reliable, deep enough for the recorder's flow-control window. What the
+#: simulator publishes is also transient-local (STATE_QOS): a reader that asks for it gets what
+#: was published before it was matched. Discovery matches each pair of nodes on its own
+#: time, and on a loaded machine a writer may send step 0 before it knows a reader that
+#: subscribed long before (seen: a volatile step 0 then never reaches it, and the lock-step
+#: waits for ever). The simulator's own readers of the simulator's states ask for it; its
+#: readers of the inputs anyone may write (commands, disturbance) stay volatile (DATA_QOS),
+#: which matches writers of either kind.
 DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
+                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 #: Latched status (the last value reaches late joiners).
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class SettledGraph:
+    """A start condition that must hold for ``settle_s`` [s] with the ROS graph unchanged (the
+    same topics, each with the same numbers of publishers and subscribers). Discovery tells a
+    node of another's publishers and subscriptions separately, and a condition met while an
+    endpoint is still on its way (a state sent to a reader not yet matched is lost: the
+    topics are volatile) is not yet met. Call it on a timer with the condition's value."""
+
+    def __init__(self, node: Node, settle_s: float):
+        self.node, self.settle_s = node, settle_s
+        self.graph, self.since = None, None
+
+    def endpoints(self) -> tuple:
+        n = self.node
+        return tuple((t, n.count_publishers(t), n.count_subscribers(t))
+                     for t, _ in sorted(n.get_topic_names_and_types()))
+
+    def __call__(self, ok: bool, now: float) -> bool:
+        """Whether ``ok`` (now) has held, the graph unchanged, for ``settle_s`` until ``now``."""
+        graph, self.graph = self.graph, self.endpoints()
+        if not ok or graph != self.graph:
+            self.since = None
+            return False
+        self.since = self.since if self.since is not None else now
+        return now - self.since >= self.settle_s
 
 
 def node_params(node: Node) -> dict:
@@ -119,9 +154,13 @@ def run_nodes(node_factories: list[Callable[[], Node]], args=None) -> int:
             for node in nodes:
                 executor.add_node(node)
         if executor is not None:
+            # stopped by a signal, the other processes are stopping too (the launcher stops
+            # all at once): the recorder drains while their writers are there; the process
+            # ends by itself (its plant finished): they are stopped only after it
+            local = {n.get_name() for n in nodes} if stop["sig"] is not None else None
             for node in reversed(nodes):
-                if hasattr(node, "on_shutdown"):
-                    node.on_shutdown(executor)      # e.g. the recorder closes its bag, even after an error
+                if hasattr(node, "on_shutdown"):    # e.g. the recorder closes its bag, even after an error
+                    node.on_shutdown(executor, local)
         for node in nodes:
             node.destroy_node()
         if executor is not None:

@@ -16,7 +16,7 @@ from rclpy.node import Node
 from ..physics.epoch import epoch_ns, sim_parts
 from ..physics.disturbance import TorqueProfile, sample_time_s
 from ..params import require
-from .common import DATA_QOS, node_params, exit_now, run, vec3
+from .common import STATE_QOS, node_params, exit_now, run, vec3
 
 ROUTE = {"wheels": DisturbanceTorque.ROUTE_WHEELS, "external": DisturbanceTorque.ROUTE_EXTERNAL}
 
@@ -32,8 +32,8 @@ class DisturbanceNode(Node):
         self.route = ROUTE[self.profile.route]
         out = require(p, "topics.output", kind=str, default="/marsis/disturbance")
         trig = require(p, "topics.trigger", kind=str, default="/marsis/attitude")
-        self.pub = self.create_publisher(DisturbanceTorque, out, DATA_QOS)
-        self.create_subscription(AttitudeState, trig, self.on_state, DATA_QOS)
+        self.create_subscription(AttitudeState, trig, self.on_state, STATE_QOS)
+        self.pub = self.create_publisher(DisturbanceTorque, out, STATE_QOS)   # last: the start contract
         self.get_logger().info(f"disturbance ready: {self.profile.kind} {self.profile.amplitude_nm} N m "
                                f"from t={self.profile.start_s} s")
 

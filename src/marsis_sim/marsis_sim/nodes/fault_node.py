@@ -15,6 +15,8 @@ if __name__ == "__main__":      # launched: a stop during the imports below is k
     from marsis_sim.nodes import hold_stop_signals
     hold_stop_signals()
 
+import time
+
 import numpy as np
 from marsis_msgs.msg import AttitudeState, Event, WheelTorqueCommand
 from rclpy.node import Node
@@ -22,7 +24,7 @@ from rclpy.node import Node
 from ..params import require
 from ..physics.frames import euler_zxy, qmul
 from ..sil.faults import FaultPlan
-from .common import DATA_QOS, node_params, quat, exit_now, run, to_array, vec3
+from .common import DATA_QOS, STATE_QOS, SettledGraph, node_params, quat, exit_now, run, to_array, vec3
 
 
 class FaultNode(Node):
@@ -34,18 +36,23 @@ class FaultNode(Node):
         self.plan = FaultPlan.from_dict(json.loads(require(p, "faults_json", kind=str, default="{}")))
         tp = lambda name, default: require(p, f"topics.{name}", kind=str, default=default)  # noqa: E731
         self.realtime = require(p, "loop_mode", kind=str, default="lockstep") == "realtime"
-        self.pub_att = self.create_publisher(AttitudeState, tp("sensed_attitude", "/marsis/attitude"), DATA_QOS)
-        self.pub_cmd = self.create_publisher(WheelTorqueCommand, tp("plant_command", "/marsis/faults/wheel_cmd"),
-                                             DATA_QOS)
-        self.pub_event = self.create_publisher(Event, tp("events", "/marsis/events"), DATA_QOS)
+        self.wait_controller = require(p, "wait_for_controller", kind=bool, default=True)
+        self.ready = SettledGraph(self, require(p, "start_settle_s", 0.0, 60.0, default=0.1))
         self.create_subscription(AttitudeState, tp("truth_attitude", "/marsis/truth/attitude"), self.on_truth,
-                                 DATA_QOS)
+                                 STATE_QOS)
         self.sub_cmd = self.create_subscription(WheelTorqueCommand, tp("command", "/marsis/wheel_cmd"),
                                                 self.on_command, DATA_QOS)
-        # The plant's start gate sees only its own endpoints: the hops through this node
-        # (sensed state -> controller -> command -> here) are held until they are matched,
-        # or a state sent too early is lost and the lock-step waits for its answer forever.
-        self.matched = False
+        self.pub_att = self.create_publisher(AttitudeState, tp("sensed_attitude", "/marsis/attitude"), STATE_QOS)
+        self.pub_event = self.create_publisher(Event, tp("events", "/marsis/events"), STATE_QOS)
+        # The loop's start contract (docs/controller_interface.md): a node creates the publisher
+        # that answers the plant last, once it can answer; the plant's start gate waits for it.
+        # This node answers only through its controller, so it creates the plant's command
+        # publisher once a controller has done the same and its attitude hop is matched, for
+        # start_settle_s with the graph unchanged: the plant sees only its own endpoints, and a
+        # state sent before the controller is ready (its subscriptions, to this node and to the
+        # plant) is lost, and the lock-step with it.
+        self.plant_command_topic = tp("plant_command", "/marsis/faults/wheel_cmd")
+        self.pub_cmd = None
         self.held: list = []
         self.create_timer(0.01, self.flush)
         self.history: dict[int, list] = {}
@@ -66,31 +73,39 @@ class FaultNode(Node):
             m.omega_body_mci_rad_s = vec3(to_array(m.omega_body_mci_rad_s) + dw)
             m.omega_body_lvlh_rad_s = vec3(to_array(m.omega_body_lvlh_rad_s) + dw)
             m.roll_rad, m.pitch_rad, m.yaw_rad = euler_zxy(qs)
-        self.held.append(m)
-        self.flush()
+        if self.pub_cmd is None:
+            self.held.append(m)
+        else:
+            self.pub_att.publish(m)
         if k == 0 and self.plan.delay_steps and not self.told_delay:
             self.told_delay = True
             self.event(k, Event.INFO, "fault_delay", f"commands delayed by {self.plan.delay_steps} steps")
 
-    def hops_matched(self) -> bool:
+    def controller_ready(self) -> bool:
+        """Every subscriber of the sensed attitude is matched to this node and, unless the run
+        has no controller (``wait_for_controller`` false), a controller publishes commands: by
+        the start contract it has then subscribed all it reads."""
         att, cmd = self.pub_att.topic_name, self.sub_cmd.topic_name
-        n_sub, n_pub = self.count_subscribers(att), self.count_publishers(cmd)
-        return (n_sub >= 1 and self.pub_att.get_subscription_count() >= n_sub and
-                n_pub >= 1 and self.sub_cmd.get_publisher_count() >= n_pub)
+        n_sub = self.count_subscribers(att)
+        if n_sub < 1 or self.pub_att.get_subscription_count() < n_sub:
+            return False
+        n_pub = self.count_publishers(cmd)
+        return not self.wait_controller or (n_pub >= 1 and self.sub_cmd.get_publisher_count() >= n_pub)
 
     def flush(self) -> None:
-        if not self.held:
-            return
-        if not self.matched:
-            self.matched = self.hops_matched()
-            if not self.matched:
+        if self.pub_cmd is None:
+            if not self.ready(self.controller_ready(), time.monotonic()):
                 return
-        for m in self.held:
+            self.pub_cmd = self.create_publisher(WheelTorqueCommand, self.plant_command_topic, STATE_QOS)
+            self.get_logger().info(f"controller ready: answering the plant on {self.plant_command_topic}")
+        for m in self.held:            # (nothing, unless a plant started without waiting)
             self.pub_att.publish(m)
         self.held.clear()
 
     def on_command(self, m: WheelTorqueCommand) -> None:
         k = int(m.step)
+        if self.pub_cmd is None:       # a controller answering a state it was not sent here
+            return
         self.history[k] = list(m.motor_torque_nm)
         u, fault = self.plan.command_for(k, self.history)
         self.history.pop(k - self.plan.delay_steps - 1, None)

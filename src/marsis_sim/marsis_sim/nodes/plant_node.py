@@ -4,6 +4,10 @@ Lock-step mode (default): the plant is the only clock. It publishes the state of
 waits until every input the scenario names (``loop.required_inputs``: ``command``,
 ``disturbance``) has arrived for step k, integrates k -> k+1 and publishes again. A missing
 input ends the run after ``loop.input_timeout_s`` with an error naming the topic (exit 3).
+Step 0 waits at the start gate for a publisher on every required input (the start contract of
+docs/controller_interface.md: a node creates the publisher that answers the plant last, when
+it can answer), every endpoint of the graph matched, and the graph unchanged for
+``loop.start_settle_s``: a state sent to a reader not yet matched is lost, and the lock-step.
 When a recorder is expected (``loop.wait_for_recorder``) the plant also waits for it to
 have subscribed to every topic before step 0 and never runs more than
 ``loop.recorder_window_steps`` ahead of it, so no sample falls out of a bounded DDS history.
@@ -38,7 +42,8 @@ from ..loop_params import INPUT_NAMES, LoopParams
 from ..physics.epoch import epoch_ns
 from ..params import require
 from ..physics.plant_model import PlantModel, PlantOutputs
-from .common import DATA_QOS, LATCHED_QOS, node_params, quat, exit_now, run, stamp, to_array, vec3
+from .common import (DATA_QOS, LATCHED_QOS, STATE_QOS, SettledGraph, exit_now, node_params, quat, run, stamp,
+                     to_array, vec3)
 
 IGNORED_TOPICS = ("/rosout", "/parameter_events")
 
@@ -64,12 +69,12 @@ class PlantNode(Node):
         self.topic["recorder_status"] = tp("recorder_status", "/marsis/recorder/status")
         self.topic["events"] = tp("events", "/marsis/events")
 
-        self.pub_clock = self.create_publisher(Clock, "/clock", DATA_QOS)
-        self.pub_att = self.create_publisher(AttitudeState, self.topic["attitude"], DATA_QOS)
-        self.pub_whl = self.create_publisher(WheelState, self.topic["wheels"], DATA_QOS)
-        self.pub_orb = self.create_publisher(OrbitState, self.topic["orbit"], DATA_QOS)
-        self.pub_boom = self.create_publisher(BoomState, self.topic["booms"], DATA_QOS)
-        self.pub_event = self.create_publisher(Event, self.topic["events"], DATA_QOS)
+        self.pub_clock = self.create_publisher(Clock, "/clock", STATE_QOS)
+        self.pub_att = self.create_publisher(AttitudeState, self.topic["attitude"], STATE_QOS)
+        self.pub_whl = self.create_publisher(WheelState, self.topic["wheels"], STATE_QOS)
+        self.pub_orb = self.create_publisher(OrbitState, self.topic["orbit"], STATE_QOS)
+        self.pub_boom = self.create_publisher(BoomState, self.topic["booms"], STATE_QOS)
+        self.pub_event = self.create_publisher(Event, self.topic["events"], STATE_QOS)
         self.last_valid = np.zeros(self.model.n_wheels)
         self.missed_in_row = 0
         self.watchdog_on = False
@@ -88,7 +93,7 @@ class PlantNode(Node):
         self.recorder_progress = 0
         self.k = 0
         self.state = "gating"
-        self.gate_since = None
+        self.gate = SettledGraph(self, self.settle_s)      # open for loop.start_settle_s, graph unchanged
         self.t_created = time.monotonic()
         self.wait_since = time.monotonic()
         self.stats = {"late": 0, "missing": 0, "stale": 0}
@@ -322,12 +327,9 @@ class PlantNode(Node):
         now = time.monotonic()
         if self.state == "gating":
             blocker = self.gate_blocker()
-            if blocker is None:
-                self.gate_since = self.gate_since or now
-                if now - self.gate_since >= self.settle_s:
-                    self.start()
-            else:
-                self.gate_since = None
+            if self.gate(blocker is None, now):
+                self.start()
+            elif blocker is not None:
                 if now - self.last_wait_note >= 2.0 and now - self.t_created >= 2.0:
                     self.last_wait_note = now          # say what it waits for, every 2 s
                     self.get_logger().info(f"waiting: {blocker} ({now - self.t_created:.0f} s of "

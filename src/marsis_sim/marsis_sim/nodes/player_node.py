@@ -78,7 +78,10 @@ def play(node, bag: Bag, rate=1.0, start_s=0.0, duration_s=None, topics=None, lo
         offers = info.offered_qos or [{}]
         reliable = all(q.get("reliability", "reliable") == "reliable" for q in offers)
         latched = all(q.get("durability", "volatile") == "transient_local" for q in offers)
-        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1 if latched else 1000,
+        # depth 1000 (discovery does not carry the depth of an offer: bags record 0): the
+        # simulator's data topics are transient-local too, and a depth of 1 would let a
+        # reliable reader that is slower than the rate miss samples
+        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                          reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
         pubs[name] = node.create_publisher(cls, name, qos)

@@ -46,6 +46,7 @@ class RecorderNode(Node):
         self.progress_topic = require(p, "progress_topic", kind=str, default="/marsis/attitude")
         self.every = require(p, "status_every_n", 1, 100000, kind=int, default=20)
         self.drain_quiet_s = require(p, "drain_quiet_s", 0.01, 10.0, default=0.1)
+        self.drain_writers_s = require(p, "drain_writers_s", 0.0, 10.0, default=3.0)
         self.subs: dict[str, object] = {}
         self.progress = 0
         self.last_rx = time.monotonic()
@@ -56,6 +57,15 @@ class RecorderNode(Node):
         # often enough that the plant sees the final step confirmed soon after it is logged
         self.create_timer(0.05, self.publish_status, clock=wall)
         self.get_logger().info(f"recording into {self.bag.dir}")
+
+    def remote_writers(self, local_nodes) -> bool:
+        """Whether a node outside this process still publishes on a recorded topic."""
+        for topic, sub in self.subs.items():
+            if sub is None or topic in ("/rosout", "/parameter_events"):
+                continue
+            if any(i.node_name not in local_nodes for i in self.get_publishers_info_by_topic(topic)):
+                return True
+        return False
 
     def discover(self) -> None:
         changed = False
@@ -109,10 +119,22 @@ class RecorderNode(Node):
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub.publish(msg)
 
-    def on_shutdown(self, executor) -> None:
-        t_end = time.monotonic() + 5.0
-        while time.monotonic() < t_end and time.monotonic() - self.last_rx < self.drain_quiet_s:
-            executor.spin_once(timeout_sec=0.05)
+    def on_shutdown(self, executor, local_nodes=None) -> None:
+        """Drain, then close the bag: take what is in flight while a node of another process
+        still publishes on a recorded topic (every node gets its stop at once at a run's end;
+        at most ``drain_writers_s``; ``local_nodes``: the names of this process's nodes, None
+        when the others are not stopping), then until ``drain_quiet_s`` passes with nothing
+        new (at most 5 s in all)."""
+        t0 = time.monotonic()
+        while True:
+            executor.spin_once(timeout_sec=0.02)
+            now = time.monotonic()
+            if now - t0 > 5.0:
+                break
+            if local_nodes is not None and now - t0 < self.drain_writers_s and self.remote_writers(local_nodes):
+                continue
+            if now - self.last_rx >= self.drain_quiet_s:
+                break
         self.publish_status()
         path = self.bag.close()
         n = sum(t.count for t in self.bag.topics.values())
