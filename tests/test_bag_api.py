@@ -273,3 +273,17 @@ def test_open_bag_gives_columns_with_time_and_step(tmp_path):
         assert cmd.step.tolist() == list(range(50))
         np.testing.assert_allclose(cmd.t, np.arange(50) * 0.1, atol=1e-12)
         assert cmd["motor_torque_nm"].shape == (50, 3) and cmd["motor_torque_nm"][7, 0] == pytest.approx(0.7)
+
+
+def test_the_start_of_a_sim_time_bag_is_its_first_clock_tick_when_the_recorder_lagged():
+    """A sim-time recorder logs what comes before its clock is set at time 0; a recorder that
+    lagged (a loaded machine) set its clock only 1.03 s of simulation in, and every stamp was
+    then 1.03 s before the bag's start. The first recorded /clock tick is the start then."""
+    from marsis_sim.bag.dataset import _start_ns
+    e = 1_119_225_600_000_000_000                       # 2005-06-20, the mission epoch
+    lagged = [[0, 0, e + 1_030_000_000], [0, e + 1_040_000_000]]
+    assert _start_ns(lagged, e) == e
+    assert _start_ns(lagged, None) == e + 1_030_000_000     # no clock recorded: the first time set
+    assert _start_ns(lagged, e + 2_000_000_000) == e + 1_030_000_000   # a clock after that: not it
+    assert _start_ns([[e + 5, e + 6], [e + 7]], e) == e + 5     # no unset times: the earliest log time
+    assert _start_ns([[0, 3], [5]], 1) == 0                     # wall-time-less test bags: as before

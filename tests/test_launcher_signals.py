@@ -91,29 +91,41 @@ def test_sigkill_of_the_launcher_leaves_no_node_and_the_next_command_reads_the_b
     assert (bag / "metadata.yaml").is_file()
 
 
-@pytest.mark.parametrize("delay_s", [0.2, 0.4])
-def test_a_recorder_stopped_while_it_starts_still_closes_its_bag(tmp_path, delay_s):
-    """A run interrupted in its first second stops nodes that are still importing: a stop
-    signal then is held (``nodes.hold_stop_signals``), and the recorder starts and closes a
-    (nearly empty) bag rather than dying with a KeyboardInterrupt and leaving none (seen once on a
-    loaded machine: an interrupted ``marsis report`` left a bag directory with no bag)."""
+@pytest.fixture
+def recorder_alone(tmp_path):
+    """Start a recorder node as its own process on a domain of its own: yields
+    ``start(use_sim_time) -> (Popen, env)`` (output piped, text); the bag is ``tmp_path/bag``."""
     import sys
     from marsis_sim.launch import acquire_domain_id
-    bag = tmp_path / "bag"
-    pf = tmp_path / "run.yaml"
-    pf.write_text(yaml.safe_dump({"recorder": {"ros__parameters": {"bag_dir": str(bag), "use_sim_time": True}}}))
     dom, lock = acquire_domain_id()
-    try:
-        env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+
+    def start(use_sim_time: bool):
+        pf = tmp_path / "run.yaml"
+        pf.write_text(yaml.safe_dump({"recorder": {"ros__parameters": {"bag_dir": str(tmp_path / "bag"),
+                                                                       "use_sim_time": use_sim_time}}}))
         p = subprocess.Popen([sys.executable, "-m", "marsis_sim.nodes.recorder_node", "--ros-args",
                               "-r", "__node:=recorder", "--params-file", str(CONFIG / "recorder.yaml"),
                               "--params-file", str(pf)], env=env, stdout=subprocess.PIPE,
                              stderr=subprocess.STDOUT, text=True)
-        time.sleep(delay_s)
-        p.send_signal(signal.SIGINT)
-        out, _ = p.communicate(timeout=30)
+        return p, env
+    try:
+        yield start
     finally:
         lock.close()
+
+
+@pytest.mark.parametrize("delay_s", [0.2, 0.4])
+def test_a_recorder_stopped_while_it_starts_still_closes_its_bag(tmp_path, recorder_alone, delay_s):
+    """A run interrupted in its first second stops nodes that are still importing: a stop
+    signal then is held (``nodes.hold_stop_signals``), and the recorder starts and closes a
+    (nearly empty) bag rather than dying with a KeyboardInterrupt and leaving none (seen once on a
+    loaded machine: an interrupted ``marsis report`` left a bag directory with no bag)."""
+    bag = tmp_path / "bag"
+    p, _ = recorder_alone(True)
+    time.sleep(delay_s)
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
     assert p.returncode == 0, out
     assert "KeyboardInterrupt" not in out and "bag closed" in out
     assert (bag / "metadata.yaml").is_file()
@@ -122,33 +134,22 @@ def test_a_recorder_stopped_while_it_starts_still_closes_its_bag(tmp_path, delay
     assert n == sum(t["message_count"] for t in metadata(bag)["topics_with_message_count"])   # closed whole
 
 
-def test_the_recorder_drains_until_the_other_processes_writers_have_left(tmp_path):
+def test_the_recorder_drains_until_the_other_processes_writers_have_left(tmp_path, recorder_alone):
     """At a run's end every node gets its stop at once. A writer in another process that
     still sends (its last message 0.5 s after the stop, well past the recorder's 0.1 s of
     quiet) is waited for while it is on the graph: its message is in the bag."""
     import sys
-    from marsis_sim.launch import acquire_domain_id
     from marsis_sim.bag.dataset import open_bag
-    bag = tmp_path / "bag"
-    pf = tmp_path / "run.yaml"
-    pf.write_text(yaml.safe_dump({"recorder": {"ros__parameters": {"bag_dir": str(bag), "use_sim_time": False}}}))
-    dom, lock = acquire_domain_id()
-    try:
-        env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-        rec = subprocess.Popen([sys.executable, "-m", "marsis_sim.nodes.recorder_node", "--ros-args",
-                                "-r", "__node:=recorder", "--params-file", str(CONFIG / "recorder.yaml"),
-                                "--params-file", str(pf)], env=env, stdout=subprocess.PIPE,
-                               stderr=subprocess.STDOUT, text=True)
-        wr = subprocess.Popen([sys.executable, str(ROOT / "tests/helpers/late_writer.py")], env=env,
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        time.sleep(3.0)                         # both up, the topic discovered and recorded
-        rec.send_signal(signal.SIGINT)
-        wr.send_signal(signal.SIGINT)
-        out_w, _ = wr.communicate(timeout=30)
-        out_r, _ = rec.communicate(timeout=30)
-    finally:
-        lock.close()
+    rec, env = recorder_alone(False)
+    wr = subprocess.Popen([sys.executable, str(ROOT / "tests/helpers/late_writer.py")], env=env,
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    assert wr.stdout.readline().strip() == "matched"    # the recorder found and subscribed the topic
+    time.sleep(0.5)
+    rec.send_signal(signal.SIGINT)
+    wr.send_signal(signal.SIGINT)
+    out_w, _ = wr.communicate(timeout=30)
+    out_r, _ = rec.communicate(timeout=30)
     assert rec.returncode == 0 and "bag closed" in out_r, out_r
     assert "sent 999" in out_w, out_w
-    data = [int(x) for x in open_bag(bag)["/drain_test"]["data"]]
-    assert len(data) > 20 and data[-1] == 999, data[-5:]
+    data = [int(x) for x in open_bag(tmp_path / "bag")["/drain_test"]["data"]]
+    assert len(data) > 2 and data[-1] == 999, data[-5:]

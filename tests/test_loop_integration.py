@@ -480,3 +480,47 @@ def test_nodes_leave_no_shared_memory_and_complete_logs(tmp_path):
     assert f"run complete: {N} steps" in logs["plant"]
     assert "bag closed:" in logs["recorder"].splitlines()[-1]
     assert "adcs ready" in logs["adcs"] and "Traceback" not in "".join(logs.values())
+
+
+def test_the_run_ends_only_once_the_recorder_has_every_step_of_each_per_step_topic(tmp_path, closed_loop_runs):
+    """At the end the plant waits until the recorder has all N + 1 messages of its states,
+    its inputs and the scenario's other per-step topics (``loop.recorded_step_topics``),
+    while every node is still there to resend; only then are the nodes stopped. Named as a
+    per-step topic, ``/rosout`` (a few lines a run) is never complete: the run ends with the
+    timeout, naming it and what the bag has of it."""
+    import re
+    loop = {"input_timeout_s": 2.0, "start_timeout_s": 60.0, "recorded_step_topics": ["/rosout"]}
+    res = launch(scenario(tmp_path, "behind", overrides={"plant": {"loop": loop}}), tmp_path)
+    assert res.code == 1
+    m = re.search(r"did not confirm every step within 2.0 s: it has /rosout \((\d+) of 201\)", res.message)
+    assert m and 0 < int(m[1]) < 201, res.message
+    from marsis_sim.bag.reader import metadata
+    counts = {t["topic_metadata"]["name"]: t["message_count"] for t in metadata(res.bag_dir)["topics_with_message_count"]}
+    for t in DATA_TOPICS:                      # and all the rest was complete
+        assert counts[t] == N + 1, t
+    # the launcher names the ADCS status as a per-step topic of a closed-loop run
+    plant_run = yaml.safe_load((closed_loop_runs[0].bag_dir / "launch" / "plant.run.yaml").read_text())
+    assert plant_run["plant"]["ros__parameters"]["loop"]["recorded_step_topics"] == ["/marsis/adcs/status"]
+
+
+def test_bad_per_step_topics_are_refused_naming_the_field():
+    from marsis_sim.loop_params import LoopParams
+    from marsis_sim.params import ParameterError
+    p = {"step_s": 0.1, "duration_s": 1.0, "loop": {"recorded_step_topics": ["marsis/adcs/status"]}}
+    with pytest.raises(ParameterError, match=r"'loop.recorded_step_topics' has 'marsis/adcs/status'"):
+        LoopParams.from_dict(p)
+    p["loop"]["recorded_step_topics"] = ["", "/marsis/adcs/status"]
+    assert LoopParams.from_dict(p).step_topics == ("/marsis/adcs/status",)
+
+
+def test_a_topic_the_recorder_excludes_is_not_waited_for(tmp_path):
+    """``exclude_regex`` leaves a topic out of the bag; the recorder says so in its status,
+    and the plant's start gate (every topic of the graph subscribed by the recorder) does
+    not wait for it. It waited for ever before."""
+    ov = {"recorder": {"exclude_regex": "^/marsis/booms$"},
+          "plant": {"loop": {"start_timeout_s": 20.0, "input_timeout_s": 10.0}}}
+    res = launch(scenario(tmp_path, "excl", overrides=ov), tmp_path)
+    assert res.code == 0, res.message
+    from marsis_sim.bag.reader import metadata
+    counts = {t["topic_metadata"]["name"]: t["message_count"] for t in metadata(res.bag_dir)["topics_with_message_count"]}
+    assert "/marsis/booms" not in counts and counts["/marsis/attitude"] == N + 1

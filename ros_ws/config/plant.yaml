@@ -26,6 +26,9 @@ plant:
       start_timeout_s: 60.0          # wall time to wait for the other nodes at start
       start_settle_s: 0.1            # the start gate must hold this long before step 0
       recorder_window_steps: 200     # lock-step: never run further ahead of the recorder
+      recorded_step_topics: [""]     # lock-step: more one-per-step topics the run ends only once the
+                                     # recorder has all of (beside the plant's states and inputs;
+                                     # the launcher names the ADCS status, the sensed attitude)
       progress_period_s: 2.0         # a progress line this often (wall time)
       # commands (docs/controller_interface.md)
       invalid_command: stop          # stop | zero | hold: the response to an invalid command

@@ -1,5 +1,5 @@
 """A node in its own process that publishes ``std_msgs/UInt64`` on ``/drain_test``: 1, 2, ...
-every 50 ms until SIGINT, then, 0.5 s later, one last message ``999``, waits until its
+every 50 ms until SIGINT (saying ``matched`` when a reader is), then, 0.5 s later, one last message ``999``, waits until its
 readers acknowledged it, and leaves (a slow node's last words at a run's end)."""
 import signal
 import time
@@ -14,10 +14,13 @@ stop = []
 signal.signal(signal.SIGINT, lambda *_: stop.append(1))
 node = rclpy.create_node("late_writer")
 pub = node.create_publisher(UInt64, "/drain_test", QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
-k = 0
+k, told = 0, False
 while not stop:
     k += 1
     pub.publish(UInt64(data=k))
+    if not told and pub.get_subscription_count() > 0:
+        told = True
+        print("matched", flush=True)
     time.sleep(0.05)
 time.sleep(0.5)
 pub.publish(UInt64(data=999))

@@ -5,3 +5,5 @@ std_msgs/Header header
 string[] topics                 # topics with a subscription matched to at least one publisher
 uint64 progress_count           # messages received so far on the progress topic
 string progress_topic           # the topic counted (the plant's attitude topic)
+uint64[] topic_counts           # messages received so far on each of topics, in their order
+string[] excluded_topics        # topics of the graph it does not record (exclude_regex, several types)

@@ -314,7 +314,9 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     node_run = {
         "plant": {"duration_s": sc.duration_s, "use_sim_time": False,
                   "loop": {"mode": sc.mode, "wait_for_recorder": recorder,
-                           "required_inputs": required or [""]}},
+                           "required_inputs": required or [""],
+                           # one message per step too: the run ends once the bag has them all
+                           "recorded_step_topics": ["/marsis/adcs/status"] if "adcs" in sc.nodes else [""]}},
         "recorder": {"bag_dir": str(bag_dir), "use_sim_time": True},
         # stepped by the plant's messages (their step index and stamps), never by a clock: no
         # /clock subscription, two deliveries per step fewer (user controllers keep sim time)
@@ -468,6 +470,8 @@ def _insert_faults(sc: Scenario, nodes: dict, node_run: dict, controller: bool) 
     node_run["faults"] = {"use_sim_time": False}
     plant = node_run["plant"]
     plant["topics"] = {"attitude": TRUTH_ATTITUDE, "command": PLANT_COMMAND}
+    steps = [t for t in plant["loop"]["recorded_step_topics"] if t]      # the sensed attitude, the commands
+    plant["loop"]["recorded_step_topics"] = steps + ["/marsis/attitude"] + (["/marsis/wheel_cmd"] if controller else [])
     if wf:
         plant["plant"] = {"wheel_failure": wf}
     node_run["recorder"]["progress_topic"] = TRUTH_ATTITUDE

@@ -29,6 +29,7 @@ class LoopParams:
     wait_recorder: bool
     window: int
     progress_period_s: float
+    step_topics: tuple = ()   # more topics with one message per step: the run ends once all are recorded
 
     @classmethod
     def from_dict(cls, p: Mapping) -> "LoopParams":
@@ -50,10 +51,16 @@ class LoopParams:
         if wait and window >= HISTORY_DEPTH:
             raise ParameterError(f"parameter 'loop.recorder_window_steps' = {window} must be below the "
                                  f"history depth {HISTORY_DEPTH}")
+        steps = (p.get("loop") or {}).get("recorded_step_topics", [])
+        steps = [t for t in (steps if isinstance(steps, list) else [steps]) if t != ""]
+        for t in steps:
+            if not isinstance(t, str) or not t.startswith("/"):
+                raise ParameterError(f"parameter 'loop.recorded_step_topics' has {t!r}: allowed topic "
+                                     f"names starting with '/'")
         return cls(dt, int(round(require(p, "duration_s", 0.0, 1e7, default=0.0) / dt)), mode, tuple(req),
                    require(p, "loop.input_timeout_s", 0.01, 1e5, default=10.0), policy,
                    require(p, "loop.command_reject_above_nm", 1e-6, 1e9, default=100.0),
                    require(p, "loop.watchdog_missed_commands", 1, 1000000, kind=int, default=5),
                    require(p, "loop.start_timeout_s", 0.1, 1e5, default=60.0),
                    require(p, "loop.start_settle_s", 0.0, 60.0, default=0.1), wait, window,
-                   require(p, "loop.progress_period_s", 0.05, 3600.0, default=2.0))
+                   require(p, "loop.progress_period_s", 0.05, 3600.0, default=2.0), tuple(steps))

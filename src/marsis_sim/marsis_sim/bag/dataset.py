@@ -106,7 +106,7 @@ class Bag:
         self.metadata_records = s.metadata
         self._decoders: dict[int, object] = {}
         self._cache: dict[str, TopicData] = {}
-        self.start_ns = _start_ns(s.log_time.values())
+        self.start_ns = _start_ns(s.log_time.values(), _first_clock_ns(s))
         self.end_ns = int(max((max(ts) for ts in s.log_time.values()), default=0))
         self.message_count = len(s.order)
         self.topics: dict[str, TopicInfo] = {}
@@ -180,18 +180,37 @@ class Bag:
 UNSET_BEFORE_NS = 10**17       # 1973: a zero log time beside later ones than this is "no clock yet"
 
 
-def _start_ns(log_times) -> int:
+def _start_ns(log_times, first_clock_ns: int | None = None) -> int:
     """The bag's start [ns]: its earliest log time, except that a sim-time recorder logs what
     arrives before the first /clock at time 0 (ROS time unset); in a bag whose other times
-    are epoch-based (after 1973), those zeros are not its start."""
+    are epoch-based (after 1973), those zeros are not its start: then the first recorded
+    ``/clock`` tick is (the simulation's start), or else the earliest later log time (a
+    recorder that lagged behind on a loaded machine may have set its clock only seconds of
+    simulation in)."""
     lows = [min(ts) for ts in log_times if ts]
     if not lows:
         return 0
     later = [min((t for t in ts if t > 0), default=None) for ts in log_times if ts]
     later = [t for t in later if t is not None]
     if min(lows) == 0 and later and min(later) > UNSET_BEFORE_NS:
+        if first_clock_ns is not None and UNSET_BEFORE_NS < first_clock_ns < min(later):
+            return int(first_clock_ns)
         return int(min(later))
     return int(min(lows))
+
+
+def _first_clock_ns(s) -> int | None:
+    """The time [ns] in the first recorded ``/clock`` message (rosgraph_msgs/Clock: a
+    builtin_interfaces/Time, int32 sec and uint32 nanosec, after the 4-byte CDR header), or
+    None."""
+    import struct
+    cid = next((c for c, ch in s.channels.items() if ch.topic == "/clock"), None)
+    msgs = s.data.get(cid) if cid is not None else None
+    if not msgs or len(msgs[0]) < 12:
+        return None
+    endian = "<" if msgs[0][1] & 1 else ">"
+    sec, nsec = struct.unpack_from(endian + "iI", msgs[0], 4)
+    return sec * 1_000_000_000 + nsec
 
 
 def open_bag(path: str | Path) -> Bag:

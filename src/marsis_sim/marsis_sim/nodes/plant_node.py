@@ -90,6 +90,7 @@ class PlantNode(Node):
         self.pending = {n: {} for n in INPUT_NAMES}
         self.latest = {n: None for n in INPUT_NAMES}
         self.recorder_topics: set[str] = set()
+        self.recorder_excluded: set[str] = set()
         self.recorder_progress = 0
         self.k = 0
         self.state = "gating"
@@ -99,6 +100,13 @@ class PlantNode(Node):
         self.stats = {"late": 0, "missing": 0, "stale": 0}
         self.wall_start = None
         self.progress_period_s = lp.progress_period_s
+        # lock-step: the run is complete once the recorder has every step of each of these
+        # (the plant's states and inputs, and the scenario's other per-step topics): every node
+        # is still there to resend what the recorder has yet to receive, and is stopped only
+        # after it (seen on a loaded machine: the last 26 disturbance torques of a run lost)
+        self.step_topics = ([self.topic[n] for n in ("attitude", "wheels", "orbit", "booms")] + ["/clock"] +
+                            [self.topic[n] for n in self.required] + list(lp.step_topics))
+        self.recorder_counts: dict[str, int] = {}
         self.last_progress = 0.0
         self.last_wait_note = 0.0
         self.wheel_names = list(self.model.wheel_names)
@@ -121,11 +129,25 @@ class PlantNode(Node):
 
     def on_recorder(self, msg: RecorderStatus) -> None:
         self.recorder_topics = set(msg.topics)
+        self.recorder_excluded = set(msg.excluded_topics)
         self.recorder_progress = int(msg.progress_count)
+        for t, n in zip(msg.topics, msg.topic_counts):
+            self.recorder_counts[t] = max(int(n), self.recorder_counts.get(t, 0))
         if self.state == "running":
             self.try_advance()
-        elif self.state == "draining" and self.recorder_progress >= self.n_steps + 1:
+        elif self.state == "draining" and not self.recorder_behind():
             self.finish(0)
+
+    def recorder_behind(self) -> list[str]:
+        """What the recorder has yet to confirm at the end: ``topic (n of N)`` for each topic
+        it does not have all steps of (lock-step; in real time only the progress topic)."""
+        need = self.n_steps + 1
+        if not self.wait_recorder:
+            return []
+        if self.mode != "lockstep":
+            return [] if self.recorder_progress >= need else [f"progress ({self.recorder_progress} of {need})"]
+        return [f"{t} ({self.recorder_counts.get(t, 0)} of {need})" for t in self.step_topics
+                if t in self.recorder_topics and self.recorder_counts.get(t, 0) < need]
 
     def inputs_for(self, k: int):
         """Validated (motor torque, disturbance) for step k, from the pending messages."""
@@ -254,7 +276,7 @@ class PlantNode(Node):
             f"late={self.stats['late']} missing={self.stats['missing']} stale={self.stats['stale']}")
         self.state = "draining"
         self.wait_since = time.monotonic()
-        if not self.wait_recorder or self.recorder_progress >= self.n_steps + 1:
+        if not self.recorder_behind():
             self.finish(0)
 
     def finish(self, code: int) -> None:
@@ -318,7 +340,7 @@ class PlantNode(Node):
             graph = {t for t, _ in self.get_topic_names_and_types() if self.count_publishers(t) > 0}
             graph -= set(IGNORED_TOPICS) | {self.topic["recorder_status"]}
             graph |= {p.topic_name for p in pubs}
-            missing = graph - self.recorder_topics
+            missing = graph - self.recorder_topics - self.recorder_excluded
             if missing:
                 return f"recorder not yet subscribed to {sorted(missing)}"
         return None
@@ -347,7 +369,8 @@ class PlantNode(Node):
                 self.get_logger().error(f"input timeout after {self.timeout_s} s: {what}; stopping the run")
                 self.finish(3)
         elif self.state == "draining" and now - self.wait_since > self.timeout_s:
-            self.get_logger().error("recorder did not confirm the final step; stopping anyway")
+            self.get_logger().error(f"the recorder did not confirm every step within {self.timeout_s} s: it "
+                                    f"has {', '.join(self.recorder_behind())}; stopping anyway")
             self.finish(3)
 
     def start(self) -> None:

@@ -48,6 +48,7 @@ class RecorderNode(Node):
         self.drain_quiet_s = require(p, "drain_quiet_s", 0.01, 10.0, default=0.1)
         self.drain_writers_s = require(p, "drain_writers_s", 0.0, 10.0, default=3.0)
         self.subs: dict[str, object] = {}
+        self.excluded: set[str] = set()     # seen and not recorded (the plant's gate must not wait for them)
         self.progress = 0
         self.last_rx = time.monotonic()
         self.pub = self.create_publisher(RecorderStatus, self.status_topic, LATCHED_QOS)
@@ -70,7 +71,11 @@ class RecorderNode(Node):
     def discover(self) -> None:
         changed = False
         for topic, types in self.get_topic_names_and_types():
-            if topic in self.subs or (self.exclude and self.exclude.search(topic)):
+            if topic in self.subs or topic in self.excluded:
+                continue
+            if self.exclude and self.exclude.search(topic):
+                self.excluded.add(topic)
+                changed = True
                 continue
             infos = self.get_publishers_info_by_topic(topic)
             if not infos:
@@ -78,6 +83,8 @@ class RecorderNode(Node):
             if len(types) != 1:
                 self.get_logger().warn(f"topic {topic} has several types {types}; not recorded")
                 self.subs[topic] = None
+                self.excluded.add(topic)
+                changed = True
                 continue
             offers = [i.qos_profile for i in infos]
             reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offers)
@@ -113,9 +120,10 @@ class RecorderNode(Node):
                 self.publish_status()
 
     def publish_status(self) -> None:
-        msg = RecorderStatus(progress_count=self.progress, progress_topic=self.progress_topic,
-                             topics=sorted(t for t, s in self.subs.items()
-                                           if s is not None and s.get_publisher_count() > 0))
+        topics = sorted(t for t, s in self.subs.items() if s is not None and s.get_publisher_count() > 0)
+        msg = RecorderStatus(progress_count=self.progress, progress_topic=self.progress_topic, topics=topics,
+                             topic_counts=[self.bag.topics[t].count if t in self.bag.topics else 0
+                                           for t in topics], excluded_topics=sorted(self.excluded))
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub.publish(msg)
 
