@@ -82,13 +82,15 @@ class FaultNode(Node):
             self.event(k, Event.INFO, "fault_delay", f"commands delayed by {self.plan.delay_steps} steps")
 
     def controller_ready(self) -> bool:
-        """Every subscriber of the sensed attitude is matched to this node and, unless the run
+        """Every subscriber of the sensed attitude and of the events is matched to this node and, unless the run
         has no controller (``wait_for_controller`` false), a controller publishes commands: by
         the start contract it has then subscribed all it reads."""
         att, cmd = self.pub_att.topic_name, self.sub_cmd.topic_name
         n_sub = self.count_subscribers(att)
         if n_sub < 1 or self.pub_att.get_subscription_count() < n_sub:
             return False
+        if self.pub_event.get_subscription_count() < self.count_subscribers(self.pub_event.topic_name):
+            return False                # (the recorder's reader of the events, if there is one)
         n_pub = self.count_publishers(cmd)
         return not self.wait_controller or (n_pub >= 1 and self.sub_cmd.get_publisher_count() >= n_pub)
 

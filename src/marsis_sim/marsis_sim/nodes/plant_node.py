@@ -329,7 +329,7 @@ class PlantNode(Node):
         for n in self.required:
             if self.subs[n].get_publisher_count() < 1:
                 return f"no publisher on {self.topic[n]}"
-        pubs = (self.pub_clock, self.pub_att, self.pub_whl, self.pub_orb, self.pub_boom)
+        pubs = (self.pub_clock, self.pub_att, self.pub_whl, self.pub_orb, self.pub_boom, self.pub_event)
         for pub in pubs:   # every subscriber the graph knows of is matched
             if pub.get_subscription_count() < self.count_subscribers(pub.topic_name):
                 return f"subscribers of {pub.topic_name} not matched yet"
