@@ -93,10 +93,11 @@ def test_sigkill_of_the_launcher_leaves_no_node_and_the_next_command_reads_the_b
 
 @pytest.fixture
 def recorder_alone(tmp_path):
-    """Start a recorder node as its own process on a domain of its own: yields
+    """Start a recorder node as its own process on a domain of its own, as the launcher starts
+    it (``_die_with_launcher``: the stop signals blocked until the node holds them): yields
     ``start(use_sim_time) -> (Popen, env)`` (output piped, text); the bag is ``tmp_path/bag``."""
     import sys
-    from marsis_sim.launch import acquire_domain_id
+    from marsis_sim.launch import _die_with_launcher, acquire_domain_id
     dom, lock = acquire_domain_id()
     env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
 
@@ -107,11 +108,18 @@ def recorder_alone(tmp_path):
         p = subprocess.Popen([sys.executable, "-m", "marsis_sim.nodes.recorder_node", "--ros-args",
                               "-r", "__node:=recorder", "--params-file", str(CONFIG / "recorder.yaml"),
                               "--params-file", str(pf)], env=env, stdout=subprocess.PIPE,
-                             stderr=subprocess.STDOUT, text=True)
+                             stderr=subprocess.STDOUT, text=True,
+                             preexec_fn=_die_with_launcher(os.getpid(), hold_signals=True))
+        started.append(p)
         return p, env
+    started = []
     try:
         yield start
     finally:
+        for p in started:               # (one that never stopped: the test has failed)
+            if p.poll() is None:
+                p.kill()
+                p.wait()
         lock.close()
 
 
@@ -119,8 +127,8 @@ def recorder_alone(tmp_path):
 def test_a_recorder_stopped_while_it_starts_still_closes_its_bag(tmp_path, recorder_alone, delay_s):
     """A run interrupted in its first second stops nodes that are still importing: a stop
     signal then is held (``nodes.hold_stop_signals``), and the recorder starts and closes a
-    (nearly empty) bag rather than dying with a KeyboardInterrupt and leaving none (seen once on a
-    loaded machine: an interrupted ``marsis report`` left a bag directory with no bag)."""
+    (nearly empty) bag rather than dying with a KeyboardInterrupt and leaving none (seen twice
+    on a loaded machine: an interrupted ``marsis report`` left a bag directory with no bag)."""
     bag = tmp_path / "bag"
     p, _ = recorder_alone(True)
     time.sleep(delay_s)
@@ -132,6 +140,28 @@ def test_a_recorder_stopped_while_it_starts_still_closes_its_bag(tmp_path, recor
     from marsis_sim.bag.reader import metadata
     n = metadata(bag)["message_count"]
     assert n == sum(t["message_count"] for t in metadata(bag)["topics_with_message_count"])   # closed whole
+
+
+def test_a_simulator_node_starts_with_its_stop_signals_blocked_until_it_holds_them():
+    """A stop that comes while the node's interpreter itself starts (before any handler of
+    ours) would kill it silently, and a recorder then leaves no bag (seen: an interrupted
+    ``marsis report`` left a bag directory with only its logs). The launcher starts a
+    simulator node with SIGINT and SIGTERM blocked (pending, not lost) and nothing else;
+    ``hold_stop_signals`` takes them over and unblocks them. A user's node is started as is."""
+    import sys
+    from marsis_sim.launch import _die_with_launcher
+    code = ("import re\n"
+            "blocked = lambda: int(re.search(r'SigBlk:\\s*(\\w+)', open('/proc/self/status').read())[1], 16)\n"
+            "at_start = blocked()\n"
+            "from marsis_sim.nodes import hold_stop_signals\n"
+            "hold_stop_signals()\n"
+            "print(at_start, blocked())\n")
+    bit = lambda *sigs: sum(1 << (int(s) - 1) for s in sigs)   # noqa: E731  (SigBlk: bit n-1 is signal n)
+    for hold, expected_at_start in ((True, bit(signal.SIGINT, signal.SIGTERM)), (False, 0)):
+        r = subprocess.run([sys.executable, "-c", code], preexec_fn=_die_with_launcher(os.getpid(), hold),
+                           capture_output=True, text=True, timeout=60)
+        assert r.returncode == 0, r.stderr
+        assert [int(x) for x in r.stdout.split()] == [expected_at_start, 0], (hold, r.stdout)
 
 
 def test_the_recorder_drains_until_the_other_processes_writers_have_left(tmp_path, recorder_alone):

@@ -37,7 +37,7 @@ from pathlib import Path
 
 import yaml
 
-from .nodes import NODE_CLASSES
+from .nodes import NODE_CLASSES, NODE_STOP_SIGNALS
 from .params import ParameterError, config_dir, deep_update, load_yaml, require
 from .preflight import check_keys as _check_keys, check_node
 
@@ -48,6 +48,8 @@ MODULES = {**{name: module for name, (module, _cls) in NODE_CLASSES.items()},
 def _default_command(name: str) -> list[str]:
     """How the launcher runs a shipped node: its module, with this Python."""
     return [sys.executable, "-m", MODULES[name]]
+
+
 START_ORDER = ("recorder", "plant", "faults", "disturbance", "adcs")
 #: with faults, the plant's truth and command topics move and the fault node bridges them
 TRUTH_ATTITUDE, PLANT_COMMAND = "/marsis/truth/attitude", "/marsis/faults/wheel_cmd"
@@ -314,9 +316,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     node_run = {
         "plant": {"duration_s": sc.duration_s, "use_sim_time": False,
                   "loop": {"mode": sc.mode, "wait_for_recorder": recorder,
-                           "required_inputs": required or [""],
-                           # one message per step too: the run ends once the bag has them all
-                           "recorded_step_topics": ["/marsis/adcs/status"] if "adcs" in sc.nodes else [""]}},
+                           "required_inputs": required or [""]}},
         "recorder": {"bag_dir": str(bag_dir), "use_sim_time": True},
         # stepped by the plant's messages (their step index and stamps), never by a clock: no
         # /clock subscription, two deliveries per step fewer (user controllers keep sim time)
@@ -324,8 +324,11 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         "disturbance": {"use_sim_time": False},
     }
     nodes = dict(sc.nodes)
+    # one message per step beside the plant's own topics: the run ends once the bag has them all
+    step_topics = ["/marsis/adcs/status"] if "adcs" in sc.nodes else []
     if sc.faults:
-        _insert_faults(sc, nodes, node_run, controller="command" in required)
+        step_topics += _insert_faults(sc, nodes, node_run, controller="command" in required)
+    node_run["plant"]["loop"]["recorded_step_topics"] = step_topics or [""]   # (no empty lists in ROS)
     env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get(
         "ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"), PYTHONUNBUFFERED="1",
         _ROS_WHEELS_BOOTSTRAP_COMPLETE=os.environ.get("_ROS_WHEELS_BOOTSTRAP_COMPLETE", "1"),
@@ -355,7 +358,8 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             pf = launch_dir / f"{name}.run.yaml"
             pf.write_text(yaml.safe_dump(params, sort_keys=False))
             if name not in composed:
-                procs[name] = _start(spec.command + _ros_args(spec, pf), name, launch_dir, logs, env)
+                ours = name in NODE_CLASSES and spec.command == _default_command(name)   # holds stop signals
+                procs[name] = _start(spec.command + _ros_args(spec, pf), name, launch_dir, logs, env, ours)
                 say(f"started {name} (pid {procs[name].pid})")
                 continue
             container.append({"name": name, "ros_args": _ros_args(spec, pf)})
@@ -440,11 +444,12 @@ def _composed(sc: Scenario, nodes: dict, order: list[str]) -> list[str]:
     return [n for n in order if n in NODE_CLASSES and nodes[n].command == _default_command(n)]
 
 
-def _start(cmd: list[str], log_name: str, launch_dir: Path, logs: dict, env: dict) -> subprocess.Popen:
+def _start(cmd: list[str], log_name: str, launch_dir: Path, logs: dict, env: dict,
+           hold_signals: bool = False) -> subprocess.Popen:
     logs[log_name] = open(launch_dir / f"{log_name}.log", "wb")
     return subprocess.Popen(cmd, env=env, stdout=logs[log_name], stderr=subprocess.STDOUT,
                             stdin=subprocess.DEVNULL, start_new_session=True,
-                            preexec_fn=_die_with_launcher(os.getpid()))
+                            preexec_fn=_die_with_launcher(os.getpid(), hold_signals))
 
 
 def _start_container(entries: list[dict], launch_dir: Path, logs: dict, env: dict) -> subprocess.Popen:
@@ -454,13 +459,15 @@ def _start_container(entries: list[dict], launch_dir: Path, logs: dict, env: dic
     spec.write_text(yaml.safe_dump({"nodes": entries}, sort_keys=False))
     for e in entries:
         (launch_dir / f"{e['name']}.log").symlink_to("sim.log")
-    return _start([sys.executable, "-m", "marsis_sim.nodes.container", str(spec)], "sim", launch_dir, logs, env)
+    return _start([sys.executable, "-m", "marsis_sim.nodes.container", str(spec)], "sim", launch_dir, logs, env,
+                  hold_signals=True)
 
 
-def _insert_faults(sc: Scenario, nodes: dict, node_run: dict, controller: bool) -> None:
+def _insert_faults(sc: Scenario, nodes: dict, node_run: dict, controller: bool) -> list[str]:
     """Put the fault node between the flight software and the plant: the plant publishes its
     truth attitude on TRUTH_ATTITUDE and takes commands from PLANT_COMMAND; the controller
-    keeps the standard topics; the recorder counts the truth for flow control."""
+    keeps the standard topics; the recorder counts the truth for flow control. Returns the
+    per-step topics this adds (the sensed attitude, and the controller's commands)."""
     f = dict(sc.faults)
     wf = f.pop("wheel_failure", None)
     import json      # as one JSON string: ROS parameters have no empty lists, and read nan as a float
@@ -470,11 +477,10 @@ def _insert_faults(sc: Scenario, nodes: dict, node_run: dict, controller: bool) 
     node_run["faults"] = {"use_sim_time": False}
     plant = node_run["plant"]
     plant["topics"] = {"attitude": TRUTH_ATTITUDE, "command": PLANT_COMMAND}
-    steps = [t for t in plant["loop"]["recorded_step_topics"] if t]      # the sensed attitude, the commands
-    plant["loop"]["recorded_step_topics"] = steps + ["/marsis/attitude"] + (["/marsis/wheel_cmd"] if controller else [])
     if wf:
         plant["plant"] = {"wheel_failure": wf}
     node_run["recorder"]["progress_topic"] = TRUTH_ATTITUDE
+    return ["/marsis/attitude"] + (["/marsis/wheel_cmd"] if controller else [])
 
 
 def _last_error(log: Path, node: str) -> str:
@@ -550,10 +556,14 @@ class _Progress:
             self.live = False
 
 
-def _die_with_launcher(parent_pid: int):
+def _die_with_launcher(parent_pid: int, hold_signals: bool = False):
     """A ``preexec_fn``: the node gets SIGINT (its clean stop: the recorder closes its bag) when
-    the launcher dies, even by SIGKILL (Linux ``prctl(PR_SET_PDEATHSIG)``)."""
+    the launcher dies, even by SIGKILL (Linux ``prctl(PR_SET_PDEATHSIG)``). ``hold_signals``
+    (a simulator node, which unblocks them in ``nodes.hold_stop_signals``): SIGINT and SIGTERM
+    start blocked, so that a stop during the interpreter's start waits for the node's handler."""
     def setup():
+        if hold_signals:
+            signal.pthread_sigmask(signal.SIG_BLOCK, NODE_STOP_SIGNALS)
         try:
             ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGINT))     # PR_SET_PDEATHSIG
         except (OSError, AttributeError):

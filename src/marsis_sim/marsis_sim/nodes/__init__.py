@@ -14,6 +14,7 @@ NODE_CLASSES = {
 }
 
 _held: list[int] = []
+NODE_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 def hold_stop_signals() -> None:
@@ -21,9 +22,13 @@ def hold_stop_signals() -> None:
     itself (its own handler is set only after ``rclpy.init``) instead of dying mid-import:
     the node then starts and stops at once through its normal shutdown, so that a recorder
     stopped that early still closes its (empty) bag. Called first by a node module run as
-    ``__main__``; :func:`.common.run` takes the held signal over."""
-    for s in (signal.SIGINT, signal.SIGTERM):
+    ``__main__``; :func:`.common.run` takes the held signal over. The launcher starts these
+    nodes with both signals blocked (a stop in the interpreter's own start, before this runs,
+    would kill it silently: seen, a report interrupted as it started a run's recorder left a
+    bag directory with no bag): they are unblocked here, and one pending is held."""
+    for s in NODE_STOP_SIGNALS:
         signal.signal(s, lambda signum, _frame: _held.append(signum))
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, NODE_STOP_SIGNALS)
 
 
 def held_stop_signal() -> int | None:

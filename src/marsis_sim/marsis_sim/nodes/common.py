@@ -31,6 +31,8 @@ DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
                        reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Topics every ROS node publishes for itself: not the loop's traffic.
+ROS_NODE_TOPICS = ("/rosout", "/parameter_events")
 #: Latched status (the last value reaches late joiners).
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,
@@ -41,8 +43,8 @@ class SettledGraph:
     """A start condition that must hold for ``settle_s`` [s] with the ROS graph unchanged (the
     same topics, each with the same numbers of publishers and subscribers). Discovery tells a
     node of another's publishers and subscriptions separately, and a condition met while an
-    endpoint is still on its way (a state sent to a reader not yet matched is lost: the
-    topics are volatile) is not yet met. Call it on a timer with the condition's value."""
+    endpoint is still on its way (a message sent to a reader not yet matched never reaches a
+    volatile reader) is not yet met. Call it on a timer with the condition's value."""
 
     def __init__(self, node: Node, settle_s: float):
         self.node, self.settle_s = node, settle_s

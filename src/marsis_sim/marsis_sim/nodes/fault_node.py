@@ -54,7 +54,7 @@ class FaultNode(Node):
         self.plant_command_topic = tp("plant_command", "/marsis/faults/wheel_cmd")
         self.pub_cmd = None
         self.held: list = []
-        self.create_timer(0.01, self.flush)
+        self.flush_timer = self.create_timer(0.01, self.flush)
         self.history: dict[int, list] = {}
         self.stamps: dict[int, object] = {}
         self.told_delay = False
@@ -95,11 +95,12 @@ class FaultNode(Node):
         return not self.wait_controller or (n_pub >= 1 and self.sub_cmd.get_publisher_count() >= n_pub)
 
     def flush(self) -> None:
-        if self.pub_cmd is None:
-            if not self.ready(self.controller_ready(), time.monotonic()):
-                return
-            self.pub_cmd = self.create_publisher(WheelTorqueCommand, self.plant_command_topic, STATE_QOS)
-            self.get_logger().info(f"controller ready: answering the plant on {self.plant_command_topic}")
+        """Until ready (a timer): then the plant's command publisher, and what was held."""
+        if self.pub_cmd is not None or not self.ready(self.controller_ready(), time.monotonic()):
+            return
+        self.pub_cmd = self.create_publisher(WheelTorqueCommand, self.plant_command_topic, STATE_QOS)
+        self.get_logger().info(f"controller ready: answering the plant on {self.plant_command_topic}")
+        self.flush_timer.cancel()      # ready: on_truth passes the states on itself from now on
         for m in self.held:            # (nothing, unless a plant started without waiting)
             self.pub_att.publish(m)
         self.held.clear()

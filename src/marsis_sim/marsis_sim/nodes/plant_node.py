@@ -42,10 +42,9 @@ from ..loop_params import INPUT_NAMES, LoopParams
 from ..physics.epoch import epoch_ns
 from ..params import require
 from ..physics.plant_model import PlantModel, PlantOutputs
-from .common import (DATA_QOS, LATCHED_QOS, STATE_QOS, SettledGraph, exit_now, node_params, quat, run, stamp,
-                     to_array, vec3)
+from .common import (DATA_QOS, LATCHED_QOS, ROS_NODE_TOPICS, STATE_QOS, SettledGraph, exit_now, node_params,
+                     quat, run, stamp, to_array, vec3)
 
-IGNORED_TOPICS = ("/rosout", "/parameter_events")
 
 
 class PlantNode(Node):
@@ -75,6 +74,7 @@ class PlantNode(Node):
         self.pub_orb = self.create_publisher(OrbitState, self.topic["orbit"], STATE_QOS)
         self.pub_boom = self.create_publisher(BoomState, self.topic["booms"], STATE_QOS)
         self.pub_event = self.create_publisher(Event, self.topic["events"], STATE_QOS)
+        self.step_pubs = (self.pub_clock, self.pub_att, self.pub_whl, self.pub_orb, self.pub_boom)   # one per step
         self.last_valid = np.zeros(self.model.n_wheels)
         self.missed_in_row = 0
         self.watchdog_on = False
@@ -104,8 +104,8 @@ class PlantNode(Node):
         # (the plant's states and inputs, and the scenario's other per-step topics): every node
         # is still there to resend what the recorder has yet to receive, and is stopped only
         # after it (seen on a loaded machine: the last 26 disturbance torques of a run lost)
-        self.step_topics = ([self.topic[n] for n in ("attitude", "wheels", "orbit", "booms")] + ["/clock"] +
-                            [self.topic[n] for n in self.required] + list(lp.step_topics))
+        self.step_topics = ([p.topic_name for p in self.step_pubs] + [self.topic[n] for n in self.required] +
+                            list(lp.step_topics))
         self.recorder_counts: dict[str, int] = {}
         self.last_progress = 0.0
         self.last_wait_note = 0.0
@@ -329,7 +329,7 @@ class PlantNode(Node):
         for n in self.required:
             if self.subs[n].get_publisher_count() < 1:
                 return f"no publisher on {self.topic[n]}"
-        pubs = (self.pub_clock, self.pub_att, self.pub_whl, self.pub_orb, self.pub_boom, self.pub_event)
+        pubs = self.step_pubs + (self.pub_event,)
         for pub in pubs:   # every subscriber the graph knows of is matched
             if pub.get_subscription_count() < self.count_subscribers(pub.topic_name):
                 return f"subscribers of {pub.topic_name} not matched yet"
@@ -338,7 +338,7 @@ class PlantNode(Node):
                 return f"publishers of {sub.topic_name} not matched yet"
         if self.wait_recorder:
             graph = {t for t, _ in self.get_topic_names_and_types() if self.count_publishers(t) > 0}
-            graph -= set(IGNORED_TOPICS) | {self.topic["recorder_status"]}
+            graph -= set(ROS_NODE_TOPICS) | {self.topic["recorder_status"]}
             graph |= {p.topic_name for p in pubs}
             missing = graph - self.recorder_topics - self.recorder_excluded
             if missing:

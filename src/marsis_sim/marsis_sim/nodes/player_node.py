@@ -3,7 +3,7 @@
 Each recorded topic is published with its recorded type, the serialized CDR bytes exactly as
 recorded, in the order and at the spacing of the recorded log times divided by ``rate``.
 QoS from the recorded offers: reliable if every offer was, transient-local if every offer
-was; keep-last 1000 (1 for transient-local). ``/clock``: a recorded ``/clock`` is replayed
+was; keep-last 1000. ``/clock``: a recorded ``/clock`` is replayed
 as recorded (it is the simulation's own clock, one tick per step); a bag without one gets a
 clock at ``clock_hz`` from the bag's log time, as ``--clock`` does. The infrastructure
 topics each node publishes for itself (``/rosout``, ``/parameter_events``, the recorder's

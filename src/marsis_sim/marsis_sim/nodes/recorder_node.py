@@ -24,7 +24,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProf
 
 from ..bag.writer import BagWriter, qos_dict
 from ..params import require
-from .common import LATCHED_QOS, message_class, node_params, exit_now, run
+from .common import LATCHED_QOS, ROS_NODE_TOPICS, message_class, node_params, exit_now, run
 
 _NAMES = {
     "history": {HistoryPolicy.KEEP_LAST: "keep_last", HistoryPolicy.KEEP_ALL: "keep_all"},
@@ -47,7 +47,7 @@ class RecorderNode(Node):
         self.every = require(p, "status_every_n", 1, 100000, kind=int, default=20)
         self.drain_quiet_s = require(p, "drain_quiet_s", 0.01, 10.0, default=0.1)
         self.drain_writers_s = require(p, "drain_writers_s", 0.0, 10.0, default=3.0)
-        self.subs: dict[str, object] = {}
+        self.subs: dict[str, object] = {}  # the recorded topics' subscriptions
         self.excluded: set[str] = set()     # seen and not recorded (the plant's gate must not wait for them)
         self.progress = 0
         self.last_rx = time.monotonic()
@@ -61,8 +61,8 @@ class RecorderNode(Node):
 
     def remote_writers(self, local_nodes) -> bool:
         """Whether a node outside this process still publishes on a recorded topic."""
-        for topic, sub in self.subs.items():
-            if sub is None or topic in ("/rosout", "/parameter_events"):
+        for topic in self.subs:
+            if topic in ROS_NODE_TOPICS:
                 continue
             if any(i.node_name not in local_nodes for i in self.get_publishers_info_by_topic(topic)):
                 return True
@@ -82,7 +82,6 @@ class RecorderNode(Node):
                 continue
             if len(types) != 1:
                 self.get_logger().warn(f"topic {topic} has several types {types}; not recorded")
-                self.subs[topic] = None
                 self.excluded.add(topic)
                 changed = True
                 continue
@@ -120,7 +119,7 @@ class RecorderNode(Node):
                 self.publish_status()
 
     def publish_status(self) -> None:
-        topics = sorted(t for t, s in self.subs.items() if s is not None and s.get_publisher_count() > 0)
+        topics = sorted(t for t, s in self.subs.items() if s.get_publisher_count() > 0)
         msg = RecorderStatus(progress_count=self.progress, progress_topic=self.progress_topic, topics=topics,
                              topic_counts=[self.bag.topics[t].count if t in self.bag.topics else 0
                                            for t in topics], excluded_topics=sorted(self.excluded))
