@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import copy
 import functools
-import re
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -17,25 +16,8 @@ import numpy as np
 import yaml
 
 
-class ParameterError(ValueError):
-    """A parameter is missing, malformed or out of its allowed range."""
-
-
-class Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
-    """PyYAML's safe loader (libyaml's parser where the wheel has it), reading numbers as
-    people write them and as the ROS parameter parser reads them: ``1e9`` and ``1.5e-3`` are
-    floats (YAML 1.1 alone makes them strings)."""
-
-
-Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
-    list("-+0123456789."))
-
-
-def parse_yaml(text: str):
-    """``yaml.safe_load`` with :class:`Loader`."""
-    return yaml.load(text, Loader=Loader)
+from .errors import ParameterError
+from .yamlio import Loader, load as parse_yaml     # noqa: F401 (the parameter files' reader)
 
 
 def load_yaml(path: str | Path, what: str = "parameter file") -> dict:

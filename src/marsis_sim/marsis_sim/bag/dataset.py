@@ -18,6 +18,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from .. import yamlio
+
 from . import run_record
 from .cdr import SchemaError, columns, compile_decoder
 from .mcap_scan import scan
@@ -115,7 +117,7 @@ class Bag:
         self._cid: dict[str, int] = {}
         for cid, ch in s.channels.items():
             sc = s.schemas.get(ch.schema_id)
-            qos = yaml.safe_load(ch.metadata.get("offered_qos_profiles", "") or "[]") or []
+            qos = yamlio.load(ch.metadata.get("offered_qos_profiles", "") or "[]") or []
             self.topics[ch.topic] = TopicInfo(ch.topic, sc.name if sc else "", len(s.data.get(cid, [])),
                                               ch.message_encoding, qos, sc.encoding if sc else "",
                                               ch.metadata.get("topic_type_hash", ""))
@@ -147,7 +149,7 @@ class Bag:
         the file itself had no room for it (a recorder stopped by its file size limit)."""
         f = (self.path if self.path.is_dir() else self.path.parent) / "metadata.yaml"
         try:
-            info = yaml.safe_load(f.read_text())["rosbag2_bagfile_information"]
+            info = yamlio.load(f.read_text())["rosbag2_bagfile_information"]
             files = [x.get("path") for x in info.get("files") or []]
             if self.file.name not in files:          # another bag's
                 return {}

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import yaml
 
+from .. import yamlio
+
 
 class BagError(ValueError):
     """A bag that cannot be read, said in one line."""
@@ -35,7 +37,7 @@ def mcap_path(bag: str | Path) -> Path:
 def metadata(bag_dir: str | Path) -> dict:
     f = Path(bag_dir) / "metadata.yaml"
     try:
-        return yaml.safe_load(f.read_text())["rosbag2_bagfile_information"]
+        return yamlio.load(f.read_text())["rosbag2_bagfile_information"]
     except (OSError, KeyError, TypeError, yaml.YAMLError) as exc:
         raise BagError(f"{f}: not a rosbag2 metadata file ({exc.__class__.__name__})") from None
 

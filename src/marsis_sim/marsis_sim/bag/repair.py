@@ -14,10 +14,10 @@ import os
 import shutil
 from pathlib import Path
 
-import yaml
 from mcap.records import Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 
+from .. import yamlio
 from . import run_record
 from .reader import BagError
 from .writer import RESERVE_NAME, BagWriter
@@ -68,7 +68,7 @@ def repair(bag_dir: str | Path) -> int:
     try:
         w = BagWriter(work, run=run)
         for ch in channels.values():
-            qos = yaml.safe_load(ch.metadata.get("offered_qos_profiles", "")) or []
+            qos = yamlio.load(ch.metadata.get("offered_qos_profiles", "")) or []
             w.add_topic(ch.topic, schemas[ch.schema_id].name, qos)
         for m in messages:
             ch = channels.get(m.channel_id)

@@ -23,9 +23,9 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
 from mcap.writer import CompressionType, Writer
 
+from .. import yamlio
 from .msgdefs import schema_for, type_hash
 
 INFINITE_NS = 9223372036854775807          # RMW_DURATION_INFINITE
@@ -68,6 +68,7 @@ class _Topic:
     channel_id: int
     qos_yaml: str
     type_hash: str
+    offered_qos: list            # qos_yaml read back (metadata.yaml holds it as a list)
     count: int = 0
 
 
@@ -160,12 +161,12 @@ class BagWriter:
             encoding, text = schema_for(type_name)
             self._schemas[type_name] = self._guard(lambda: self._w.register_schema(
                 name=type_name, encoding=encoding, data=text.encode()))
-        qos_yaml = yaml.safe_dump(offered_qos, sort_keys=False, default_flow_style=False) if offered_qos else ""
+        qos_yaml = yamlio.dump(offered_qos, sort_keys=False, default_flow_style=False) if offered_qos else ""
         h = type_hash(type_name)
         cid = self._guard(lambda: self._w.register_channel(
             topic=name, message_encoding="cdr", schema_id=self._schemas[type_name],
             metadata={"offered_qos_profiles": qos_yaml, "topic_type_hash": h}))
-        self.topics[name] = _Topic(name, type_name, cid, qos_yaml, h)
+        self.topics[name] = _Topic(name, type_name, cid, qos_yaml, h, yamlio.load(qos_yaml) or [])
 
     def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int | None = None) -> None:
         """Add one message; :class:`NoRoomForBag` (the bag then closed) when the disk is full."""
@@ -200,7 +201,7 @@ class BagWriter:
         bag's metadata serialized as metadata.yaml holds it, so that a bare .mcap is
         self-contained), and ``marsis_run``, the run's record."""
         self._w.add_metadata("rosbag2", {"ROS_DISTRO": "jazzy",
-                                         "serialized_metadata": yaml.safe_dump(meta, sort_keys=False)})
+                                         "serialized_metadata": yamlio.dump(meta, sort_keys=False)})
         self._w.add_metadata("marsis_run", {"json": json.dumps(self.run, sort_keys=True)})
 
     def close(self) -> Path:
@@ -217,7 +218,7 @@ class BagWriter:
     def _write_metadata_yaml(self) -> None:
         tmp = self.dir / ".metadata.yaml.tmp"
         try:
-            tmp.write_text(yaml.safe_dump(self.metadata(), sort_keys=False))
+            tmp.write_text(yamlio.dump(self.metadata(), sort_keys=False))
             os.replace(tmp, self.dir / "metadata.yaml")
         except OSError:
             tmp.unlink(missing_ok=True)
@@ -241,7 +242,7 @@ class BagWriter:
         if not self._fh.data_end:
             meta = self.metadata()
             Metadata(name="rosbag2", metadata={"ROS_DISTRO": "jazzy",
-                                               "serialized_metadata": yaml.safe_dump(meta, sort_keys=False)}).write(b)
+                                               "serialized_metadata": yamlio.dump(meta, sort_keys=False)}).write(b)
             Metadata(name="marsis_run", metadata={"json": json.dumps(self.run, sort_keys=True)}).write(b)
             DataEnd(0).write(b)
         Footer(0, 0, 0).write(b)
@@ -267,7 +268,7 @@ class BagWriter:
         duration = (self.t_last or 0) - start
         total = sum(t.count for t in self.topics.values())
         topics = [{"topic_metadata": {"name": t.name, "type": t.type, "serialization_format": "cdr",
-                                      "offered_qos_profiles": yaml.safe_load(t.qos_yaml) or [],
+                                      "offered_qos_profiles": t.offered_qos,
                                       "type_description_hash": t.type_hash},
                    "message_count": t.count} for t in self.topics.values()]
         meta = {"rosbag2_bagfile_information": {

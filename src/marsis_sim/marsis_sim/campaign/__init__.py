@@ -12,8 +12,14 @@ the default) or through ROS (:mod:`.ros_tier`), on an engine (:mod:`.engines`: l
 Dask), into Parquet files (:mod:`.store`) that resume. :mod:`.report` gives the statistics,
 :mod:`.rerun` replays a case as a ROS run, :mod:`.worst` searches the worst case.
 """
-from .run import CampaignResult, run_campaign
-from .spec import CampaignSpec
-from .store import load
-
 __all__ = ["CampaignSpec", "CampaignResult", "run_campaign", "load"]
+_WHERE = {"CampaignSpec": "spec", "CampaignResult": "run", "run_campaign": "run", "load": "store"}
+
+
+def __getattr__(name: str):
+    """The API on first use (PEP 562): ``marsis --help`` and ``marsis launch`` import this
+    package's CLI, which must not load numpy and the campaign's stack."""
+    if name in _WHERE:
+        import importlib
+        return getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

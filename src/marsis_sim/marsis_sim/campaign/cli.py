@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..params import ParameterError
+from ..errors import ParameterError
 
 
 def default_out(spec) -> Path:

@@ -11,8 +11,7 @@ import time
 import sys
 from pathlib import Path
 
-import yaml
-
+from .. import yamlio
 from ..nodes import NODE_STOP_SIGNALS
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
@@ -46,11 +45,116 @@ def _start(cmd: list[str], log_name: str, launch_dir: Path, logs: dict, env: dic
                             preexec_fn=_die_with_launcher(os.getpid(), hold_signals))
 
 
+class ForkServer:
+    """The launcher's side of :mod:`.forkserver`: started once per run with the run's
+    environment; :meth:`start` forks a node from it and returns a :class:`ForkedProcess`."""
+
+    SCRIPT = Path(__file__).with_name("forkserver.py")
+
+    def __init__(self, launch_dir: Path, env: dict):
+        import queue
+        import threading
+        self._log = open(launch_dir / "forkserver.log", "wb")
+        self.p = subprocess.Popen([sys.executable, "-P", str(self.SCRIPT)], env=env, stdin=subprocess.PIPE,
+                                  stdout=subprocess.PIPE, stderr=self._log, start_new_session=True,
+                                  preexec_fn=_die_with_launcher(os.getpid()))
+        self.codes: dict[int, int] = {}
+        self.gone = False                         # the server's output ended
+        self.cond = threading.Condition()
+        self.replies: queue.Queue = queue.Queue()
+        threading.Thread(target=self._read, name="forkserver-reader", daemon=True).start()
+
+    def _read(self) -> None:
+        import json
+        for line in self.p.stdout:
+            msg = json.loads(line)
+            if "exit" in msg:
+                with self.cond:
+                    self.codes[msg["exit"]] = msg["code"]
+                    self.cond.notify_all()
+            else:
+                self.replies.put(msg)
+        with self.cond:
+            self.gone = True
+            self.cond.notify_all()
+        self.replies.put({"error": "the node fork server ended (see launch/forkserver.log)"})
+
+    def start(self, cmd: list[str], log: Path, hold_signals: bool) -> "ForkedProcess":
+        """Fork ``cmd`` (``[python, -m, module, *args]``) with its output in ``log``."""
+        import json
+        import queue
+        try:
+            self.p.stdin.write((json.dumps({"module": cmd[2], "args": cmd[3:], "log": str(log),
+                                            "hold": hold_signals, "title": " ".join(cmd)}) + "\n").encode())
+            self.p.stdin.flush()
+            reply = self.replies.get(timeout=60.0)
+        except (OSError, queue.Empty):
+            reply = {"error": "the node fork server does not answer (see launch/forkserver.log)"}
+        if "pid" not in reply:
+            raise RuntimeError(f"cannot start {cmd[2]}: {reply['error']}")
+        return ForkedProcess(self, reply["pid"], cmd)
+
+    def close(self) -> None:
+        """End the server (its nodes have ended: a live one gets its parent-death SIGINT)."""
+        try:
+            self.p.stdin.close()
+        except OSError:
+            pass
+        try:
+            self.p.wait(timeout=5.0)
+        except subprocess.TimeoutExpired:
+            self.p.kill()
+            self.p.wait()
+        self._log.close()
+
+
+class ForkedProcess:
+    """A node forked by the :class:`ForkServer`, with the part of ``subprocess.Popen``'s
+    interface the launcher uses (``pid``, ``args``, ``poll``, ``wait``, ``returncode``)."""
+
+    def __init__(self, server: ForkServer, pid: int, args: list[str]):
+        self.server, self.pid, self.args = server, pid, args
+
+    @property
+    def returncode(self) -> int | None:
+        s = self.server
+        with s.cond:
+            if self.pid in s.codes:
+                return s.codes[self.pid]
+            if s.gone and not _exists(self.pid):    # ended after the server: its status is lost
+                s.codes[self.pid] = 1
+                return 1
+        return None
+
+    def poll(self) -> int | None:
+        return self.returncode
+
+    def wait(self, timeout: float | None = None) -> int:
+        t_end = None if timeout is None else time.monotonic() + timeout
+        s = self.server
+        with s.cond:
+            while self.returncode is None:
+                left = None if t_end is None else t_end - time.monotonic()
+                if left is not None and left <= 0:
+                    raise subprocess.TimeoutExpired(self.args, timeout)
+                s.cond.wait(0.05 if left is None else min(left, 0.05))
+        return self.returncode
+
+
+def _exists(pid: int) -> bool:
+    """Whether ``pid`` runs (a zombie no longer does: its new parent may never reap it)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat[stat.rfind(")") + 2:][:1] not in ("Z", "X")
+
+
 def _start_container(entries: list[dict], launch_dir: Path, logs: dict, env: dict) -> subprocess.Popen:
     """``nodes.container`` with these nodes; its output in ``sim.log``, which each node's
     ``<node>.log`` links to (readers of ``plant.log`` find the plant's lines there)."""
     spec = launch_dir / "sim.container.yaml"
-    spec.write_text(yaml.safe_dump({"nodes": entries}, sort_keys=False))
+    spec.write_text(yamlio.dump({"nodes": entries}, sort_keys=False))
     for e in entries:
         (launch_dir / f"{e['name']}.log").symlink_to("sim.log")
     return _start([sys.executable, "-m", "marsis_sim.nodes.container", str(spec)], "sim", launch_dir, logs, env,

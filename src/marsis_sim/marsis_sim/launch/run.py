@@ -10,16 +10,15 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
-
+from .. import yamlio
 from ..bag import run_record
 from ..nodes import NODE_CLASSES
 from ..params import ParameterError, deep_update
 from .domain import acquire_domain_id
-from .processes import (_Interrupted, _exit_words, _last_error, _raise_interrupted, _set_stop_handlers,
-                        _start, _start_container, _stop, _stop_all)
+from .processes import (ForkServer, _Interrupted, _exit_words, _last_error, _raise_interrupted,
+                        _set_stop_handlers, _start, _start_container, _stop, _stop_all)
 from .progress import Progress
-from .scenario import NodeSpec, Scenario, check_run_name, default_command
+from .scenario import MODULES, NodeSpec, Scenario, check_run_name, default_command
 
 # the scene before the flight software, whose command publisher opens the loop: it then sees
 # the run from its first steps (it is never waited for)
@@ -92,7 +91,8 @@ def _node_parameters(sc: Scenario, nodes: dict, bag_dir: Path, required: list[st
         node_run["scene"] = scene_parameters(sc)
         from ..visual.scene import SceneParams
         node_run["plant"]["loop"]["sample_every_steps"] = SceneParams.from_dict(sc.merged["scene"]).every_steps(sc.step_s)
-        # the scene's start-up (its imports, the vehicle's modes) before step 0, never beside the run
+        # step 0 once the scene's reader is there (its frames then begin at step 0; it
+        # builds its vehicle after, while the first samples wait in its reader's queue)
         node_run["plant"]["loop"]["wait_for_sample_reader"] = True
     node_run["recorder"]["run_plan_json"] = json.dumps(run_plan(sc))
     return node_run, run_params
@@ -130,7 +130,7 @@ def write_plant_parameters(sc: Scenario, launch_dir: Path) -> Path:
     bag, so that the vehicle of a recorded run can be rebuilt (``marsis animate``)."""
     f = launch_dir / PLANT_PARAMS_FILE
     f.write_text("# the plant's parameters of this run (its files, overrides and the launcher's)\n" +
-                 yaml.safe_dump(plant_parameters(sc), sort_keys=False))
+                 yamlio.dump(plant_parameters(sc), sort_keys=False))
     return f
 
 
@@ -177,8 +177,12 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     t0 = time.monotonic()
     code, message, end = 0, "", "completed"
     previous = _set_stop_handlers(_raise_interrupted)
-    progress = None
+    progress = server = None
+    forked = [n for n in order if n not in composed and n in MODULES and nodes[n].command == default_command(n)] \
+        if sc.node_start == "fork" else []
     try:
+        if forked:
+            server = ForkServer(launch_dir, env)
         container = []
         for name in order:
             spec = nodes[name]
@@ -187,10 +191,12 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             params = {name: {"ros__parameters": node_p}}
             params.update(run_params)
             pf = launch_dir / f"{name}.run.yaml"
-            pf.write_text(yaml.safe_dump(params, sort_keys=False))
+            pf.write_text(yamlio.dump(params, sort_keys=False))
             if name not in composed:
                 ours = name in NODE_CLASSES and spec.command == default_command(name)   # holds stop signals
-                procs[name] = _start(spec.command + _ros_args(spec, pf), name, launch_dir, logs, env, ours)
+                cmd = spec.command + _ros_args(spec, pf)
+                procs[name] = server.start(cmd, launch_dir / f"{name}.log", ours) if name in forked else \
+                    _start(cmd, name, launch_dir, logs, env, ours)
                 say(f"started {name} (pid {procs[name].pid})")
                 continue
             container.append({"name": name, "ros_args": _ros_args(spec, pf)})
@@ -217,6 +223,8 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             except OSError:
                 pass                          # (a full disk: the recorder says so itself)
             _stop_run(procs, code)
+            if server is not None:
+                server.close()
             for fh in logs.values():
                 fh.close()
             lock.close()
@@ -235,7 +243,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
 def _supervise(sc: Scenario, procs: dict, launch_dir: Path, progress: Progress, who, composed, t0: float):
     """Wait for the plant to finish, a node to die or the wall timeout: (code, message, end)."""
     while True:
-        time.sleep(0.05)
+        time.sleep(0.02)             # the plant's exit is seen within 20 ms
         progress.poll()
         rc = procs["plant"].poll()
         if rc is not None:

@@ -43,9 +43,14 @@ SCENARIO_SCHEMA = {
                   "simulation time", "`timing.yaml`'s"),
     "layout": ("`processes`: every node its own process; `composed`: the simulator's nodes in one "
                "process, the flight software and user nodes in their own", "`processes`"),
+    "node_start": ("how the shipped nodes' processes start: `fork`, from one process that has imported "
+                   "their common libraries once (a run starts sooner: on two cores each interpreter's "
+                   "imports were most of the start); `exec`, each its own interpreter "
+                   "(`python -m <module>`)", "`fork`"),
 }
 SCENARIO_KEYS = tuple(SCENARIO_SCHEMA)
 LAYOUTS = ("processes", "composed")
+NODE_STARTS = ("fork", "exec")
 NODE_KEYS = ("params", "overrides", "command")
 #: a run name names a directory: no separators, no parent, no control characters
 _PLAIN_NAME = re.compile(r"[^/\\\x00-\x1f\x7f]+")
@@ -88,6 +93,7 @@ class Scenario:
     faults: dict | None = None                 # the fault injection (sil/faults.py)
     epoch_utc: str | None = None               # None: the parameter files' (timing.yaml)
     layout: str = "processes"                  # or composed: the simulator's nodes in one process
+    node_start: str = "fork"                   # or exec: each shipped node its own interpreter
     merged: dict = field(default_factory=dict)  # node -> the parameters it gets (checked)
 
     @classmethod
@@ -150,11 +156,14 @@ class Scenario:
         layout = d.get("layout", "processes")
         if layout not in LAYOUTS:
             raise ParameterError(f"{path}: 'layout' = {layout!r}: allowed {', '.join(LAYOUTS)}")
+        start = d.get("node_start", "fork")
+        if start not in NODE_STARTS:
+            raise ParameterError(f"{path}: 'node_start' = {start!r}: allowed {', '.join(NODE_STARTS)}")
         return cls(require(d, "name", kind=str), duration,
                    step, mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
                    None if dom is None else int(require(d, "domain_id", *DOMAIN_IDS, kind=int)), req,
-                   faults or None, epoch, layout, merged)
+                   faults or None, epoch, layout, start, merged)
 
     def epoch_ns(self) -> int:
         """The mission epoch the plant stamps its steps from [ns since 1970]."""

@@ -34,6 +34,10 @@ from ..bag.writer import BagWriter, NoRoomForBag, qos_dict
 from ..params import require
 from .common import LATCHED_QOS, ROS_NODE_TOPICS, message_class, node_params, exit_now, run
 
+#: at shutdown, once no other process has a writer on a recorded topic: this long without a
+#: message (at least one whole wait of the executor) ends the drain
+AFTER_WRITERS_QUIET_S = 0.02
+
 _NAMES = {
     "history": {HistoryPolicy.KEEP_LAST: "keep_last", HistoryPolicy.KEEP_ALL: "keep_all"},
     "reliability": {ReliabilityPolicy.RELIABLE: "reliable", ReliabilityPolicy.BEST_EFFORT: "best_effort"},
@@ -203,17 +207,24 @@ class RecorderNode(Node):
         """Drain, then close the bag: take what is in flight while a node of another process
         still publishes on a recorded topic (every node gets its stop at once at a run's end;
         at most ``drain_writers_s``; ``local_nodes``: the names of this process's nodes, None
-        when the others are not stopping), then until ``drain_quiet_s`` passes with nothing
-        new (at most 5 s in all)."""
+        when the others are not stopping), then until nothing new came for ``drain_quiet_s``,
+        or, once the graph shows every such writer gone (all it sent is then in this process's
+        queues), for :data:`AFTER_WRITERS_QUIET_S` (at most 5 s in all)."""
         t0 = time.monotonic()
+        gone_at = None
         while True:
             executor.spin_once(timeout_sec=0.02)
             now = time.monotonic()
             if now - t0 > 5.0:
                 break
-            if local_nodes is not None and now - t0 < self.drain_writers_s and self.remote_writers(local_nodes):
-                continue
-            if now - self.last_rx >= self.drain_quiet_s:
+            if local_nodes is not None and gone_at is None:
+                if now - t0 < self.drain_writers_s and self.remote_writers(local_nodes):
+                    continue
+                gone_at = now if now - t0 < self.drain_writers_s else None
+            if gone_at is not None:
+                if now - max(self.last_rx, gone_at) >= min(self.drain_quiet_s, AFTER_WRITERS_QUIET_S):
+                    break
+            elif now - self.last_rx >= self.drain_quiet_s:
                 break
         if self.bag.closed:            # closed already: the disk filled
             return

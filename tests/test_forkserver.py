@@ -1,0 +1,152 @@
+"""The node fork server (launch.forkserver): a forked node is the process ``subprocess.Popen``
+would have made (own pid, session and process group, its log, its command line in ``ps``,
+its exit status, the stop signals held for a simulator node, SIGINT when its parent dies),
+it carries nothing of the simulator into the flight software's process, and a run started
+by forks records the same bag as one started by fresh interpreters."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+import yaml
+
+from conftest import CONFIG, SCENARIOS
+
+
+def _server(tmp_path, modules: dict[str, str]):
+    """A fork server whose children can import the test's ``modules`` (name -> source)."""
+    from marsis_sim.launch.processes import ForkServer
+    lib = tmp_path / "lib"
+    lib.mkdir(exist_ok=True)
+    for name, src in modules.items():
+        (lib / f"{name}.py").write_text(textwrap.dedent(src))
+    env = dict(os.environ, PYTHONPATH=f"{lib}:{os.environ.get('PYTHONPATH', '')}", PYTHONUNBUFFERED="1")
+    return ForkServer(tmp_path, env)
+
+
+def _wait_for(path, text, timeout_s=20.0):
+    t_end = time.monotonic() + timeout_s
+    while time.monotonic() < t_end:
+        if path.exists() and text in path.read_text():
+            return path.read_text()
+        time.sleep(0.02)
+    raise AssertionError(f"{text!r} not in {path}: {path.read_text() if path.exists() else '(no file)'}")
+
+
+def test_a_forked_node_is_a_process_of_its_own_with_its_status(tmp_path):
+    s = _server(tmp_path, {
+        "probe": """
+            import os, signal, sys, time
+            blocked = signal.pthread_sigmask(signal.SIG_BLOCK, [])
+            print("ARGS", sys.argv[1:], "SID", os.getsid(0), "PGID", os.getpgid(0), "PPID", os.getppid(),
+                  "HELD", signal.SIGINT in blocked and signal.SIGTERM in blocked, flush=True)
+            print("SIM", sorted(m for m in sys.modules if m.split(".")[0] in ("marsis_sim", "marsis_adcs")), flush=True)
+            sys.exit(int(sys.argv[1]))
+        """,
+        "sleeper": """
+            import time
+            print("up", flush=True)
+            time.sleep(60)
+        """})
+    try:
+        log = tmp_path / "probe.log"
+        p = s.start([sys.executable, "-m", "probe", "3", "--ros-args", "-r", "__node:=probe"], log, hold_signals=True)
+        assert p.wait(timeout=20) == 3 and p.poll() == 3 and p.returncode == 3
+        out = log.read_text()
+        assert f"ARGS ['3', '--ros-args', '-r', '__node:=probe'] SID {p.pid} PGID {p.pid} PPID {s.p.pid} HELD True" in out
+        assert "SIM []" in out                 # the server imports nothing of the simulator
+        q = s.start([sys.executable, "-m", "probe", "0"], tmp_path / "q.log", hold_signals=False)
+        assert q.wait(timeout=20) == 0 and "HELD False" in (tmp_path / "q.log").read_text()
+        r = s.start([sys.executable, "-m", "sleeper", "--marker", str(tmp_path)], tmp_path / "r.log", False)
+        _wait_for(tmp_path / "r.log", "up")
+        cmdline = open(f"/proc/{r.pid}/cmdline").read()
+        assert cmdline.startswith(f"{sys.executable} -m sleeper --marker {tmp_path}"), cmdline
+        assert r.poll() is None
+        with pytest.raises(subprocess.TimeoutExpired):
+            r.wait(timeout=0.1)
+        os.killpg(r.pid, signal.SIGKILL)       # its own group, as the launcher stops it
+        assert r.wait(timeout=10) == -signal.SIGKILL
+    finally:
+        s.close()
+    assert s.p.returncode == 0
+
+
+def test_a_node_gets_sigint_when_the_server_dies_and_a_bad_module_is_its_own_failure(tmp_path):
+    s = _server(tmp_path, {
+        "stopper": """
+            import signal, sys, time
+            def stop(signum, _frame):
+                print("stopped by", signal.Signals(signum).name, flush=True)
+                sys.exit(0)
+            signal.signal(signal.SIGINT, stop)
+            print("up", flush=True)
+            time.sleep(60)
+        """,
+        "broken": "raise ImportError('a planted failure')\n"})
+    try:
+        b = s.start([sys.executable, "-m", "broken"], tmp_path / "b.log", False)
+        assert b.wait(timeout=20) == 1
+        assert "ImportError: a planted failure" in (tmp_path / "b.log").read_text()
+        p = s.start([sys.executable, "-m", "stopper"], tmp_path / "p.log", False)
+        _wait_for(tmp_path / "p.log", "up")
+        s.p.kill()                             # as when the launcher is killed: the server goes first
+        _wait_for(tmp_path / "p.log", "stopped by SIGINT", timeout_s=5.0)
+        assert p.wait(timeout=5) == 1          # its status went with the server: reported as 1
+    finally:
+        s.close()
+
+
+def _two_s(tmp_path, name, **changes):
+    sc = yaml.safe_load((SCENARIOS / "paper_closed_loop_flex_2pct.yaml").read_text())
+    sc.update(name=name, duration_s=2.0, params_dir=str(CONFIG), **changes)
+    f = tmp_path / f"{name}.yaml"
+    f.write_text(yaml.safe_dump(sc))
+    return f
+
+
+def test_a_run_of_forked_nodes_records_the_bag_of_fresh_interpreters(tmp_path):
+    """The same 2 s closed loop, nodes forked and nodes exec'd: the same messages, to the
+    byte, on every topic of the loop (the log time of each is its step's time in both); the
+    scene's and /tf decode equal (their serializer leaves CDR padding bytes uninitialised,
+    which differ between any two processes)."""
+    from marsis_sim.bag.reader import decoded
+    from marsis_sim.launch import Scenario, run_scenario
+    from mcap.reader import make_reader
+    bags = {}
+    for start in ("fork", "exec"):
+        res = run_scenario(Scenario.load(_two_s(tmp_path, start, node_start=start), tmp_path / "bags"), quiet=True)
+        assert res.code == 0, res.message
+        bags[start] = res.bag_dir
+        forked = (res.bag_dir / "launch" / "forkserver.log").exists()
+        assert forked == (start == "fork")
+
+    def messages(bag):
+        out = {}
+        with open(next(bag.glob("*.mcap")), "rb") as fh:
+            for _schema, ch, m in make_reader(fh).iter_messages():
+                if ch.topic not in ("/rosout", "/parameter_events", "/marsis/recorder/status"):
+                    out.setdefault(ch.topic, []).append((m.log_time, m.data))
+        return out
+    a, b = messages(bags["fork"]), messages(bags["exec"])
+    assert sorted(a) == sorted(b)
+    for topic in ("/marsis/attitude", "/marsis/wheel_cmd", "/marsis/booms", "/marsis/wheels", "/marsis/orbit",
+                  "/marsis/disturbance", "/marsis/adcs/status", "/clock", "/marsis/state_sample"):
+        assert a[topic] == b[topic], topic
+    drawn = {k: decoded(v, topics=["/marsis/scene", "/tf"]) for k, v in bags.items()}
+    for topic in ("/marsis/scene", "/tf"):
+        assert [t for t, _ in a[topic]] == [t for t, _ in b[topic]]
+        assert repr(drawn["fork"][topic]) == repr(drawn["exec"][topic]), topic
+    assert len(a["/marsis/attitude"]) == 21 and len(a["/marsis/scene"]) == 2
+    assert [m.step for m in decoded(bags["fork"], topics=["/marsis/attitude"])["/marsis/attitude"]] == list(range(21))
+
+
+def test_node_start_is_checked(tmp_path):
+    from marsis_sim.launch import Scenario
+    from marsis_sim.params import ParameterError
+    with pytest.raises(ParameterError, match=r"'node_start' = 'spawn': allowed fork, exec"):
+        Scenario.load(_two_s(tmp_path, "bad", node_start="spawn"))
