@@ -1,7 +1,9 @@
 """What a user waits for at the command line: ``marsis --help`` and ``marsis check`` (goal:
 under 0.3 s each; neither may load the analysis stack), and a whole ``marsis launch`` of a
 2 s scenario timed as a user times it (the front door's wall time) beside the plant's own
-stepping time: the difference is the user's fixed cost (goal 1.5 s)."""
+stepping time: the difference is the user's fixed cost (goal 1.5 s). The default start (the
+nodes forked from the fork server) and ``node_start: exec`` (an interpreter each) alternate,
+side by side."""
 from __future__ import annotations
 
 import subprocess
@@ -15,6 +17,7 @@ from benchmarks import ROOT
 
 MARSIS = ROOT / ".venv" / "bin" / "marsis"
 GOAL_CLI_S, GOAL_FIXED_S = 0.3, 1.5
+RUNS = 7
 
 
 def timed(cmd: list[str], cwd: Path) -> float:
@@ -38,20 +41,29 @@ def main() -> dict:
             print(f"  {name:<14}: median {t[2]:.3f} s of 5 (min {t[0]:.3f} s; goal under {GOAL_CLI_S} s: "
                   f"{'met' if t[2] < GOAL_CLI_S else 'NOT met'})")
         sc = yaml.safe_load(scen.read_text())
-        sc.update(name="two_s", duration_s=2.0, params_dir=str(ROOT / "ros_ws/config"))
-        f = tmp / "two_s.yaml"
-        f.write_text(yaml.safe_dump(sc))
-        fixed, walls = [], []
-        for i in range(5):
-            wall = timed([MARSIS, "launch", f, "--out", tmp / f"b{i}", "--quiet"], tmp)
-            st = loop_stats(tmp / f"b{i}" / "two_s")
-            walls.append(wall)
-            fixed.append(wall - st.wall_s)
-        fixed.sort()
-        out["launch 2 s wall"], out["launch fixed cost"] = sorted(walls)[2], fixed[2]
-        print(f"  marsis launch of a 2 s scenario, as a user times it: median {sorted(walls)[2]:.2f} s of 5, "
-              f"of which stepping {sorted(walls)[2] - fixed[2]:.2f} s; the user's fixed cost median {fixed[2]:.2f} s, "
-              f"max {fixed[-1]:.2f} s (goal {GOAL_FIXED_S} s: {'met' if fixed[-1] <= GOAL_FIXED_S else 'NOT met'})")
+        fixed = {"fork": [], "exec": []}
+        walls = {"fork": [], "exec": []}
+        for start in fixed:
+            sc.update(name=f"two_s_{start}", duration_s=2.0, params_dir=str(ROOT / "ros_ws/config"),
+                      node_start=start)
+            (tmp / f"{start}.yaml").write_text(yaml.safe_dump(sc))
+        for i in range(RUNS):
+            for start in (("fork", "exec") if i % 2 == 0 else ("exec", "fork")):
+                wall = timed([MARSIS, "launch", tmp / f"{start}.yaml", "--out", tmp / f"b{i}", "--quiet"], tmp)
+                st = loop_stats(tmp / f"b{i}" / f"two_s_{start}")
+                walls[start].append(wall)
+                fixed[start].append(wall - st.wall_s)
+        for start in fixed:
+            f, w = sorted(fixed[start]), sorted(walls[start])
+            out[f"launch 2 s wall ({start})"], out[f"launch fixed cost ({start})"] = w[RUNS // 2], f[RUNS // 2]
+            out[f"launch fixed cost max ({start})"] = f[-1]
+        f, w = sorted(fixed["fork"]), sorted(walls["fork"])
+        out["launch 2 s wall"], out["launch fixed cost"] = w[RUNS // 2], f[RUNS // 2]
+        print(f"  marsis launch of a 2 s scenario, as a user times it: median {w[RUNS // 2]:.2f} s of {RUNS}, "
+              f"of which stepping {w[RUNS // 2] - f[RUNS // 2]:.2f} s; the user's fixed cost median {f[RUNS // 2]:.2f} s, "
+              f"max {f[-1]:.2f} s (goal {GOAL_FIXED_S} s: {'met' if f[-1] <= GOAL_FIXED_S else 'NOT met'}); "
+              f"with node_start: exec beside it, median {sorted(fixed['exec'])[RUNS // 2]:.2f} s, "
+              f"max {sorted(fixed['exec'])[-1]:.2f} s")
     return out
 
 

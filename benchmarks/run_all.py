@@ -53,9 +53,9 @@ def pingpong(n: int = 5000) -> float:
 
 
 def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_flex_2pct",
-         layout: str = "processes", without: tuple = ()) -> tuple[float, float, float]:
+         layout: str = "processes", without: tuple = (), cpu_s: dict | None = None) -> tuple[float, float, float]:
     """One run of ``scenario`` (less the nodes ``without``): its speed-up on real time, its
-    steps per second and its fixed cost [s]."""
+    steps per second and its fixed cost [s]; ``cpu_s`` gets each forked node's CPU time [s]."""
     from marsis_sim.bag.summary import loop_stats
     from marsis_sim.launch import Scenario, run_scenario
     sc = yaml.safe_load((ROOT / f"ros_ws/scenarios/{scenario}.yaml").read_text())
@@ -70,6 +70,8 @@ def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_fl
         if res.code:
             raise SystemExit(f"benchmark run failed: {res.message}")
         st = loop_stats(res.bag_dir)
+    if cpu_s is not None:
+        cpu_s.update(res.cpu_s)
     return st.simulated_s / st.wall_s, st.steps / st.wall_s, res.wall_s - st.wall_s
 
 

@@ -1,18 +1,23 @@
 """The scene node's cost to the loop: the paper's closed loop at 10 Hz, every node its own
 process, with and without the scene node, in interleaved pairs (a pair runs back to back, so
 that a change of the machine's load hits both alike); the goal is a speed with the scene of
-at least 95 % of the speed without it, as the median over the pairs."""
+at least 95 % of the speed without it, as the median over the pairs. Beside it, from each
+node's CPU time (the fork server's ``wait4``), what the scene costs in CPU: its own, and the
+other nodes' extra (the plant's samples, the recorder's three more messages a frame)."""
 from __future__ import annotations
 
 import statistics
 
-PAIRS = 7
+PAIRS = 9
 GOAL = 0.95
 
 
-def _rate(with_scene: bool, duration_s: float = 200.0) -> float:
+def _run(with_scene: bool, duration_s: float = 200.0) -> tuple[float, dict]:
+    """Steps per second of one run, and each node's CPU time [s]."""
     from benchmarks.run_all import loop
-    return loop(0.1, duration_s, without=() if with_scene else ("scene",))[1]
+    cpu: dict = {}
+    rate = loop(0.1, duration_s, without=() if with_scene else ("scene",), cpu_s=cpu)[1]
+    return rate, cpu
 
 
 def animation(goal_s: float = 30.0) -> dict:
@@ -38,20 +43,29 @@ def animation(goal_s: float = 30.0) -> dict:
 
 
 def main() -> dict:
-    on, off, ratios = [], [], []
+    on, off, ratios, scene_cpu, cpu_on, cpu_off = [], [], [], [], [], []
     for i in range(PAIRS):
         first_on = i % 2 == 0                  # alternate which runs first
-        a = _rate(first_on)
-        b = _rate(not first_on)
-        r_on, r_off = (a, b) if first_on else (b, a)
+        a = _run(first_on)
+        b = _run(not first_on)
+        (r_on, c_on), (r_off, c_off) = (a, b) if first_on else (b, a)
         on.append(r_on)
         off.append(r_off)
         ratios.append(r_on / r_off)
+        scene_cpu.append(c_on.get("scene", float("nan")))
+        cpu_on.append(sum(v for k, v in c_on.items() if k != "scene"))
+        cpu_off.append(sum(c_off.values()))
     med = statistics.median(ratios)
+    extra = statistics.median(a - b for a, b in zip(cpu_on, cpu_off))
+    share = statistics.median(s / (s + c) for s, c in zip(scene_cpu, cpu_on))
     print(f"  scene node on / off, {PAIRS} interleaved pairs (10 Hz, 200 s, processes): median speed ratio "
           f"{med:.3f} (pairs {min(ratios):.2f}-{max(ratios):.2f}; {statistics.median(on):.0f} vs "
           f"{statistics.median(off):.0f} steps/s); goal >= {GOAL}: {'met' if med >= GOAL else 'NOT met'}")
+    print(f"  its CPU, median of the runs: the scene {statistics.median(scene_cpu):.2f} s ({100 * share:.1f} % of the "
+          f"run's), the other nodes {extra:+.2f} s (of {statistics.median(cpu_off):.2f} s without it)")
     return {"pairs": PAIRS, "steps_s_on": on, "steps_s_off": off, "ratios": ratios, "median_ratio": med,
+            "scene_cpu_s": scene_cpu, "others_cpu_on_s": cpu_on, "cpu_off_s": cpu_off,
+            "scene_cpu_share": share, "others_extra_cpu_s": extra,
             "goal": GOAL, "met": med >= GOAL, "animation": animation()}
 
 

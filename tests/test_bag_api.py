@@ -287,3 +287,28 @@ def test_the_start_of_a_sim_time_bag_is_its_first_clock_tick_when_the_recorder_l
     assert _start_ns(lagged, e + 2_000_000_000) == e + 1_030_000_000   # a clock after that: not it
     assert _start_ns([[e + 5, e + 6], [e + 7]], e) == e + 5     # no unset times: the earliest log time
     assert _start_ns([[0, 3], [5]], 1) == 0                     # wall-time-less test bags: as before
+
+
+def test_metadata_yaml_by_libyaml_is_the_text_of_pyyamls_own_emitter(tmp_path):
+    """The bag's metadata.yaml and each channel's offered QoS are written with libyaml's
+    emitter (ten times faster): the same text as PyYAML's pure-Python one, and read back to
+    the same values; a number people write as 1e9 stays a number."""
+    import yaml
+    from marsis_sim import yamlio
+    from marsis_sim.bag.writer import BagWriter, qos_dict
+    assert yamlio.Dumper is yaml.CSafeDumper and issubclass(yamlio.Loader, yaml.CSafeLoader)
+    w = BagWriter(tmp_path / "b", run={"name": "x", "planned_duration_s": 1e9})
+    q = [qos_dict("keep_last", 10, "reliable", "volatile", "automatic", None, 5_000_000_000, None)]
+    w.add_topic("/marsis/attitude", "marsis_msgs/msg/AttitudeState", q)
+    w.add_topic("/clock", "rosgraph_msgs/msg/Clock", [])
+    w.write("/clock", b"\x00\x01\x00\x00" + bytes(8), 1_119_225_600_000_000_000)
+    w.close()
+    text = (tmp_path / "b" / "metadata.yaml").read_text()
+    meta = yaml.safe_load(text)
+    assert text == yaml.safe_dump(meta, sort_keys=False)                    # PyYAML's own emitter
+    assert yamlio.load(text) == meta
+    topics = {t["topic_metadata"]["name"]: t for t in meta["rosbag2_bagfile_information"]["topics_with_message_count"]}
+    assert topics["/marsis/attitude"]["topic_metadata"]["offered_qos_profiles"] == q
+    assert topics["/marsis/attitude"]["topic_metadata"]["offered_qos_profiles"][0]["lifespan"] == {"sec": 5, "nsec": 0}
+    assert topics["/clock"]["topic_metadata"]["offered_qos_profiles"] == [] and topics["/clock"]["message_count"] == 1
+    assert yamlio.load("a: 1e9\nb: 2.5E-3\n") == {"a": 1e9, "b": 2.5e-3}

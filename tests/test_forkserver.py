@@ -26,7 +26,12 @@ def _server(tmp_path, modules: dict[str, str]):
     for name, src in modules.items():
         (lib / f"{name}.py").write_text(textwrap.dedent(src))
     env = dict(os.environ, PYTHONPATH=f"{lib}:{os.environ.get('PYTHONPATH', '')}", PYTHONUNBUFFERED="1")
-    return ForkServer(tmp_path, env)
+    return ForkServer(env)
+
+
+def _env(tmp_path, **more):
+    return dict(os.environ, PYTHONPATH=f"{tmp_path / 'lib'}:{os.environ.get('PYTHONPATH', '')}", PYTHONUNBUFFERED="1",
+                **more)
 
 
 def _wait_for(path, text, timeout_s=20.0):
@@ -46,6 +51,7 @@ def test_a_forked_node_is_a_process_of_its_own_with_its_status(tmp_path):
             print("ARGS", sys.argv[1:], "SID", os.getsid(0), "PGID", os.getpgid(0), "PPID", os.getppid(),
                   "HELD", signal.SIGINT in blocked and signal.SIGTERM in blocked, flush=True)
             print("SIM", sorted(m for m in sys.modules if m.split(".")[0] in ("marsis_sim", "marsis_adcs")), flush=True)
+            print("ENV", os.environ.get("MARSIS_PROBE"), flush=True)
             sys.exit(int(sys.argv[1]))
         """,
         "sleeper": """
@@ -55,14 +61,16 @@ def test_a_forked_node_is_a_process_of_its_own_with_its_status(tmp_path):
         """})
     try:
         log = tmp_path / "probe.log"
-        p = s.start([sys.executable, "-m", "probe", "3", "--ros-args", "-r", "__node:=probe"], log, hold_signals=True)
+        p = s.start([sys.executable, "-m", "probe", "3", "--ros-args", "-r", "__node:=probe"], log, hold_signals=True,
+                    env=_env(tmp_path, MARSIS_PROBE="x7"))
         assert p.wait(timeout=20) == 3 and p.poll() == 3 and p.returncode == 3
         out = log.read_text()
         assert f"ARGS ['3', '--ros-args', '-r', '__node:=probe'] SID {p.pid} PGID {p.pid} PPID {s.p.pid} HELD True" in out
         assert "SIM []" in out                 # the server imports nothing of the simulator
-        q = s.start([sys.executable, "-m", "probe", "0"], tmp_path / "q.log", hold_signals=False)
+        assert "ENV x7" in out                 # the request's environment (the run's domain id), not the server's
+        q = s.start([sys.executable, "-m", "probe", "0"], tmp_path / "q.log", hold_signals=False, env=_env(tmp_path))
         assert q.wait(timeout=20) == 0 and "HELD False" in (tmp_path / "q.log").read_text()
-        r = s.start([sys.executable, "-m", "sleeper", "--marker", str(tmp_path)], tmp_path / "r.log", False)
+        r = s.start([sys.executable, "-m", "sleeper", "--marker", str(tmp_path)], tmp_path / "r.log", False, _env(tmp_path))
         _wait_for(tmp_path / "r.log", "up")
         cmdline = open(f"/proc/{r.pid}/cmdline").read()
         assert cmdline.startswith(f"{sys.executable} -m sleeper --marker {tmp_path}"), cmdline
@@ -89,16 +97,29 @@ def test_a_node_gets_sigint_when_the_server_dies_and_a_bad_module_is_its_own_fai
         """,
         "broken": "raise ImportError('a planted failure')\n"})
     try:
-        b = s.start([sys.executable, "-m", "broken"], tmp_path / "b.log", False)
+        b = s.start([sys.executable, "-m", "broken"], tmp_path / "b.log", False, _env(tmp_path))
         assert b.wait(timeout=20) == 1
         assert "ImportError: a planted failure" in (tmp_path / "b.log").read_text()
-        p = s.start([sys.executable, "-m", "stopper"], tmp_path / "p.log", False)
+        p = s.start([sys.executable, "-m", "stopper"], tmp_path / "p.log", False, _env(tmp_path))
         _wait_for(tmp_path / "p.log", "up")
         s.p.kill()                             # as when the launcher is killed: the server goes first
         _wait_for(tmp_path / "p.log", "stopped by SIGINT", timeout_s=5.0)
         assert p.wait(timeout=5) == 1          # its status went with the server: reported as 1
     finally:
         s.close()
+
+
+def test_a_server_that_cannot_import_its_libraries_says_why(tmp_path):
+    from marsis_sim.launch.processes import ForkServer
+    lib = tmp_path / "shadow"
+    lib.mkdir()
+    (lib / "rclpy.py").write_text("raise ImportError('a planted broken rclpy')\n")
+    s = ForkServer(dict(os.environ, PYTHONPATH=f"{lib}:{os.environ.get('PYTHONPATH', '')}"))
+    with pytest.raises(RuntimeError, match=r"cannot start probe: the node fork server ended: "
+                                           r"ImportError: a planted broken rclpy"):
+        s.start([sys.executable, "-m", "probe"], tmp_path / "p.log", False, dict(os.environ))
+    s.close(tmp_path)
+    assert "a planted broken rclpy" in (tmp_path / "forkserver.log").read_text()
 
 
 def _two_s(tmp_path, name, **changes):
@@ -122,8 +143,12 @@ def test_a_run_of_forked_nodes_records_the_bag_of_fresh_interpreters(tmp_path):
         res = run_scenario(Scenario.load(_two_s(tmp_path, start, node_start=start), tmp_path / "bags"), quiet=True)
         assert res.code == 0, res.message
         bags[start] = res.bag_dir
-        forked = (res.bag_dir / "launch" / "forkserver.log").exists()
-        assert forked == (start == "fork")
+        assert not (res.bag_dir / "launch" / "forkserver.log").exists()     # the server said nothing
+        if start == "fork":      # each node's CPU time, from the server's wait4: an interpreter's start at least
+            assert sorted(res.cpu_s) == ["adcs", "disturbance", "plant", "recorder", "scene"]
+            assert all(0.02 < t < 30 for t in res.cpu_s.values()), res.cpu_s
+        else:
+            assert res.cpu_s == {}
 
     def messages(bag):
         out = {}

@@ -100,6 +100,32 @@ def test_a_cached_vehicle_steps_bit_for_bit_as_a_fresh_one(tmp_path, monkeypatch
     assert cache.key(VehicleParams.from_dict(other)) != cache.key(VehicleParams.from_dict(p))
 
 
+def test_the_scene_draws_the_cached_plants_vehicle_and_builds_its_own_on_a_miss(tmp_path, monkeypatch):
+    """The scene's vehicle (visual.scene.SceneModel) is the plant's cached one (the same
+    arrays: its start solves no modes), read from disk in another process; without a cache
+    entry it builds one equal to it, to the bit."""
+    import numpy as np
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.physics.vehicle import cache
+    from marsis_sim.visual.scene import SceneModel
+    monkeypatch.setattr(cache, "cache_dir", lambda: tmp_path / "cache")
+    monkeypatch.setenv("MARSIS_CACHE", "1")
+    monkeypatch.setattr(cache, "_memory", type(cache._memory)())
+    p = plant_params()
+    missed = SceneModel(p)                               # nothing cached yet: built
+    assert not list((tmp_path / "cache").glob("*.pkl"))
+    plant = PlantModel(p)
+    plant.prepare(0.1)
+    assert SceneModel(p).vehicle is plant.sc.vehicle     # this process's memory
+    cache._memory.clear()
+    from_disk = SceneModel(p).vehicle                    # as the scene's process reads it
+    assert from_disk is not plant.sc.vehicle
+    for v in (from_disk, missed.vehicle):
+        np.testing.assert_array_equal(v.omega_rad_s, plant.sc.vehicle.omega_rad_s)
+    eta = np.linspace(-1e-3, 1e-3, missed.n_modes)
+    np.testing.assert_array_equal(SceneModel(p)._D @ eta, missed._D @ eta)
+
+
 def test_the_plant_starts_at_t_start_and_its_defaults_are_the_shipped_values():
     """``plant.t_start_s`` sets the time of step 0 (and so the orbit's phase); a key left out
     takes the default the shipped ``plant.yaml`` states (gravity gradient on, one sub-step,

@@ -19,6 +19,7 @@ import argparse
 import json
 import os
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -236,7 +237,11 @@ def benchmarks() -> None:
           f"- Playback at rate 1: timing error median {g['playback_median_ms']:.2f} ms, p99 {g['playback_p99_ms']:.2f} ms, "
           f"max {g['playback_max_ms']:.2f} ms (bound: p99 under 5 ms).",
           f"- `marsis sil` {s['sil_s']:.2f} s beside a plain launch {s['plain_s']:.2f} s: {s['ratio']:.2f} times (goal 1.2).",
-          "- " + ", ".join(f"{k} {v:.2f} s" if isinstance(v, float) else f"{k} {v}" for k, v in cl.items()) + ".",
+          f"- `marsis --help` {cl['marsis --help']:.2f} s, `marsis check` {cl['marsis check']:.2f} s (medians; goal "
+          f"under 0.3 s). A whole `marsis launch` of a 2 s scenario, as a user times it: {cl['launch 2 s wall']:.2f} s, "
+          f"a fixed cost (less the stepping) of median **{cl['launch fixed cost']:.2f} s**, max "
+          f"{cl['launch fixed cost max (fork)']:.2f} s (goal 1.5 s); with `node_start: exec` (an interpreter per node) "
+          f"beside it: median {cl['launch fixed cost (exec)']:.2f} s, max {cl['launch fixed cost max (exec)']:.2f} s.",
           f"- `marsis report` from scratch: {b['report_s']:.1f} s.", ""]
     sc = b.get("scene")
     if sc:
@@ -244,11 +249,15 @@ def benchmarks() -> None:
         again = sc.get("measured")
         L += ["## The scene and animations", "",
               *([f"(Measured by `python -m benchmarks.scene` on {again['date']} at commit `{again['commit'][:12]}`, "
-                 f"after the run above, once the scene's start-up no longer overlapped the loop.)", ""] if again else []),
+                 f"after the run above.)", ""] if again else []),
               f"- The loop with the scene node against without it (the paper's closed loop, 10 Hz, 200 s, "
               f"{sc['pairs']} interleaved pairs): median speed ratio **{sc['median_ratio']:.3f}** (pairs "
               f"{min(sc['ratios']):.2f} to {max(sc['ratios']):.2f}; goal {sc['goal']}: "
               f"{'met' if sc['met'] else 'NOT met'}).",
+              *([f"- What it costs in CPU (each node's, median of the runs): the scene node {statistics.median(sc['scene_cpu_s']):.2f} s, "
+                 f"{100 * sc['scene_cpu_share']:.1f} % of a run's; the other nodes {sc['others_extra_cpu_s']:+.2f} s "
+                 f"(the plant's samples, the recorder's three messages more a frame) of "
+                 f"{statistics.median(sc['cpu_off_s']):.2f} s without it."] if "scene_cpu_s" in sc else []),
               f"- `marsis animate` of the paper's closed loop (100 s at 10x, 101 frames): {a['animate_100s_s']:.1f} s "
               f"(goal under {a['goal_s']:g} s).", ""]
     cp = b["campaigns"]

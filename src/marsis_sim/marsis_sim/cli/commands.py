@@ -3,12 +3,19 @@ from __future__ import annotations
 
 
 def cmd_launch(a) -> int:
+    from ..launch.processes import ForkServer
+    server = ForkServer()         # first: it imports the nodes' libraries beside the checks below
+    try:
+        from ..launch import Scenario
+        sc = Scenario.load(scenario_file(a.scenario), a.out)
+        if a.layout:
+            sc.layout = a.layout
+    except BaseException:
+        server.discard()
+        raise
     from ..bag.summary import summarize
-    from ..launch import Scenario, run_scenario
-    sc = Scenario.load(scenario_file(a.scenario), a.out)
-    if a.layout:
-        sc.layout = a.layout
-    res = run_scenario(sc, a.domain_id, show_progress=not a.quiet)
+    from ..launch import run_scenario
+    res = run_scenario(sc, a.domain_id, show_progress=not a.quiet, fork_server=server)
     if res.code == 0 and "recorder" not in sc.nodes:
         print(f"run complete; no recorder in this scenario, so no bag to summarise "
               f"(node logs in {res.bag_dir / 'launch'})")

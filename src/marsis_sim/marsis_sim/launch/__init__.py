@@ -10,7 +10,9 @@ lock-step waits for; by default ``command`` when an ``adcs`` or ``controller`` n
   machine (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``);
 * starts the recorder first, then the plant, then the other nodes, with standard ROS
   arguments (``--ros-args --params-file ...``) and their output in ``<bag>/launch/<node>.log``
-  (:mod:`.processes`);
+  (:mod:`.processes`), each shipped node forked from the node fork server
+  (:mod:`.forkserver`: one process that imported numpy, rclpy and the interfaces once; its own
+  process all the same; ``node_start: exec`` runs ``python -m <module>`` instead);
 * with ``layout: composed`` (or ``marsis launch --layout composed``) runs the simulator's own
   nodes (recorder, plant, faults, disturbance) in one process, ``nodes.container``, with the
   same arguments each (log ``sim.log``; ``<node>.log`` links to it), while the flight software
@@ -23,13 +25,20 @@ lock-step waits for; by default ``command`` when an ``adcs`` or ``controller`` n
 * if any node dies first, stops the run, names the node and its exit status, keeps the bag
   and returns non-zero.
 """
-from .domain import DOMAIN_IDS, DomainLock, acquire_domain_id
-from .processes import _die_with_launcher
-from .run import PLANT_COMMAND, START_ORDER, TRUTH_ATTITUDE, RunResult, run_scenario, unique_dir
-from .scenario import (LAYOUTS, MODULES, NODE_KEYS, SCENARIO_KEYS, SCENARIO_SCHEMA, NodeSpec, Scenario,
-                       check_run_name, default_command)
+_WHERE = {"DOMAIN_IDS": "domain", "DomainLock": "domain", "acquire_domain_id": "domain",
+          "_die_with_launcher": "processes", "ForkServer": "processes",
+          "PLANT_COMMAND": "run", "START_ORDER": "run", "TRUTH_ATTITUDE": "run", "RunResult": "run",
+          "run_scenario": "run", "unique_dir": "run",
+          "LAYOUTS": "scenario", "MODULES": "scenario", "NODE_KEYS": "scenario", "SCENARIO_KEYS": "scenario",
+          "SCENARIO_SCHEMA": "scenario", "NodeSpec": "scenario", "Scenario": "scenario",
+          "check_run_name": "scenario", "default_command": "scenario"}
+__all__ = list(_WHERE)
 
-__all__ = ["DOMAIN_IDS", "DomainLock", "acquire_domain_id", "_die_with_launcher", "PLANT_COMMAND",
-           "START_ORDER", "TRUTH_ATTITUDE", "RunResult", "run_scenario", "unique_dir", "LAYOUTS", "MODULES",
-           "NODE_KEYS", "SCENARIO_KEYS", "SCENARIO_SCHEMA", "NodeSpec", "Scenario", "check_run_name",
-           "default_command"]
+
+def __getattr__(name: str):
+    """The names on first use (PEP 562): ``marsis launch`` starts the node fork server
+    (:mod:`.processes`) before it loads numpy and checks the scenario."""
+    if name in _WHERE:
+        import importlib
+        return getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,6 +1,5 @@
 """The node fork server: one process that imports, once, the libraries every shipped node
-starts with (numpy, SciPy's linear algebra, rclpy, the message packages and their type
-supports), then forks each node's process from itself on the launcher's request.
+starts with (numpy, rclpy, the message packages and their type supports), then forks each node's process from itself on the launcher's request.
 
 On two cores, five interpreters importing the same 0.2-0.4 s of libraries side by side were
 most of a run's start; a forked node starts with them in memory. Each node is still a
@@ -11,10 +10,11 @@ It imports nothing of the simulator or of the flight software (whose process is 
 from it too): the flight software meets the simulator only through topics.
 
 Run as a script with ``python -P <this file>`` (not ``-m``, which would import the package
-first; ``-P`` keeps this directory off ``sys.path``). Protocol (JSON lines): the launcher writes ``{"module", "args", "log", "hold", "title"}`` on
+first; ``-P`` keeps this directory off ``sys.path``). Protocol (JSON lines): the launcher writes ``{"module", "args", "log", "env", "hold", "title"}`` on
 the server's stdin and reads ``{"pid"}`` (or ``{"error"}``) on its stdout, and, as the
-children end, ``{"exit": pid, "code": c}`` (``c`` as :attr:`subprocess.Popen.returncode`:
-negative for a signal). EOF on stdin, or the launcher's death (its parent-death signal),
+children end, ``{"exit": pid, "code": c, "cpu_s": t}`` (``c`` as
+:attr:`subprocess.Popen.returncode`: negative for a signal; ``t`` the CPU time the node used,
+user and system [s]). EOF on stdin, or the launcher's death (its parent-death signal),
 ends the server: the nodes still running then get theirs (SIGINT, their clean stop).
 """
 from __future__ import annotations
@@ -29,8 +29,11 @@ import signal
 import sys
 import traceback
 
-#: imported once in the server: what the nodes share (no marsis_sim, no marsis_adcs)
-PRELOAD = ("numpy", "scipy.linalg", "yaml", "mcap.writer", "rclpy", "rclpy.node", "rclpy.qos",
+#: imported once in the server: what every node imports (no marsis_sim, no marsis_adcs). Not
+#: what only some import (SciPy's linear algebra, 0.2 s, for the plant's and the scene's
+#: modes; the recorder's MCAP writer): the server's imports are the start's one serial part,
+#: and those two nodes import SciPy side by side on two cores (a 2 s run 0.2 s sooner)
+PRELOAD = ("numpy", "yaml", "rclpy", "rclpy.node", "rclpy.qos",
            "rclpy.serialization", "rclpy.executors", "rclpy.experimental", "rclpy.clock",
            "builtin_interfaces.msg", "std_msgs.msg", "geometry_msgs.msg", "rosgraph_msgs.msg",
            "visualization_msgs.msg", "tf2_msgs.msg", "marsis_msgs.msg")
@@ -49,7 +52,13 @@ def preload(names=PRELOAD) -> None:
                 load = getattr(type(cls), "__import_type_support__", None)
                 if isinstance(cls, type) and load is not None:
                     load()
-    import setproctitle           # noqa: F401 (its first use in a child moves environ: cheap)
+    import setproctitle           # its first use moves environ off the memory of argv: here, once,
+    setproctitle.setproctitle(setproctitle.getproctitle())   # so that a child's title has that room
+    # rclpy's logger finds its caller with inspect.getframeinfo, which maps every module in
+    # sys.modules to its file on first use (a realpath each: 0.05-0.08 s in a node here):
+    # done once here, every child inherits the table
+    import inspect
+    inspect.getframeinfo(inspect.currentframe())
 
 
 def _child(req: dict, server_pid: int, keep_open: list[int], ready_w: int) -> None:
@@ -58,6 +67,8 @@ def _child(req: dict, server_pid: int, keep_open: list[int], ready_w: int) -> No
     simulator node), then the module run as ``__main__``. Never returns."""
     code = 1
     try:
+        os.environ.clear()                        # the run's (its domain id): the server started before it
+        os.environ.update(req["env"])
         signal.set_wakeup_fd(-1)
         for s in (*STOPS, signal.SIGCHLD, signal.SIGHUP):
             signal.signal(s, signal.SIG_DFL)
@@ -116,12 +127,13 @@ def serve() -> None:
     def reap():
         while True:
             try:
-                pid, status = os.waitpid(-1, os.WNOHANG)
+                pid, status, use = os.wait4(-1, os.WNOHANG)
             except ChildProcessError:
                 return
             if pid == 0:
                 return
-            out.write(json.dumps({"exit": pid, "code": os.waitstatus_to_exitcode(status)}) + "\n")
+            out.write(json.dumps({"exit": pid, "code": os.waitstatus_to_exitcode(status),
+                                  "cpu_s": use.ru_utime + use.ru_stime}) + "\n")
 
     def fork(req: dict) -> dict:
         ready_r, ready_w = os.pipe()

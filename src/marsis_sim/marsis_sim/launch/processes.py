@@ -45,20 +45,37 @@ def _start(cmd: list[str], log_name: str, launch_dir: Path, logs: dict, env: dic
                             preexec_fn=_die_with_launcher(os.getpid(), hold_signals))
 
 
+def node_environment(domain_id: int | None = None) -> dict:
+    """The environment of a run's nodes: this one, discovery kept on this machine, unbuffered
+    output, one BLAS thread per node unless the user says otherwise (the nodes' linear algebra
+    is tiny, and five thread pools starting at once on two cores slow the start-up), and
+    ``ROS_DOMAIN_ID`` when given."""
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"),
+               PYTHONUNBUFFERED="1",
+               _ROS_WHEELS_BOOTSTRAP_COMPLETE=os.environ.get("_ROS_WHEELS_BOOTSTRAP_COMPLETE", "1"),
+               OPENBLAS_NUM_THREADS=os.environ.get("OPENBLAS_NUM_THREADS", "1"))
+    if domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(domain_id)
+    return env
+
+
 class ForkServer:
-    """The launcher's side of :mod:`.forkserver`: started once per run with the run's
-    environment; :meth:`start` forks a node from it and returns a :class:`ForkedProcess`."""
+    """The launcher's side of :mod:`.forkserver`. It starts preloading at once (``marsis
+    launch`` starts it first, beside its own checks); :meth:`start` forks a node from it, in
+    the run's environment, and returns a :class:`ForkedProcess`."""
 
     SCRIPT = Path(__file__).with_name("forkserver.py")
 
-    def __init__(self, launch_dir: Path, env: dict):
+    def __init__(self, env: dict | None = None):
         import queue
+        import tempfile
         import threading
-        self._log = open(launch_dir / "forkserver.log", "wb")
-        self.p = subprocess.Popen([sys.executable, "-P", str(self.SCRIPT)], env=env, stdin=subprocess.PIPE,
-                                  stdout=subprocess.PIPE, stderr=self._log, start_new_session=True,
-                                  preexec_fn=_die_with_launcher(os.getpid()))
+        self._err = tempfile.TemporaryFile()       # the server's own output (a failed import, say)
+        self.p = subprocess.Popen([sys.executable, "-P", str(self.SCRIPT)], env=env or node_environment(),
+                                  stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._err,
+                                  start_new_session=True, preexec_fn=_die_with_launcher(os.getpid()))
         self.codes: dict[int, int] = {}
+        self.cpu_s: dict[int, float] = {}          # pid -> CPU time [s] of an ended node
         self.gone = False                         # the server's output ended
         self.cond = threading.Condition()
         self.replies: queue.Queue = queue.Queue()
@@ -71,31 +88,39 @@ class ForkServer:
             if "exit" in msg:
                 with self.cond:
                     self.codes[msg["exit"]] = msg["code"]
+                    self.cpu_s[msg["exit"]] = msg["cpu_s"]
                     self.cond.notify_all()
             else:
                 self.replies.put(msg)
         with self.cond:
             self.gone = True
             self.cond.notify_all()
-        self.replies.put({"error": "the node fork server ended (see launch/forkserver.log)"})
+        self.replies.put({"error": "the node fork server ended"})
 
-    def start(self, cmd: list[str], log: Path, hold_signals: bool) -> "ForkedProcess":
-        """Fork ``cmd`` (``[python, -m, module, *args]``) with its output in ``log``."""
+    def said(self) -> str:
+        """What the server itself wrote (nothing, unless it failed)."""
+        self._err.seek(0)
+        return self._err.read().decode(errors="replace")
+
+    def start(self, cmd: list[str], log: Path, hold_signals: bool, env: dict) -> "ForkedProcess":
+        """Fork ``cmd`` (``[python, -m, module, *args]``) in ``env``, its output in ``log``."""
         import json
         import queue
         try:
-            self.p.stdin.write((json.dumps({"module": cmd[2], "args": cmd[3:], "log": str(log),
+            self.p.stdin.write((json.dumps({"module": cmd[2], "args": cmd[3:], "log": str(log), "env": env,
                                             "hold": hold_signals, "title": " ".join(cmd)}) + "\n").encode())
             self.p.stdin.flush()
             reply = self.replies.get(timeout=60.0)
         except (OSError, queue.Empty):
-            reply = {"error": "the node fork server does not answer (see launch/forkserver.log)"}
+            reply = {"error": "the node fork server does not answer"}
         if "pid" not in reply:
-            raise RuntimeError(f"cannot start {cmd[2]}: {reply['error']}")
+            last = self.said().strip().splitlines()[-1:]
+            raise RuntimeError(f"cannot start {cmd[2]}: {reply['error']}" + (f": {last[0]}" if last else ""))
         return ForkedProcess(self, reply["pid"], cmd)
 
-    def close(self) -> None:
-        """End the server (its nodes have ended: a live one gets its parent-death SIGINT)."""
+    def close(self, launch_dir: Path | None = None) -> None:
+        """End the server (its nodes have ended: a live one gets its parent-death SIGINT);
+        what it said, if anything, into ``launch_dir/forkserver.log``."""
         try:
             self.p.stdin.close()
         except OSError:
@@ -105,7 +130,20 @@ class ForkServer:
         except subprocess.TimeoutExpired:
             self.p.kill()
             self.p.wait()
-        self._log.close()
+        said = self.said()
+        if said and launch_dir is not None:
+            try:
+                (launch_dir / "forkserver.log").write_text(said)
+            except OSError:
+                pass
+        self._err.close()
+
+    def discard(self) -> None:
+        """End a server that forked nothing (a scenario that failed its checks, or one whose
+        nodes all start otherwise), at once, mid-preload too."""
+        if self.p.poll() is None:
+            self.p.terminate()
+        self.close()
 
 
 class ForkedProcess:
@@ -128,6 +166,11 @@ class ForkedProcess:
 
     def poll(self) -> int | None:
         return self.returncode
+
+    @property
+    def cpu_s(self) -> float | None:
+        """The CPU time it used, user and system [s], once it has ended (None before)."""
+        return self.server.cpu_s.get(self.pid)
 
     def wait(self, timeout: float | None = None) -> int:
         t_end = None if timeout is None else time.monotonic() + timeout

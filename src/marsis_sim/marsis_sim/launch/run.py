@@ -7,7 +7,7 @@ import os
 import signal
 import subprocess
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import yamlio
@@ -16,7 +16,7 @@ from ..nodes import NODE_CLASSES
 from ..params import ParameterError, deep_update
 from .domain import acquire_domain_id
 from .processes import (ForkServer, _Interrupted, _exit_words, _last_error, _raise_interrupted,
-                        _set_stop_handlers, _start, _start_container, _stop, _stop_all)
+                        _set_stop_handlers, _start, _start_container, _stop, _stop_all, node_environment)
 from .progress import Progress
 from .scenario import MODULES, NodeSpec, Scenario, check_run_name, default_command
 
@@ -34,6 +34,8 @@ class RunResult:
     bag_dir: Path
     message: str
     wall_s: float
+    #: each forked node's CPU time, user and system [s] (``node_start: fork``; not the others)
+    cpu_s: dict = field(default_factory=dict)
 
 
 def unique_dir(parent: Path, name: str) -> Path:
@@ -91,8 +93,7 @@ def _node_parameters(sc: Scenario, nodes: dict, bag_dir: Path, required: list[st
         node_run["scene"] = scene_parameters(sc)
         from ..visual.scene import SceneParams
         node_run["plant"]["loop"]["sample_every_steps"] = SceneParams.from_dict(sc.merged["scene"]).every_steps(sc.step_s)
-        # step 0 once the scene's reader is there (its frames then begin at step 0; it
-        # builds its vehicle after, while the first samples wait in its reader's queue)
+        # the scene's start-up (its imports, its vehicle) before step 0, never beside the run
         node_run["plant"]["loop"]["wait_for_sample_reader"] = True
     node_run["recorder"]["run_plan_json"] = json.dumps(run_plan(sc))
     return node_run, run_params
@@ -139,33 +140,34 @@ def plant_command_topic(sc: Scenario) -> str:
     return PLANT_COMMAND if sc.faults else (sc.merged["plant"].get("topics") or {}).get("command", "/marsis/wheel_cmd")
 
 
-def _environment(dom: int) -> dict:
-    return dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get(
-        "ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"), PYTHONUNBUFFERED="1",
-        _ROS_WHEELS_BOOTSTRAP_COMPLETE=os.environ.get("_ROS_WHEELS_BOOTSTRAP_COMPLETE", "1"),
-        # one BLAS thread per node unless the user says otherwise: the nodes' linear algebra is
-        # tiny, and five thread pools starting at once on two cores slow the start-up
-        OPENBLAS_NUM_THREADS=os.environ.get("OPENBLAS_NUM_THREADS", "1"))
-
-
 def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False,
-                 bag_name: str | None = None, show_progress: bool = True) -> RunResult:
+                 bag_name: str | None = None, show_progress: bool = True,
+                 fork_server: ForkServer | None = None) -> RunResult:
     """Run ``sc`` to the end; returns the exit code and the bag directory. ``quiet``: no
-    output at all; ``show_progress=False``: no progress lines (``marsis launch --quiet``)."""
-    dom, lock = acquire_domain_id(domain_id if domain_id is not None else sc.domain_id)
+    output at all; ``show_progress=False``: no progress lines (``marsis launch --quiet``);
+    ``fork_server``: one started already (the run owns it then; else one is started when a
+    shipped node is to be forked)."""
+    try:
+        dom, lock = acquire_domain_id(domain_id if domain_id is not None else sc.domain_id)
+    except BaseException:
+        if fork_server is not None:
+            fork_server.discard()
+        raise
     try:                     # nothing is written before the id is ours
         bag_dir = _bag_dir(sc, bag_name)
+        launch_dir = bag_dir / "launch"
+        write_plant_parameters(sc, launch_dir)
+        required = sc.required_inputs if sc.required_inputs is not None else [
+            n for n, present in (("command", "adcs" in sc.nodes or "controller" in sc.nodes),
+                                 ("disturbance", "disturbance" in sc.nodes)) if present]
+        nodes = dict(sc.nodes)
+        node_run, run_params = _node_parameters(sc, nodes, bag_dir, required)
     except BaseException:
         lock.close()
+        if fork_server is not None:
+            fork_server.discard()
         raise
-    launch_dir = bag_dir / "launch"
-    write_plant_parameters(sc, launch_dir)
-    required = sc.required_inputs if sc.required_inputs is not None else [
-        n for n, present in (("command", "adcs" in sc.nodes or "controller" in sc.nodes),
-                             ("disturbance", "disturbance" in sc.nodes)) if present]
-    nodes = dict(sc.nodes)
-    node_run, run_params = _node_parameters(sc, nodes, bag_dir, required)
-    env = _environment(dom)
+    env = node_environment(dom)
     say = (lambda *a: None) if quiet else (lambda *a: print("[marsis launch]", *a, flush=True))
     procs: dict[str, subprocess.Popen] = {}     # node -> its process (composed nodes share one)
     logs = {}                                   # process log name -> open file
@@ -177,12 +179,15 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     t0 = time.monotonic()
     code, message, end = 0, "", "completed"
     previous = _set_stop_handlers(_raise_interrupted)
-    progress = server = None
+    progress, server = None, fork_server
     forked = [n for n in order if n not in composed and n in MODULES and nodes[n].command == default_command(n)] \
         if sc.node_start == "fork" else []
     try:
-        if forked:
-            server = ForkServer(launch_dir, env)
+        if forked and server is None:
+            server = ForkServer(node_environment())
+        elif not forked and server is not None:
+            server.discard()
+            server = None
         container = []
         for name in order:
             spec = nodes[name]
@@ -195,7 +200,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             if name not in composed:
                 ours = name in NODE_CLASSES and spec.command == default_command(name)   # holds stop signals
                 cmd = spec.command + _ros_args(spec, pf)
-                procs[name] = server.start(cmd, launch_dir / f"{name}.log", ours) if name in forked else \
+                procs[name] = server.start(cmd, launch_dir / f"{name}.log", ours, env) if name in forked else \
                     _start(cmd, name, launch_dir, logs, env, ours)
                 say(f"started {name} (pid {procs[name].pid})")
                 continue
@@ -224,7 +229,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
                 pass                          # (a full disk: the recorder says so itself)
             _stop_run(procs, code)
             if server is not None:
-                server.close()
+                server.close(launch_dir)
             for fh in logs.values():
                 fh.close()
             lock.close()
@@ -237,7 +242,8 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     if code:
         _tell_failure(procs, launch_dir, message, say)
         say(f"ERROR: {message}; bag kept at {bag_dir}")
-    return RunResult(code, bag_dir, message, time.monotonic() - t0)
+    cpu = {n: p.cpu_s for n, p in procs.items() if n in forked and p.cpu_s is not None}
+    return RunResult(code, bag_dir, message, time.monotonic() - t0, cpu)
 
 
 def _supervise(sc: Scenario, procs: dict, launch_dir: Path, progress: Progress, who, composed, t0: float):

@@ -44,8 +44,8 @@ SCENARIO_SCHEMA = {
     "layout": ("`processes`: every node its own process; `composed`: the simulator's nodes in one "
                "process, the flight software and user nodes in their own", "`processes`"),
     "node_start": ("how the shipped nodes' processes start: `fork`, from one process that has imported "
-                   "their common libraries once (a run starts sooner: on two cores each interpreter's "
-                   "imports were most of the start); `exec`, each its own interpreter "
+                   "their common libraries once (numpy, rclpy, the interfaces: a run starts sooner, on two "
+                   "cores each interpreter's imports were most of the start); `exec`, each its own interpreter "
                    "(`python -m <module>`)", "`fork`"),
 }
 SCENARIO_KEYS = tuple(SCENARIO_SCHEMA)

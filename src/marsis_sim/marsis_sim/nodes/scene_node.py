@@ -38,10 +38,6 @@ from ..physics.vehicle.shapes import axis_basis
 from ..visual.scene import SceneModel, SceneParams
 from .common import SAMPLE_QOS, exit_now, node_params, quat, run, vec3
 
-#: the plant's samples (SAMPLE_QOS, deeper): the queue holds those that come while the vehicle
-#: is built (some 0.3 s at the start: 4-20 samples at the loop's speeds here)
-INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=SAMPLE_QOS.reliability,
-                       durability=SAMPLE_QOS.durability)
 #: as tf2's broadcaster and RViz's marker display
 OUTPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
@@ -67,20 +63,17 @@ class SceneNode(Node):
         self.sp = SceneParams.from_dict(p)
         self.dt = require(p, "step_s", 1e-4, 10.0)
         self.epoch = epoch_ns(p.get("epoch_utc"))
+        self.model = SceneModel(p, deflection_scale=self.sp.deflection_scale)
         self.every = self.sp.every_steps(self.dt)
-        self.frames = self.received = 0
-        # the endpoints first, the vehicle after: the plant's start gate waits for this reader
-        # (and the recorder for these writers), not for the vehicle's modes, which are solved
-        # while the first samples wait in the reader's queue (INPUT_QOS)
+        self.markers = SceneMarkers(self.model, self.sp)
+        self.frames_tf = SceneFrames()
         self.create_subscription(StateSample, require(p, "scene.inputs.sample", kind=str, default="/marsis/state_sample"),
-                                 self.on_sample, INPUT_QOS)    # a late or slow scene loses samples, never holds the plant
+                                 self.on_sample, SAMPLE_QOS)    # a late or slow scene loses samples, never holds the plant
+        self.frames = self.received = 0
         self.pub_scene = self.create_publisher(MarkerArray, require(p, "scene.topics.scene", kind=str,
                                                                     default="/marsis/scene"), OUTPUT_QOS)
         self.pub_tf = self.create_publisher(TFMessage, require(p, "scene.topics.tf", kind=str, default="/tf"),
                                             OUTPUT_QOS)
-        self.model = SceneModel(p, deflection_scale=self.sp.deflection_scale)
-        self.markers = SceneMarkers(self.model, self.sp)
-        self.frames_tf = SceneFrames()
         self.cpu_ready_s = time.process_time()
         self.get_logger().info(f"scene ready: every {self.every} steps ({self.sp.rate_hz:g} Hz simulation time), "
                                f"deflection x{self.sp.deflection_scale:g}")

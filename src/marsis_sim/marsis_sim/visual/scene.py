@@ -106,9 +106,10 @@ class SceneModel:
         self.flexible = require(plant_params, "plant.model", kind=str, default="flexible") != "rigid"
         budget = budget if budget is not None else load_budget()
         if self.flexible:                # the vehicle's modes only: no equations of motion to build
-            from ..physics.vehicle.model import Vehicle, VehicleParams
+            from ..physics.vehicle import cache
+            from ..physics.vehicle.model import VehicleParams
             from ..physics.vehicle.shapes import boom_nodes
-            self.vehicle = v = Vehicle(VehicleParams.from_dict(plant_params))
+            self.vehicle = v = cache.vehicle(VehicleParams.from_dict(plant_params))
             wheels = v.params.wheels
             self.nodes = boom_nodes(v)
             com = v.com_bus_m

@@ -77,6 +77,18 @@ def load(k: str):
     return obj
 
 
+def vehicle(vehicle_params):
+    """The :class:`.model.Vehicle` of ``vehicle_params``: a cached plant's (the plant's own
+    arrays, bit for bit: a scene drawing a run's vehicle starts in milliseconds instead of
+    solving the modes again), else a new one."""
+    sc = load(key(vehicle_params))
+    v = getattr(sc, "vehicle", None)
+    if v is None:
+        from .model import Vehicle
+        v = Vehicle(vehicle_params)
+    return v
+
+
 def remember(k: str, obj) -> None:
     """Keep ``obj`` in this process's memory only (when caching is on)."""
     if enabled():
