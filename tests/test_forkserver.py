@@ -175,3 +175,45 @@ def test_node_start_is_checked(tmp_path):
     from marsis_sim.params import ParameterError
     with pytest.raises(ParameterError, match=r"'node_start' = 'spawn': allowed fork, exec"):
         Scenario.load(_two_s(tmp_path, "bad", node_start="spawn"))
+
+
+def test_a_killed_fork_server_stops_the_run_and_says_so(tmp_path):
+    """SIGKILL to the fork server mid-run: its nodes get their parent-death SIGINT, the launcher
+    says which process ended, the recorder closes the bag (the run's end: node failed)."""
+    import re
+    import threading
+    from marsis_sim.bag.dataset import open_bag
+    from marsis_sim.launch import Scenario, run_scenario
+    from marsis_sim.launch.processes import ForkServer
+    f = _two_s(tmp_path, "killed_server")
+    sc = yaml.safe_load(f.read_text())
+    sc["duration_s"] = 600.0
+    f.write_text(yaml.safe_dump(sc))
+    bags = tmp_path / "bags"
+
+    def killer():
+        log = bags / "killed_server" / "launch" / "plant.log"
+        t_end = time.monotonic() + 60
+        while time.monotonic() < t_end and not (log.exists() and "start gate open" in log.read_text()):
+            time.sleep(0.05)
+        time.sleep(1.0)
+        for pid in filter(str.isdigit, os.listdir("/proc")):      # this run's recorder: its parent
+            try:
+                cmd = open(f"/proc/{pid}/cmdline").read()
+                stat = open(f"/proc/{pid}/stat").read()
+            except OSError:
+                continue
+            if "marsis_sim.nodes.recorder_node" in cmd and str(bags) in cmd:
+                ppid = int(stat[stat.rfind(")") + 2:].split()[1])
+                assert str(ForkServer.SCRIPT) in open(f"/proc/{ppid}/cmdline").read()
+                os.kill(ppid, signal.SIGKILL)
+                return
+    th = threading.Thread(target=killer)
+    th.start()
+    res = run_scenario(Scenario.load(f, bags), quiet=True)
+    th.join()
+    assert res.code == 1
+    assert re.fullmatch(r"the node fork server \(pid \d+\) was killed by SIGKILL before the end of the run; "
+                        r"the nodes forked from it stopped with it", res.message), res.message
+    run = open_bag(res.bag_dir).run
+    assert run["end"] == "node_failed" and 0 < run["recorded_steps"] < 6000

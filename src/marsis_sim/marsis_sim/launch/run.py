@@ -211,7 +211,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
                 say(f"started {', '.join(composed)} in one process (pid {p.pid})")
         say(f"ROS_DOMAIN_ID={dom}, {sc.mode}, {sc.duration_s:g} s at {sc.step_s:g} s steps, bag {bag_dir}")
         progress = Progress(launch_dir / "plant.log", quiet or not show_progress, sc.wall_timeout_s, t0)
-        code, message, end = _supervise(sc, procs, launch_dir, progress, who, composed, t0)
+        code, message, end = _supervise(sc, procs, launch_dir, progress, who, composed, t0, server)
     except (KeyboardInterrupt, _Interrupted) as exc:
         signum = getattr(exc, "signum", signal.SIGINT)
         code, message, end = 128 + signum, f"interrupted by {signal.Signals(signum).name}", "interrupted"
@@ -246,11 +246,16 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     return RunResult(code, bag_dir, message, time.monotonic() - t0, cpu)
 
 
-def _supervise(sc: Scenario, procs: dict, launch_dir: Path, progress: Progress, who, composed, t0: float):
-    """Wait for the plant to finish, a node to die or the wall timeout: (code, message, end)."""
+def _supervise(sc: Scenario, procs: dict, launch_dir: Path, progress: Progress, who, composed, t0: float,
+               server: ForkServer | None = None):
+    """Wait for the plant to finish, a node to die, the fork server to die (its nodes get
+    their parent-death stop) or the wall timeout: (code, message, end)."""
     while True:
         time.sleep(0.02)             # the plant's exit is seen within 20 ms
         progress.poll()
+        if server is not None and server.p.poll() is not None:
+            return 1, (f"the node fork server (pid {server.p.pid}) {_exit_words(server.p.returncode)} before the "
+                       f"end of the run; the nodes forked from it stopped with it"), "node_failed"
         rc = procs["plant"].poll()
         if rc is not None:
             if rc != 0:
