@@ -97,6 +97,9 @@ def test_a_node_gets_sigint_when_the_server_dies_and_a_bad_module_is_its_own_fai
         """,
         "broken": "raise ImportError('a planted failure')\n"})
     try:
+        with pytest.raises(RuntimeError, match=r"cannot start stopper: the node's process ended as it started: "
+                                               r"FileNotFoundError: .*no_such_dir/s.log"):
+            s.start([sys.executable, "-m", "stopper"], tmp_path / "no_such_dir" / "s.log", False, _env(tmp_path))
         b = s.start([sys.executable, "-m", "broken"], tmp_path / "b.log", False, _env(tmp_path))
         assert b.wait(timeout=20) == 1
         assert "ImportError: a planted failure" in (tmp_path / "b.log").read_text()

@@ -255,9 +255,9 @@ def benchmarks() -> None:
               f"{min(sc['ratios']):.2f} to {max(sc['ratios']):.2f}; goal {sc['goal']}: "
               f"{'met' if sc['met'] else 'NOT met'}).",
               *([f"- What it costs in CPU (each node's, median of the runs): the scene node {statistics.median(sc['scene_cpu_s']):.2f} s, "
-                 f"{100 * sc['scene_cpu_share']:.1f} % of a run's; the other nodes {sc['others_extra_cpu_s']:+.2f} s "
-                 f"(the plant's samples, the recorder's three messages more a frame) of "
-                 f"{statistics.median(sc['cpu_off_s']):.2f} s without it."] if "scene_cpu_s" in sc else []),
+                 f"{100 * sc['scene_cpu_share']:.1f} % of a run's, its start included; what the other nodes spend more "
+                 f"with it (the plant's samples, the recorder's three more messages a frame) {sc['others_extra_cpu_s']:+.2f} s, "
+                 f"beside their {statistics.median(sc['cpu_off_s']):.2f} s without it."] if "scene_cpu_s" in sc else []),
               f"- `marsis animate` of the paper's closed loop (100 s at 10x, 101 frames): {a['animate_100s_s']:.1f} s "
               f"(goal under {a['goal_s']:g} s).", ""]
     cp = b["campaigns"]

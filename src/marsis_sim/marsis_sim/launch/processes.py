@@ -113,7 +113,7 @@ class ForkServer:
             reply = self.replies.get(timeout=60.0)
         except (OSError, queue.Empty):
             reply = {"error": "the node fork server does not answer"}
-        if "pid" not in reply:
+        if "error" in reply:             # (with a pid: the child ended before its start was made)
             last = self.said().strip().splitlines()[-1:]
             raise RuntimeError(f"cannot start {cmd[2]}: {reply['error']}" + (f": {last[0]}" if last else ""))
         return ForkedProcess(self, reply["pid"], cmd)
