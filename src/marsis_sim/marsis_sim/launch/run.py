@@ -250,24 +250,28 @@ def _supervise(sc: Scenario, procs: dict, launch_dir: Path, progress: Progress, 
                server: ForkServer | None = None):
     """Wait for the plant to finish, a node to die, the fork server to die (its nodes get
     their parent-death stop) or the wall timeout: (code, message, end)."""
-    while True:
-        time.sleep(0.02)             # the plant's exit is seen within 20 ms
-        progress.poll()
+    def server_died():
         if server is not None and server.p.poll() is not None:
             return 1, (f"the node fork server (pid {server.p.pid}) {_exit_words(server.p.returncode)} before the "
                        f"end of the run; the nodes forked from it stopped with it"), "node_failed"
+        return None
+    while True:
+        time.sleep(0.02)             # the plant's exit is seen within 20 ms
+        progress.poll()
+        if server_died():
+            return server_died()
         rc = procs["plant"].poll()
         if rc is not None:
             if rc != 0:
                 why = _last_error(launch_dir / "plant.log", "plant")
-                return 1, f"{who('plant')} {_exit_words(rc)}{why}", "node_failed"
+                return server_died() or (1, f"{who('plant')} {_exit_words(rc)}{why}", "node_failed")
             return 0, "", "completed"
         dead = [(n, p.returncode) for n, p in procs.items()
                 if p is not procs["plant"] and p.poll() is not None]
-        if dead:
+        if dead:     # (a node's status is known once the server has reaped it: a dead server is seen first)
             n, rc = dead[0]
             why = "" if n in composed else _last_error(launch_dir / f"{n}.log", n)
-            return 1, f"{who(n)} {_exit_words(rc)} before the end of the run{why}", "node_failed"
+            return server_died() or (1, f"{who(n)} {_exit_words(rc)} before the end of the run{why}", "node_failed")
         if time.monotonic() - t0 > sc.wall_timeout_s:
             return 1, f"run exceeded wall_timeout_s = {sc.wall_timeout_s:g} s", "timed_out"
 

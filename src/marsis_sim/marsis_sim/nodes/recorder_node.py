@@ -37,6 +37,8 @@ from .common import LATCHED_QOS, ROS_NODE_TOPICS, message_class, node_params, ex
 #: at shutdown, once no other process has a writer on a recorded topic: this long without a
 #: message (at least one whole wait of the executor) ends the drain
 AFTER_WRITERS_QUIET_S = 0.02
+#: ... and then, a launcher's run whose end it was not told yet: this long for its word
+END_WAIT_S = 0.5
 
 _NAMES = {
     "history": {HistoryPolicy.KEEP_LAST: "keep_last", HistoryPolicy.KEEP_ALL: "keep_all"},
@@ -228,6 +230,11 @@ class RecorderNode(Node):
                 break
         if self.bag.closed:            # closed already: the disk filled
             return
+        # stopped before the launcher said how the run ended (its nodes stop by themselves when
+        # the fork server or the launcher dies): its word, if it comes within END_WAIT_S
+        t_told = time.monotonic() + END_WAIT_S
+        while self.end_file is not None and not Path(self.end_file).exists() and time.monotonic() < t_told:
+            executor.spin_once(timeout_sec=0.02)
         self.write_graph()
         self.publish_status()
         self.bag.run = run_record.finish(self.bag.run, self.progress, self.end_file)
