@@ -25,8 +25,7 @@ def _server(tmp_path, modules: dict[str, str]):
     lib.mkdir(exist_ok=True)
     for name, src in modules.items():
         (lib / f"{name}.py").write_text(textwrap.dedent(src))
-    env = dict(os.environ, PYTHONPATH=f"{lib}:{os.environ.get('PYTHONPATH', '')}", PYTHONUNBUFFERED="1")
-    return ForkServer(env)
+    return ForkServer(_env(tmp_path))
 
 
 def _env(tmp_path, **more):

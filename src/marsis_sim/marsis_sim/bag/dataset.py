@@ -19,7 +19,6 @@ import numpy as np
 import yaml
 
 from .. import yamlio
-
 from . import run_record
 from .cdr import SchemaError, columns, compile_decoder
 from .mcap_scan import scan

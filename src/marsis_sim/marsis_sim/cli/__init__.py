@@ -165,7 +165,7 @@ def main(argv=None) -> int:
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):   # whatever was inherited (a script's
         signal.signal(sig, interrupted)                          # background job ignores SIGINT)
     from ..bag.reader import BagError
-    from ..params import ParameterError
+    from ..errors import ParameterError          # (not params: numpy would load before any command)
     try:
         module, func = a.fn.split(":")
         return getattr(importlib.import_module(module), func)(a)

@@ -38,6 +38,12 @@ class RunResult:
     cpu_s: dict = field(default_factory=dict)
 
 
+def _shipped(name: str, spec: NodeSpec) -> bool:
+    """Whether node ``name`` is a shipped node run as the launcher would run it (not a
+    scenario's own ``command``)."""
+    return name in MODULES and spec.command == default_command(name)
+
+
 def unique_dir(parent: Path, name: str) -> Path:
     d = parent / name
     n = 1
@@ -147,13 +153,9 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     output at all; ``show_progress=False``: no progress lines (``marsis launch --quiet``);
     ``fork_server``: one started already (the run owns it then; else one is started when a
     shipped node is to be forked)."""
-    try:
-        dom, lock = acquire_domain_id(domain_id if domain_id is not None else sc.domain_id)
-    except BaseException:
-        if fork_server is not None:
-            fork_server.discard()
-        raise
+    lock = None
     try:                     # nothing is written before the id is ours
+        dom, lock = acquire_domain_id(domain_id if domain_id is not None else sc.domain_id)
         bag_dir = _bag_dir(sc, bag_name)
         launch_dir = bag_dir / "launch"
         write_plant_parameters(sc, launch_dir)
@@ -163,7 +165,8 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
         nodes = dict(sc.nodes)
         node_run, run_params = _node_parameters(sc, nodes, bag_dir, required)
     except BaseException:
-        lock.close()
+        if lock is not None:
+            lock.close()
         if fork_server is not None:
             fork_server.discard()
         raise
@@ -180,8 +183,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     code, message, end = 0, "", "completed"
     previous = _set_stop_handlers(_raise_interrupted)
     progress, server = None, fork_server
-    forked = [n for n in order if n not in composed and n in MODULES and nodes[n].command == default_command(n)] \
-        if sc.node_start == "fork" else []
+    forked = [n for n in order if n not in composed and _shipped(n, nodes[n])] if sc.node_start == "fork" else []
     try:
         if forked and server is None:
             server = ForkServer(node_environment())
@@ -198,7 +200,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
             pf = launch_dir / f"{name}.run.yaml"
             pf.write_text(yamlio.dump(params, sort_keys=False))
             if name not in composed:
-                ours = name in NODE_CLASSES and spec.command == default_command(name)   # holds stop signals
+                ours = name in NODE_CLASSES and _shipped(name, spec)   # a simulator node: holds stop signals
                 cmd = spec.command + _ros_args(spec, pf)
                 procs[name] = server.start(cmd, launch_dir / f"{name}.log", ours, env) if name in forked else \
                     _start(cmd, name, launch_dir, logs, env, ours)
@@ -258,8 +260,8 @@ def _supervise(sc: Scenario, procs: dict, launch_dir: Path, progress: Progress, 
     while True:
         time.sleep(0.02)             # the plant's exit is seen within 20 ms
         progress.poll()
-        if server_died():
-            return server_died()
+        if died := server_died():
+            return died
         rc = procs["plant"].poll()
         if rc is not None:
             if rc != 0:
@@ -327,7 +329,7 @@ def _composed(sc: Scenario, nodes: dict, order: list[str]) -> list[str]:
     own nodes, each as the launcher would run it (not a scenario's own ``command``)."""
     if sc.layout != "composed":
         return []
-    return [n for n in order if n in NODE_CLASSES and nodes[n].command == default_command(n)]
+    return [n for n in order if n in NODE_CLASSES and _shipped(n, nodes[n])]
 
 
 def _insert_faults(sc: Scenario, nodes: dict, node_run: dict, controller: bool) -> list[str]:

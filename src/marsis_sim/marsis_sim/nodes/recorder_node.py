@@ -219,14 +219,14 @@ class RecorderNode(Node):
             now = time.monotonic()
             if now - t0 > 5.0:
                 break
-            if local_nodes is not None and gone_at is None:
-                if now - t0 < self.drain_writers_s and self.remote_writers(local_nodes):
+            if local_nodes is not None and gone_at is None and now - t0 < self.drain_writers_s:
+                if self.remote_writers(local_nodes):
                     continue
-                gone_at = now if now - t0 < self.drain_writers_s else None
-            if gone_at is not None:
-                if now - max(self.last_rx, gone_at) >= min(self.drain_quiet_s, AFTER_WRITERS_QUIET_S):
+                gone_at = now
+            if gone_at is None:
+                if now - self.last_rx >= self.drain_quiet_s:
                     break
-            elif now - self.last_rx >= self.drain_quiet_s:
+            elif now - max(self.last_rx, gone_at) >= min(self.drain_quiet_s, AFTER_WRITERS_QUIET_S):
                 break
         if self.bag.closed:            # closed already: the disk filled
             return
