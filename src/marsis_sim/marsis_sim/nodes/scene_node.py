@@ -38,6 +38,8 @@ from ..physics.vehicle.shapes import axis_basis
 from ..visual.scene import SceneModel, SceneParams
 from .common import SAMPLE_QOS, exit_now, node_params, quat, run, vec3
 
+#: at its stop: drawing the samples still queued until none came for this long (at most DRAIN_MAX_S)
+DRAIN_QUIET_S, DRAIN_MAX_S = 0.02, 0.5
 #: as tf2's broadcaster and RViz's marker display
 OUTPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
@@ -67,13 +69,15 @@ class SceneNode(Node):
         self.every = self.sp.every_steps(self.dt)
         self.markers = SceneMarkers(self.model, self.sp)
         self.frames_tf = SceneFrames()
-        self.create_subscription(StateSample, require(p, "scene.inputs.sample", kind=str, default="/marsis/state_sample"),
-                                 self.on_sample, SAMPLE_QOS)    # a late or slow scene loses samples, never holds the plant
         self.frames = self.received = 0
+        # its outputs before its input: the plant's start gate waits for this reader, and then
+        # also for the recorder to read these (a frame before that would not be in the bag)
         self.pub_scene = self.create_publisher(MarkerArray, require(p, "scene.topics.scene", kind=str,
                                                                     default="/marsis/scene"), OUTPUT_QOS)
         self.pub_tf = self.create_publisher(TFMessage, require(p, "scene.topics.tf", kind=str, default="/tf"),
                                             OUTPUT_QOS)
+        self.create_subscription(StateSample, require(p, "scene.inputs.sample", kind=str, default="/marsis/state_sample"),
+                                 self.on_sample, SAMPLE_QOS)    # a late or slow scene loses samples, never holds the plant
         self.cpu_ready_s = time.process_time()
         self.get_logger().info(f"scene ready: every {self.every} steps ({self.sp.rate_hz:g} Hz simulation time), "
                                f"deflection x{self.sp.deflection_scale:g}")
@@ -95,7 +99,16 @@ class SceneNode(Node):
         self.pub_scene.publish(self.markers.payload(f, st))
         self.frames += 1
 
-    def on_shutdown(self, _executor=None, _local_nodes=None) -> None:
+    def on_shutdown(self, executor=None, _local_nodes=None) -> None:
+        # the stop comes as the plant ends: the run's last samples may still be in the queue;
+        # drawn until none came for DRAIN_QUIET_S (the recorder waits for these writers to go)
+        if executor is not None:
+            t0 = last = time.monotonic()
+            n = self.received
+            while time.monotonic() - last < DRAIN_QUIET_S and time.monotonic() - t0 < DRAIN_MAX_S:
+                executor.spin_once(timeout_sec=0.01)
+                if self.received != n:
+                    n, last = self.received, time.monotonic()
         self.get_logger().info(f"scene: {self.frames} frames drawn of {self.received} samples, "
                                f"{time.process_time() - self.cpu_ready_s:.2f} s of CPU after it was ready")
 
