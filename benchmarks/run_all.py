@@ -52,27 +52,51 @@ def pingpong(n: int = 5000) -> float:
     return float(re.search(r"PINGPONG ([\d.]+)", out).group(1))
 
 
-def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_flex_2pct",
-         layout: str = "processes", without: tuple = (), cpu_s: dict | None = None) -> tuple[float, float, float]:
-    """One run of ``scenario`` (less the nodes ``without``): its speed-up on real time, its
-    steps per second and its fixed cost [s]; ``cpu_s`` gets each forked node's CPU time [s]."""
-    from marsis_sim.bag.summary import loop_stats
+def run_shipped(scenario: str, read, without: tuple = (), **changes):
+    """One run of a shipped scenario (less the nodes ``without``, its keys ``changes``) in a
+    temporary directory: ``read(result)`` of it, while its bag exists."""
     from marsis_sim.launch import Scenario, run_scenario
     sc = yaml.safe_load((ROOT / f"ros_ws/scenarios/{scenario}.yaml").read_text())
     for n in without:
         sc["nodes"].pop(n)
-    sc.update(name=f"bench_{int(round(1 / step_s))}hz", step_s=step_s, duration_s=duration_s,
-              params_dir=str(ROOT / "ros_ws/config"), layout=layout)
+    sc.update(params_dir=str(ROOT / "ros_ws/config"), **changes)
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "s.yaml"
         f.write_text(yaml.safe_dump(sc))
         res = run_scenario(Scenario.load(f, Path(tmp) / "bags"), quiet=True)
         if res.code:
             raise SystemExit(f"benchmark run failed: {res.message}")
+        return read(res)
+
+
+def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_flex_2pct",
+         layout: str = "processes", without: tuple = (), cpu_s: dict | None = None) -> tuple[float, float, float]:
+    """One run of ``scenario`` (less the nodes ``without``): its speed-up on real time, its
+    steps per second and its fixed cost [s]; ``cpu_s`` gets each forked node's CPU time [s]."""
+    from marsis_sim.bag.summary import loop_stats
+
+    def read(res):
         st = loop_stats(res.bag_dir)
-    if cpu_s is not None:
-        cpu_s.update(res.cpu_s)
-    return st.simulated_s / st.wall_s, st.steps / st.wall_s, res.wall_s - st.wall_s
+        if cpu_s is not None:
+            cpu_s.update(res.cpu_s)
+        return st.simulated_s / st.wall_s, st.steps / st.wall_s, res.wall_s - st.wall_s
+    return run_shipped(scenario, read, without, name=f"bench_{int(round(1 / step_s))}hz", step_s=step_s,
+                       duration_s=duration_s, layout=layout)
+
+
+def realtime_latency(duration_s: float = 20.0) -> dict:
+    """The paper's closed loop in ``mode: realtime`` (paced to the wall clock, 10 Hz): the
+    state-to-command latency's median, p99 and max [s] from its bag, with the late and missing
+    commands (the requirement: p99 below 0.05 s; a shared machine's load shows in the max)."""
+    from marsis_sim.analysis.run_metrics import analyze, series_from_bag
+    from marsis_sim.bag.dataset import open_bag
+
+    def read(res):
+        rt = analyze(series_from_bag(open_bag(res.bag_dir)))["realtime"]
+        return {"duration_s": duration_s, **rt["command_latency_s"], "missing": rt["missing_commands"],
+                "late": rt.get("late_commands")}
+    return run_shipped("paper_closed_loop_flex_2pct", read, name="bench_realtime", duration_s=duration_s,
+                       mode="realtime")
 
 
 def library_costs() -> dict:
@@ -144,6 +168,10 @@ def main():
     print(f"  fixed start + shutdown, paper scenario (100 s at 10 Hz), 5 runs: min {fixed[0]:.2f} s, "
           f"median {fixed[2]:.2f} s, max {fixed[-1]:.2f} s (goal 1.5 s in every run: "
           f"{'met' if fixed[-1] <= 1.5 else 'NOT met'})")
+    lat = res["realtime_latency_s"] = realtime_latency()
+    print(f"  real time (20 s at 10 Hz): command latency median {1e3 * lat['median']:.1f} ms, p99 "
+          f"{1e3 * lat['p99']:.1f} ms, max {1e3 * lat['max']:.1f} ms (requirement p99 <= 50 ms: "
+          f"{'met' if lat['p99'] <= 0.05 else 'NOT met'}); late {lat['late']}, missing {lat['missing']}")
     print("Scene:")
     res["scene"] = scene.main()
     print("Bags:")

@@ -38,6 +38,26 @@ def test_each_distribution_draws_its_law(spec):
         assert stats.kstest(x, wider.cdf).pvalue < 0.01
 
 
+@pytest.mark.parametrize("lo, hi", [(3.5, 8.0), (-8.0, -3.5), (6.0, 6.5), (-8.0, -7.5)])
+def test_a_truncated_normal_far_in_a_tail_is_drawn_by_its_inverse_cdf(lo, hi):
+    """Bounds with almost no probability inside (a 3.5-8 sigma tail: 2.3e-4; 7.5-8 sigma: 3e-14)
+    are drawn at once, never outside them, with the law's distribution (Kolmogorov-Smirnov,
+    and the median against the exact one), whichever tail they lie in."""
+    import time
+    d = Dist.from_dict({"dist": "truncnormal", "mean": 0.0, "sigma": 1.0, "low": lo, "high": hi}, "t")
+    t0 = time.perf_counter()
+    x = draws(d, 4000)
+    assert time.perf_counter() - t0 < 60                 # (no rejection loop; seconds at most)
+    assert x.min() >= lo and x.max() <= hi
+    if abs(lo) < 20:
+        assert stats.kstest(x, d.cdf).pvalue > 0.001
+    mid = d.ppf(0.5)
+    assert np.mean(x < mid) == pytest.approx(0.5, abs=4 * 0.5 / np.sqrt(x.size))
+    exact = stats.truncnorm.ppf(0.5, lo, hi) if hi > 0 else -stats.truncnorm.ppf(0.5, -hi, -lo)
+    assert mid == pytest.approx(exact, rel=1e-9)
+    assert (lo + hi) / 2 > mid if lo > 0 else (lo + hi) / 2 < mid      # crowded toward the mean
+
+
 def test_truncated_normal_is_rejection_not_clamping():
     """Never outside its bounds, and no pile at them: the share of draws in the outer 1 % of
     the range is the law's (a clamp would put the normal's whole tail there)."""

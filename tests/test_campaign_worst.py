@@ -3,6 +3,7 @@ within the doublet's amplitude, window and (or not) zero net momentum, different
 and its refinement on the nonlinear plant come within 1 % of the linear program's limit; the
 limit itself is checked against its own profile run on the nonlinear plant, and against
 bounds that hold by construction."""
+import re
 import subprocess
 import sys
 
@@ -52,9 +53,16 @@ def test_the_search_reaches_the_linear_programs_limit(wspec, tmp_path, zero_sum)
     res = json.loads((tmp_path / "out" / "worst.json").read_text())
     lim = res["limit"]
     assert lim["zero_sum"] is zero_sum
-    assert 0.99 <= lim["search_fraction"] <= 1.01, r.stdout
+    # the search (over its 4 levels) reaches its own levels' program; the limit is the program at
+    # the control period, which no 4-level profile exceeds; the ratios are printed to 4 digits
+    assert 0.99 <= lim["search"] / lim["limit_over_levels"] <= 1.01, r.stdout
+    assert lim["search_fraction"] <= 1.01 and lim["levels_fraction"] <= 1 + 1e-12
+    assert lim["step_s"] == 0.1 and len(lim["levels_at_step"]) == N * 30
+    assert lim["limit_profile_fraction"] == pytest.approx(1.0, abs=2e-3)     # its profile, nonlinear plant
     assert lim["limit_zero_sum"] <= lim["limit_box"] + 1e-15
     assert "of the limit" in r.stdout and "the paper's doublet" in r.stdout
+    assert "one level per 0.1 s control period" in r.stdout
+    assert re.search(r"the search's worst: .* = \d\.\d{4} of the limit", r.stdout), r.stdout
     if zero_sum:
         assert abs(sum(res["draws"].values())) < 1e-9              # the constraint held
     else:
@@ -96,3 +104,30 @@ def test_the_tip_limit_bounds_the_deflection_norm(wspec):
     assert b.output.startswith("tip:dipole_plus_x:")
     assert b.bound <= b.norm_upper <= b.bound * 1.05          # one component dominates
     assert b.doublet <= b.bound + 1e-15
+
+
+def test_the_limit_is_solved_at_the_control_period():
+    """The wheels can change torque every control period: the limit is the program over one
+    level per period, which no profile on the search's coarser intervals exceeds (each is one
+    such profile). On the mass budget's vehicle, over the shipped 12 one-second intervals, the
+    dipole tip's limit at 0.1 s is 0.54 % (zero net momentum) and 1.12 % (without) above the
+    program over the 12 levels; the per-period optimum, run on the linear loop, reaches it."""
+    from marsis_sim.campaign.bound import bound_of, disturbance_bound, response_matrix
+    from marsis_sim.launch.scenario import Scenario
+    d = yaml.safe_load((ROOT / "ros_ws/scenarios/worst_disturbance_base.yaml").read_text())
+    d["params_dir"] = str(ROOT / "ros_ws/config")
+    d["nodes"]["plant"]["params"] = [p.replace("vehicle_calibrated.yaml", "vehicle.yaml") for p in d["nodes"]["plant"]["params"]]
+    d["nodes"]["adcs"]["params"] = [p.replace("_calibrated", "_predictive") for p in d["nodes"]["adcs"]["params"]]
+    sc = Scenario.from_dict(d, ROOT / "ros_ws/scenarios/predictive_worst.yaml")
+    b = disturbance_bound(sc, "tip:dipole_plus_x")
+    assert b.step_s == 0.1 and b.levels_step.size == 120
+    assert b.bound_step / b.bound == pytest.approx(1.0054, abs=2e-4)
+    assert b.bound_box_step / b.bound_box == pytest.approx(1.0112, abs=2e-4)
+    assert abs(b.levels_step.sum()) < 1e-9 and np.abs(b.levels_step).max() <= 1 + 1e-9
+    G, a, _ = response_matrix(sc, b.output.replace(":y", ":1"), per_step=True)
+    assert a * np.abs(G @ b.levels_step).max() == pytest.approx(b.bound_step, rel=1e-9)
+    # the coarse levels as a per-period profile give the coarse program's value exactly
+    assert a * np.abs(G @ np.repeat(b.levels, 10)).max() == pytest.approx(b.bound, rel=1e-9)
+    assert b.limit(True) == b.bound_step and b.limit(False) == b.bound_box_step
+    p = disturbance_bound(sc, "pitch")
+    assert p.bound_step >= p.bound * (1 - 1e-12) and bound_of(G, a, False)[0] == pytest.approx(b.bound_box_step)

@@ -41,8 +41,30 @@ def test_composed_run_records_the_same_bag_as_separate_processes(tmp_path):
     assert f"run complete: {N} steps" in log and "bag closed:" in log.splitlines()[-1]
     assert "integrator=etdrk4-c" in log and "Traceback" not in log
     if shm.is_dir():
-        left = sorted(p.name for p in shm.iterdir() if "fastrtps" in p.name and p.name not in before)
+        # segments this test's runs left: new since it began and mapped by no live process (a
+        # run of another suite on the machine keeps its own segments mapped while it lives)
+        live = mapped_shm()
+        left = sorted(p.name for p in shm.iterdir() if "fastrtps" in p.name and p.name not in before
+                      and p.name not in live)
         assert left == []
+
+
+def mapped_shm() -> set[str]:
+    """The /dev/shm files that some live process maps or holds open."""
+    import os
+    names = set()
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            for line in Path(f"/proc/{pid}/maps").read_text().splitlines():
+                if "/dev/shm/" in line:
+                    names.add(line.rsplit("/dev/shm/", 1)[1].split()[0])
+            for fd in Path(f"/proc/{pid}/fd").iterdir():
+                t = os.readlink(fd)
+                if t.startswith("/dev/shm/"):
+                    names.add(t[len("/dev/shm/"):])
+        except OSError:
+            continue
+    return names
 
 
 def test_a_dead_controller_stops_a_composed_run_and_keeps_the_bag(tmp_path):

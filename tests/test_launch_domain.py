@@ -86,14 +86,14 @@ def test_a_scenario_copied_elsewhere_finds_the_workspace_parameter_files(tmp_pat
     f.write_text(src)
     sc = Scenario.load(f, tmp_path / "bags")
     assert sc.nodes["plant"].params[0] == (CONFIG / "timing.yaml").resolve()
-    f.write_text(src.replace("vehicle.yaml]", "vehicle.yaml, extra_gains.yaml]"))
+    f.write_text(src.replace("vehicle_calibrated.yaml]", "vehicle_calibrated.yaml, extra_gains.yaml]"))
     with pytest.raises(ParameterError, match=r"'extra_gains.yaml' not found in .* or .*ros_ws/config"):
         Scenario.load(f, tmp_path / "bags")
 
 
 @pytest.mark.parametrize("edit, message", [
     (("duration_s: 100.0", "durration_s: 100.0"),
-     r"mine.yaml:8: unknown key 'durration_s': did you mean 'duration_s'\?"),
+     r"mine.yaml:9: unknown key 'durration_s': did you mean 'duration_s'\?"),
     (("plant: {params:", "plant: {parms:"),
      r"mine.yaml:\d+: unknown key 'nodes.plant.parms': did you mean 'nodes.plant.params'\?"),
     (("duration_s: 100.0", "duration_s: 0"), r"'duration_s' = 0.* positive whole number of steps"),

@@ -15,6 +15,7 @@ from conftest import epoch_ns, ROOT
 
 pytestmark = pytest.mark.integration
 SCEN = ROOT / "ros_ws" / "scenarios"
+SET = "calibrated"          # the set the paper's scenarios run (their bus fitted to the paper's 0.0835 Hz)
 
 
 def run(name, tmp_path_factory):
@@ -43,14 +44,22 @@ def closed(tmp_path_factory):
     return {z: run(f"paper_closed_loop_flex_{z}pct", tmp_path_factory) for z in (2, 5)}
 
 
-def test_open_loop_bus_oscillates_at_its_pitch_mode_and_decays_as_damped(open2):
-    """Paper: pitch follows a step, roll and yaw essentially unaffected, the bus oscillates
-    (the paper's 0.0835 Hz is its own model's; here the default vehicle's pitch-coupled mode).
-    The step is the rigid doublet's ``a T^2 / J_zz``; the oscillation is the linear model's
-    pitch-coupled eigenfrequency, decaying at its pole's damping."""
+def test_open_loop_bus_oscillates_at_the_papers_frequency_and_decays_as_damped(open2):
+    """Paper: pitch follows a step, roll and yaw essentially unaffected, the bus oscillates at
+    0.0835 Hz. The recorded run, read back: within 2 % of it (the shipped scenario runs the
+    calibrated set and its summary says so, with its cost in realism). The step is the rigid
+    doublet's ``a T^2 / J_zz``; the oscillation is the linear model's pitch-coupled
+    eigenfrequency, decaying at its pole's damping."""
+    from marsis_sim.analysis.run_metrics import Thresholds, analyze, series_from_bag
+    from marsis_sim.bag.dataset import open_bag
+    from marsis_sim.bag.summary import summarize
     t, pitch = open2["t"], open2["euler"][:, 1]
+    osc = analyze(series_from_bag(open_bag(open2["bag_dir"])), Thresholds(fit_delay_s=3.0))["axes"]["pitch"]["oscillation"]
+    assert osc["frequency_hz"] == pytest.approx(0.0835, rel=0.02)
+    text = summarize(open2["bag_dir"]).text()
+    assert "vehicle         : `calibrated` set: bus pitch inertia" in text and "NOT realisable" in text, text
     assert np.abs(open2["euler"][:, [0, 2]]).max() < 1e-9
-    v = load_vehicle("predictive", 0.02)
+    v = load_vehicle(SET, 0.02)
     prof = doublet()
     step = prof.amplitude_nm * prof.pulse_s ** 2 / v.inertia_kgm2[2, 2]
     assert pitch[-1] == pytest.approx(step, rel=0.03)                     # a step, as a rigid body's
@@ -72,7 +81,7 @@ def test_recorded_closed_loop_equals_the_linear_closed_loop(closed, z):
     """Recorded pitch and pitch-wheel momentum against the python-control sampled loop of the
     state-space model: within 0.2 % and 1 % of the peaks (as in process)."""
     rec = closed[z]
-    lin = linear_closed_loop_run(load_vehicle("predictive", z / 100), 0.1, 100.0, doublet())
+    lin = linear_closed_loop_run(load_vehicle(SET, z / 100), 0.1, 100.0, doublet())
     assert rec["t"].size == lin.t.size
     peak = np.abs(lin.euler_rad[:, 1]).max()
     assert np.abs(rec["euler"][:, 1] - lin.euler_rad[:, 1]).max() < 0.002 * peak
@@ -86,13 +95,13 @@ def test_closed_loop_findings_beside_the_paper(closed):
     paper's 475 rpm (and 1.66 N m s, which disagree with each other)."""
     for z in (2, 5):
         pitch = closed[z]["euler"][:, 1]
-        lin = linear_closed_loop_run(load_vehicle("predictive", z / 100), 0.1, 100.0, doublet())
+        lin = linear_closed_loop_run(load_vehicle(SET, z / 100), 0.1, 100.0, doublet())
         assert np.abs(pitch).max() == pytest.approx(np.abs(lin.euler_rad[:, 1]).max(), rel=0.002)
         assert np.degrees(np.abs(pitch).max()) < 0.2
         assert np.abs(closed[z]["euler"][:, [0, 2]]).max() < 1e-9
     peaks = [np.abs(closed[z]["euler"][:, 1]).max() for z in (2, 5)]
     assert abs(peaks[1] / peaks[0] - 1) < 0.03
-    lin2 = linear_closed_loop_run(load_vehicle("predictive", 0.02), 0.1, 100.0, doublet())
+    lin2 = linear_closed_loop_run(load_vehicle(SET, 0.02), 0.1, 100.0, doublet())
     rpm = np.abs(closed[2]["speed"]).max() * 60 / (2 * np.pi)
     assert rpm == pytest.approx(np.abs(lin2.pitch_wheel_rad_s).max() * 60 / (2 * np.pi), rel=0.01)
     assert rpm < 475 / 5
@@ -149,7 +158,7 @@ def test_the_scene_and_its_frames_decode_from_the_bag_and_are_the_runs(closed):
     orb = {m.step: m for m in decoded(bag, topics=["/marsis/orbit"])["/marsis/orbit"]}
     booms = {m.step: m for m in run["boom"]}
     by_stamp = {a.header.stamp.sec * 10**9 + a.header.stamp.nanosec: k for k, a in att.items()}
-    model = SceneModel(plant_parameters("predictive"))
+    model = SceneModel(plant_parameters(SET))
     undeformed_tip = {b.name: b.undeformed_body_m[-1] for b in model.nodes}
     for (t_ns, tf), (t2, tf2) in zip(got["/tf"], via_mcap["/tf"]):
         assert t_ns == t2

@@ -36,22 +36,28 @@ def test_report_holds_every_published_number_with_a_verdict(tmp_path):
     for k, cells in table.items():
         assert cells[5] in ("agrees", "close", "differs", "not evaluable", "no published value"), (k, cells)
         if cells[5] in ("differs", "not evaluable"):
-            assert cells[6], f"{k}: differs without a why"
-    # the measured values: the tested boom the booms keep; Table 4's measured pair, which the
-    # calibrated set meets (0.081) and the default set, whose bus no frequency built, does not
+            assert cells[9], f"{k}: differs without a why"
+    # the paper's scenarios run the calibrated set: the recorded open loop rings at the paper's
+    # 0.0835 Hz; the predictive runs beside them (the mass budget's bus) do not
+    assert "Verdicts are for the `calibrated` set" in md and "NOT realisable" in md
     bus = table["open loop: bus oscillation (2 %)"]
-    assert bus[1] == "0.0835" and bus[5] == "differs" and "Table 4's 0.078 / 0.081" in bus[6]
+    assert bus[1] == "0.0835" and bus[5] == "agrees" and abs(float(bus[2]) / 0.0835 - 1) < 0.02
+    assert abs(float(bus[6]) / 0.0835 - 1) > 0.2 and bus[7].startswith("+")          # predictive: 0.12 Hz
     assert table["tested 20 m boom, first mode (measured)"][5] == "agrees"
     exp = next(c for k, c in table.items() if k.startswith("Table 4 experimental, mode 11"))
-    assert abs(float(exp[7]) / 0.081 - 1) < 1e-4                         # the calibrated set's column
+    assert abs(float(exp[2]) / 0.081 - 1) > 0.02 and exp[5] == "close"   # 0.0835 against the measured 0.081
+    # the explanations are computed: the pitch pole the settling row quotes is the audit's
+    settle = table["closed loop 2 %: settling to 1 arcsec after the input"]
+    assert re.search(r"pitch pole at 0\.0\d{3} Hz with damping 0\.\d{3}", settle[9]), settle
+    assert "near 0.05 Hz" not in md and "physical set" not in md
     # the residual: the recorded fit agrees with the linear model's poles; the yaw statement says why
     fit = [c for k, c in table.items() if "recorded fit vs the linear model" in k]
     assert len(fit) == 2 and all(float(c[2]) < 1.0 for c in fit), fit
     yaw = next(c for k, c in table.items() if "0.125 Hz residual" in k)
-    assert yaw[5] == "not evaluable" and "mirror-symmetric" in yaw[6]
+    assert yaw[5] == "not evaluable" and "mirror-symmetric" in yaw[9]
     assert table["pitch kp_nm_per_rad"][2] == "170.28" and table["pitch kp_nm_per_rad"][5] == "agrees"
     # the 475 rpm / 1.66 N m s contradiction is said
-    assert "cannot both hold" in table["closed loop 2 %: pitch wheel peak speed"][6]
+    assert "cannot both hold" in table["closed loop 2 %: pitch wheel peak speed"][9]
     sections = re.findall(r"^## (Table \d|Text)$", md, re.M)
     assert sections == ["Table 1", "Table 2", "Table 3", "Table 4", "Text"], sections      # in order
     rms = [c for k, c in table.items() if "RMS" in k]
@@ -61,9 +67,9 @@ def test_report_holds_every_published_number_with_a_verdict(tmp_path):
     for fig in re.findall(r"\]\((figures/[^)]+\.png)\)", md):
         assert (tmp_path / fig).stat().st_size > 10_000
     assert "figures/fig_pitch.png" in md
-    # a second report reuses the four bags
+    # a second report reuses the seven bags
     r = marsis_cli("report", "--out", str(tmp_path), "--quiet", timeout=600)
-    assert r.returncode == 0 and r.stdout.count("report: reusing") == 4, r.stdout
+    assert r.returncode == 0 and r.stdout.count("report: reusing") == 7, r.stdout
 
 
 def test_an_interrupted_report_exits_128_plus_the_signal_and_keeps_its_bags(tmp_path):

@@ -66,9 +66,12 @@ def test_nine_zero_modes_then_labelled_flexible_modes(veh):
 
 def test_the_sets_buses_are_computed_from_the_mass_budget_never_typed():
     """vehicle.yaml (predictive) holds the budget's bus, vehicle_calibrated.yaml the budget's
-    with its mass spread in X-Y to fit the measured 0.081 Hz, both as `marsis budget` computes
-    them now; the calibrated set meets the measurement, the predictive set was not tuned to it."""
-    from marsis_sim.physics.vehicle.bus_sets import MEASURED_HZ, buses
+    with its mass spread in X-Y to fit the paper's 0.0835 Hz open-loop bus oscillation, both as
+    `marsis budget` computes them now; the calibrated set meets it, the predictive set was not
+    tuned to it; the flight software's inertia files are each set's vehicle."""
+    from marsis_sim.physics.vehicle.bus_sets import FSW_FILES, buses, target_hz
+    MEASURED_HZ = target_hz()
+    assert MEASURED_HZ == REF["published_results"]["open_loop"]["bus_oscillation_hz"] == 0.0835
     from marsis_sim.physics.vehicle.mass_budget import load_budget
     budget = load_budget(CONFIG / "mass_budget.yaml")
     bs, info = buses(budget)
@@ -86,6 +89,11 @@ def test_the_sets_buses_are_computed_from_the_mass_budget_never_typed():
     # what the calibration took, and that no budget allows it
     assert info["factor"] > 5 and not info["realisable"]
     assert info["calibrated_kgm2"] > 2 * info["max_realisable_kgm2"]
+    import yaml
+    for name, fname in FSW_FILES.items():
+        sc = yaml.safe_load((CONFIG / fname).read_text())["/**"]["ros__parameters"]["spacecraft"]
+        assert sc["model_set"] == name
+        np.testing.assert_allclose(np.reshape(sc["inertia_kgm2"], (3, 3)), vehicle(name).inertia_kgm2, rtol=0, atol=1e-5)
     # the yaw relation of Table 3 / Table 4 would need less than the dipoles alone carry
     j_yaw = closed_loop_inertia(KP[1], REF["table4_closed_loop_pole_hz"])
     assert j_yaw == pytest.approx(341.90, abs=0.01)

@@ -1,23 +1,26 @@
-# The integrated Mars Express vehicle, parameter set `calibrated`. Version 1.
-# The bus of the mass budget with its pitch inertia fitted to a measured frequency: Table 4's
-# experimental 0.081 Hz (mode 11), the antisymmetric in-plane dipole mode that the pitch
-# inertia moves. The fit needs a pitch inertia that NO arrangement of the budget's masses
-# allows (the bus block below says by how much): this set shows what meeting that measurement
-# would take; the default is vehicle.yaml (`predictive`). Everything but the bus as vehicle.yaml.
+# The integrated Mars Express vehicle, parameter set `calibrated`. Version 2.
+# The bus of the mass budget with its pitch inertia fitted to the paper's open-loop bus
+# oscillation, 0.0835 Hz ("measured with the attitude loops open", the mode its 6 s + 6 s
+# doublet was designed to excite): the antisymmetric in-plane dipole mode, which the pitch
+# inertia moves. The paper's scenarios (paper_*) run this set, so that they show the paper's
+# dynamics. The fit needs a pitch inertia that NO arrangement of the budget's masses allows
+# (the bus block below says by how much); Table 4's experimental 0.081 Hz is then 3 % off
+# (`marsis audit`). The bus a mass budget allows is vehicle.yaml (`predictive`, the default of
+# everything else, and of the predictive_* scenarios). Everything but the bus as vehicle.yaml.
 /**:
   ros__parameters:
     vehicle:
       set: calibrated
       # >>> bus: written by `marsis budget --write` (calibrated); do not edit, edit mass_budget.yaml
-      # the mass budget, its mass spread in the X-Y plane x10.087 to fit Table 4, experimental column, mode 11: 0.0810 Hz (the antisymmetric XY dipole mode): pitch 198.6 -> 2003.0 kg m^2
-      # NOT REALISABLE: the budget's masses allow at most 663.4 kg m^2 about pitch (everything in the box at its corners), 3.02 times less
+      # the mass budget, its mass spread in the X-Y plane x7.120 to fit the paper's open-loop bus oscillation 0.0835 Hz (measured with the attitude loops open) (the antisymmetric XY dipole mode): pitch 198.6 -> 1413.9 kg m^2
+      # NOT REALISABLE: the budget's masses allow at most 663.4 kg m^2 about pitch (everything in the box at its corners), 2.13 times less
       bus:
         mass_kg: 655.000000
         com_m: [-0.012824, 0.003969, 0.000000]
         # about the bus centre of mass, wheels included as locked rotors [kg m^2]
-        inertia_kgm2: [1357.859370, -0.033344, 0.000000,
-                       -0.033344, 1573.798942, 0.000000,
-                       0.000000, 0.000000, 2003.014979]
+        inertia_kgm2: [1095.057607, -0.033344, 0.000000,
+                       -0.033344, 1247.486372, 0.000000,
+                       0.000000, 0.000000, 1413.900645]
       # <<< bus
       booms:
         names: [dipole_minus_x, dipole_plus_x, monopole]

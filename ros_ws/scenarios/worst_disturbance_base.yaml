@@ -1,4 +1,4 @@
-# The paper's closed loop (paper_closed_loop_flex_2pct) with its pitch disturbance as a
+# The paper's closed loop (paper_closed_loop_flex_2pct, the `calibrated` vehicle) with its pitch disturbance as a
 # piecewise-constant profile: 12 intervals of 1 s from t = 10 s, each amplitude x level. The
 # levels here are the paper's doublet (+0.33 N m for 6 s, then -0.33 N m for 6 s); the
 # worst-case search (ros_ws/campaigns/worst_disturbance.yaml) varies them within [-1, 1].
@@ -11,10 +11,10 @@ out_dir: bags
 params_dir: ../config
 nodes:
   recorder: {params: [recorder.yaml]}
-  plant: {params: [timing.yaml, spacecraft.yaml, orbit.yaml, plant.yaml, booms_calibrated.yaml, vehicle.yaml]}
+  plant: {params: [timing.yaml, spacecraft.yaml, orbit.yaml, plant.yaml, booms_calibrated.yaml, vehicle_calibrated.yaml]}
   disturbance:
     params: [timing.yaml, disturbance.yaml]
     overrides:
       profile: {kind: piecewise, pulse_s: 1.0, start_s: 10.0,
                 levels: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0]}
-  adcs: {params: [timing.yaml, spacecraft.yaml, adcs.yaml]}
+  adcs: {params: [timing.yaml, spacecraft.yaml, adcs_inertia_calibrated.yaml, adcs.yaml]}

@@ -263,8 +263,8 @@ def audit(dt: float = 0.1, duration_s: float = 100.0) -> dict:
                 "see 'residual' in the JSON)"),
         ]
     rows += [
-        Row("closed loop: yaw poles within 20 % of 0.125 Hz (Table 3's gains)", 1, "",
-            {s: len(yaw[s]["yaw_poles_at_table3_gains"]) for s in SETS},
+        Row("closed loop: the yaw-moving closed-loop pole nearest 0.125 Hz (Table 3's gains)", 0.125, "Hz",
+            {s: yaw[s]["nearest_yaw_pole_hz"] for s in SETS},
             "the paper's 0.125 Hz residual is in yaw; the vehicle is mirror-symmetric about its X-Y plane, so "
             "the pitch doublet leaves yaw at round-off (next row) whatever poles move it (the bounds list them)"),
         Row("closed loop 2 %: peak yaw in the doublet", None, "rad", {s: yaw[s]["peak_yaw_rad"] for s in SETS}),
@@ -287,6 +287,7 @@ def audit(dt: float = 0.1, duration_s: float = 100.0) -> dict:
         "closed_loop_pitch_mode_range_hz": [min(hz), max(hz)] if hz else None,
         "rigid_peak_pitch": rigid_peak_pitch_bound(dt, prof),
         "yaw_residual_0p125hz": yaw[DEFAULT],
+        "yaw_residual_0p125hz_by_set": yaw,
         "wheel_rpm_for_1p66nms": 1.66 / 0.2 * RPM,
         "wheel_nms_for_475rpm": 475 / RPM * 0.2,
         "doublet_pulse_nms": prof.amplitude_nm * prof.pulse_s,

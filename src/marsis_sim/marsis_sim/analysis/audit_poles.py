@@ -192,7 +192,10 @@ def yaw_residual_statement(v: Vehicle, kp, kd, peak_yaw_rad: float, f_hz: float 
             if lo <= p.frequency_hz <= hi:
                 band.append({"scale": float(s), "hz": p.frequency_hz, "mode": p.label(), "axis": p.axis})
     nominal = [b for b in band if abs(b["scale"] - 1.0) < 1e-9]
-    return {"band_hz": [lo, hi], "scales": [float(s) for s in scales], "poles_in_band": band,
+    yaw = [p for p in closed_loop_modes(v, kp, kd, 1.0) if p.axis == "yaw"]
+    near = min(yaw, key=lambda p: abs(p.frequency_hz - f_hz)) if yaw else None
+    return {"band_hz": [lo, hi], "nearest_yaw_pole_hz": None if near is None else near.frequency_hz,
+            "nearest_yaw_pole_mode": None if near is None else near.label(), "scales": [float(s) for s in scales], "poles_in_band": band,
             "at_table3_gains": nominal, "yaw_poles_at_table3_gains": [b for b in nominal if b["axis"] == "yaw"],
             "peak_yaw_rad": float(peak_yaw_rad)}
 

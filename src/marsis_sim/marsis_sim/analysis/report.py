@@ -20,8 +20,13 @@ from .audit import audit, format_value
 from .plots import plot_runs
 from .run_metrics import Thresholds, analyze, series_from_bag
 
+#: the set the paper's scenarios run (its bus fitted to the paper's 0.0835 Hz) and the mass budget's
+PAPER_SET, BUDGET_SET = "calibrated", DEFAULT_SET
 SCENARIOS = ("paper_open_loop_flex_2pct", "paper_closed_loop_flex_2pct", "paper_closed_loop_flex_5pct",
              "paper_closed_loop_rigid")
+#: the same runs on the mass budget's bus, side by side with the paper's
+PREDICTIVE_SCENARIOS = tuple(n.replace("paper_", "predictive_") for n in SCENARIOS[:3])
+ROLES = ("open_2pct", "closed_2pct", "closed_5pct")
 AGREE, CLOSE = 0.02, 0.10          # relative difference of an 'agrees' and a 'close' verdict
 SECTIONS = ("Table 1", "Table 2", "Table 3", "Table 4", "Text")
 
@@ -32,10 +37,10 @@ class Line:
     item: str
     paper: float | None
     unit: str
-    ours: float | None
+    ours: float | None             # the set the paper's scenarios run (PAPER_SET)
     why: str = ""
     replica: float | None = None   # the labelled paper_replica set, where the audit has it
-    calibrated: float | None = None  # the calibrated set (fitted to a measurement; no budget allows it)
+    predictive: float | None = None  # the mass budget's bus (the predictive_* scenarios, the audit)
     tol: float = AGREE            # what 'agrees' means for this row (relative, or absolute for a target of 0)
     target_zero: bool = False     # a derived row (an RMS of differences) that should be 0; paper has none
 
@@ -50,18 +55,18 @@ class Line:
         d = abs(self.ours / self.paper - 1)
         return "agrees" if d <= self.tol else ("close" if d <= CLOSE else "differs")
 
-    def difference(self) -> str:
-        if self.ours is None or self.paper in (None, 0) or self.target_zero or \
-                (isinstance(self.ours, float) and math.isnan(self.ours)):
+    def difference(self, value: float | None = None, which: str = "ours") -> str:
+        x = getattr(self, which) if value is None else value
+        if x is None or self.paper in (None, 0) or self.target_zero or (isinstance(x, float) and math.isnan(x)):
             return ""
-        return f"{100 * (self.ours / self.paper - 1):+.2f} %"
+        return f"{100 * (x / self.paper - 1):+.2f} %"
 
 
 def run_or_reuse(out: Path, rerun: bool, show_progress: bool = True) -> dict[str, Path]:
     from ..launch import Scenario, run_scenario
     bags = {}
     scen_dir = config_dir().parent / "scenarios"
-    for name in SCENARIOS:
+    for name in SCENARIOS + PREDICTIVE_SCENARIOS:
         d = out / "bags" / name
         if not rerun and (d / "metadata.yaml").is_file():
             print(f"report: reusing {d}")
@@ -100,51 +105,73 @@ def lines_from(aud: dict, runs: dict[str, dict]) -> list[Line]:
             continue
         sec = r["item"].split(" ")[0] + " " + r["item"].split(" ")[1]
         target0 = r["paper"] == 0.0 and r["unit"] == "%"       # an RMS of differences: no paper value
-        out.append(Line(sec, r["item"], None if target0 else r["paper"], r["unit"], r["values"].get(DEFAULT_SET),
-                        _why(r["item"], r.get("note", ""), b), tol=1.0 if target0 else AGREE,
-                        replica=r["values"].get("paper_replica"), calibrated=r["values"].get("calibrated"),
+        out.append(Line(sec, r["item"], None if target0 else r["paper"], r["unit"], r["values"].get(PAPER_SET),
+                        _why(r["item"], r.get("note", ""), b, aud), tol=1.0 if target0 else AGREE,
+                        replica=r["values"].get("paper_replica"), predictive=r["values"].get(BUDGET_SET),
                         target_zero=target0))
     pub = ref["published_results"]
     out.append(Line("Text", "tested 20 m boom, first mode (measured)", pub["tested_boom_first_mode_hz"], "Hz",
                     _first_dipole_mode(), "the boom model is calibrated to Table 2's dipole column, whose first "
-                    "mode (0.074665 Hz) is this measurement"))
-    o = runs["paper_open_loop_flex_2pct"]["axes"]["pitch"]
-    audit_open = aud["runs"][DEFAULT_SET]["open_2pct"]
+                    "mode (0.074665 Hz) is this measurement", predictive=_first_dipole_mode()))
+    paper = run_lines(aud, {r: runs[n] for r, n in zip(ROLES, SCENARIOS)}, PAPER_SET)
+    budget = run_lines(aud, {r: runs[n] for r, n in zip(ROLES, PREDICTIVE_SCENARIOS)}, BUDGET_SET)
+    for a, b in zip(paper, budget):
+        a.predictive = b.ours
+    out += paper
+    order = {s: i for i, s in enumerate(SECTIONS)}
+    return sorted(out, key=lambda ln: order.get(ln.section, len(order)))    # stable: rows keep their order
+
+
+def _pitch_pole(aud: dict, set_name: str, z: int) -> dict | None:
+    return next((c for c in aud["residual"][set_name][f"{z}pct"]["components"] if c["mode"] == "rigid pitch"), None)
+
+
+def run_lines(aud: dict, runs: dict[str, dict], set_name: str) -> list[Line]:
+    """The time-domain rows from the recorded runs of one set (``runs``: role -> analysis),
+    their explanations computed from that set's audit."""
+    pub = reference()["published_results"]
+    out = []
+    o = runs["open_2pct"]["axes"]["pitch"]
+    audit_open = aud["runs"][set_name]["open_2pct"]
+    cal = set_name == PAPER_SET
     out.append(Line("Text", "open loop: bus oscillation (2 %)", pub["open_loop"]["bus_oscillation_hz"], "Hz",
                     (o["oscillation"] or {}).get("frequency_hz"), "recorded run, damped-sine fit from 3 s after the "
-                    "doublet: the antisymmetric in-plane dipole mode; the paper's 0.0835 Hz is its own model's "
-                    "(Table 2's 0.083576), its measured values are Table 4's 0.078 / 0.081 Hz (the calibrated set "
-                    "meets 0.081 with a bus no mass budget allows)"))
+                    "doublet: the antisymmetric in-plane dipole mode, which the bus's pitch inertia moves; the "
+                    f"`{PAPER_SET}` set's bus is fitted to this figure, the `{BUDGET_SET}` set's (the mass budget's) "
+                    "is not" if cal else "recorded run (the mass budget's bus)"))
     settle = o["settling_p2p_s"]
     out.append(Line("Text", "open loop: settling to 0.002 deg p-p (2 %)",
                     pub["open_loop"]["settling_to_0p002deg_peak_to_peak_s_2pct_damping"], "s",
                     settle if settle is not None else audit_open["settling_0p002deg_p2p_s"],
                     "the recorded 100 s run ends before it settles; the value is the fitted envelope's "
                     "(marsis audit)" if settle is None else "recorded run"))
-    for z, name in ((2, "paper_closed_loop_flex_2pct"), (5, "paper_closed_loop_flex_5pct")):
-        m = runs[name]
+    for z in (2, 5):
+        m = runs[f"closed_{z}pct"]
         p = m["axes"]["pitch"]
-        osc = p["oscillation"] or {}
         c = pub["closed_loop"]
+        pole = _pitch_pole(aud, set_name, z)
+        pole_text = (f"Table 3's gains on this vehicle give a closed-loop pitch pole at {pole['frequency_hz']:.4f} Hz "
+                     f"with damping {pole['damping']:.3f} (marsis audit): 1 arcsec from 0.1 deg takes several of its "
+                     f"time constants ({1 / (2 * math.pi * pole['frequency_hz'] * pole['damping']):.1f} s each)"
+                     if pole else "no rigid pitch pole in the residual (marsis audit)")
         out += [
             Line("Text", f"closed loop {z} %: peak pitch", c["peak_pitch_deg"], "deg", p["peak_error_deg"],
                  "the doublet's 1.98 N m s over the vehicle's pitch inertia; the paper's figure is read off a plot"),
             Line("Text", f"closed loop {z} %: settling to 1 arcsec after the input", c["settling_after_input_end_s"], "s",
-                 p["settling_band_s"], "the Table 3 gains give a closed-loop pitch pole near 0.05 Hz with damping "
-                 "~0.36 (marsis audit): 1 arcsec from 0.1 deg takes several of its time constants"
+                 p["settling_band_s"], pole_text
                  + (f"; not evaluable from the recorded run: {m['not_evaluable']['axes.pitch.settling_band_s']}"
                     if p["settling_band_s"] is None else "")),
-            *residual_lines(z, m, aud, c),
+            *residual_lines(z, m, aud, c, set_name),
         ]
-    y = aud["bounds"]["yaw_residual_0p125hz"]
-    yaw = runs["paper_closed_loop_flex_2pct"]["axes"]["yaw"]["peak_error_deg"]
+    y = aud["bounds"]["yaw_residual_0p125hz_by_set"][set_name]
+    yaw = runs["closed_2pct"]["axes"]["yaw"]["peak_error_deg"]
     out.append(Line("Text", "closed loop 2 %: the 0.125 Hz residual (the paper: in yaw)",
                     pub["closed_loop"]["residual_oscillation_hz"], "Hz", None,
                     f"the recorded yaw stays at {yaw:.2g} deg (round-off): the vehicle is mirror-symmetric about its "
                     f"X-Y plane and a pitch torque excites no yaw; at Table 3's gains the closed-loop poles within 20 % "
                     f"of 0.125 Hz are " + (", ".join(f"{q['hz']:.4f} Hz ({q['mode']})" for q in y["at_table3_gains"])
                                            or "none") + " (marsis audit)"))
-    w = runs["paper_closed_loop_flex_2pct"]["wheels"]["pitch"]
+    w = runs["closed_2pct"]["wheels"]["pitch"]
     out += [
         Line("Text", "closed loop 2 %: pitch wheel peak speed", pub["closed_loop"]["pitch_wheel_peak_speed_rpm"], "rpm",
              w["peak_speed_rpm"], "475 rpm x 0.2 kg m^2 = 9.95 N m s, six times the 1.66 N m s the text also "
@@ -152,18 +179,17 @@ def lines_from(aud: dict, runs: dict[str, dict]) -> list[Line]:
         Line("Text", "closed loop 2 %: pitch wheel momentum change", pub["closed_loop"]["pitch_wheel_momentum_change_nms"],
              "N m s", w["momentum_change_nms"], "the doublet's first pulse alone is 0.33 N m x 6 s = 1.98 N m s"),
     ]
-    order = {s: i for i, s in enumerate(SECTIONS)}
-    return sorted(out, key=lambda ln: order.get(ln.section, len(order)))    # stable: rows keep their order
+    return out
 
 
-def residual_lines(z: int, m: dict, aud: dict, pub_closed: dict) -> list[Line]:
+def residual_lines(z: int, m: dict, aud: dict, pub_closed: dict, set_name: str = PAPER_SET) -> list[Line]:
     """The residual after the doublet as its modal content: the recorded pitch fitted with as
     many damped sines as the linear model has components (from its poles), the largest
     frequency difference between the two, and the structural pole's half-amplitude decay
     beside the paper's."""
     from .metrics import fit_damped_sines
     from .audit_poles import structural_component
-    lin = aud["residual"][DEFAULT_SET][f"{z}pct"]["components"][:3]      # natural frequencies (poles)
+    lin = aud["residual"][set_name][f"{z}pct"]["components"][:3]      # natural frequencies (poles)
     t, pitch = m["_series"]
     t_from = m["disturbance"]["end_s"] + 10.0
     sel = t >= t_from
@@ -187,22 +213,26 @@ def residual_lines(z: int, m: dict, aud: dict, pub_closed: dict) -> list[Line]:
     ]
 
 
-def _why(item: str, note: str, b: dict) -> str:
+def _why(item: str, note: str, b: dict, aud: dict) -> str:
     """Why a model-side row of Tables 2 and 4 disagrees (the bounds are ``marsis audit``'s)."""
     if "column, RMS" in item:
         why = ("the converged 13-segment chain fitted to the column (marsis calibrate) cannot follow its "
                "higher modes; the paper_replica set (one lumped element per segment) does")
     elif "integrated mode 1" in item and item[-2:] in ("10", "11", "12", "13") or "open-loop pole" in item:
-        why = ("the physical set keeps the measured 0.0746 Hz boom and 0.0835 Hz bus modes, which outrank the "
-               f"model's; the paper's values need a {b['bus_mass_for_12pct_symmetric_rise_kg']:.2f} kg bus")
+        why = ("the booms keep their tested 0.0746 Hz and the calibrated bus the paper's 0.0835 Hz oscillation, "
+               "which outrank the model's tables; the symmetric modes rise 12 % above the booms' own only with a "
+               f"{b['bus_mass_for_12pct_symmetric_rise_kg']:.2f} kg bus")
     elif "integrated" in item:
         why = ("no boom mode of Table 2 lies near it, and with a bus of Mars Express's mass the vehicle's "
                "modes stay near the booms' own (the paper_replica column shows how far tuning goes)")
     elif "closed-loop pole" in item:
-        why = ("Table 3's gains with the vehicle's inertia (the dipoles alone "
-               f"{b['boom_inertia_about_yaw_kgm2']:.0f} kg m^2) give slow rigid closed-loop poles; 1.44 Hz and "
-               f"4.2351 Hz as real poles need J = {b['inertia_for_real_pole_1p44hz_pitch_gains_kgm2']:.1f} and "
-               f"{b['inertia_for_real_pole_4p2351hz_yaw_gains_kgm2']:.2f} kg m^2")
+        roll = next((r for r in aud["rows"] if r["item"].startswith("Table 4 closed-loop pole, mode 7")), None)
+        rel = {s: (roll["values"].get(s) or math.nan) / roll["paper"] - 1 for s in (PAPER_SET, BUDGET_SET)} \
+            if roll else {}
+        why = (f"Table 3's gains with each vehicle's inertia put the rigid roll pole "
+               + ", ".join(f"{100 * v:+.0f} % off the paper's ({k})" for k, v in rel.items())
+               + f"; 1.44 Hz and 4.2351 Hz as real poles need J = {b['inertia_for_real_pole_1p44hz_pitch_gains_kgm2']:.1f}"
+               f" and {b['inertia_for_real_pole_4p2351hz_yaw_gains_kgm2']:.2f} kg m^2")
     else:
         why = ""
     return "; ".join(x for x in (why, note) if x)
@@ -217,12 +247,12 @@ def markdown(lines: list[Line], figures: list[Path], out: Path, bags: dict[str, 
     n = {v: sum(1 for ln in lines if ln.verdict() == v) for v in ("agrees", "close", "differs", "not evaluable")}
     md = ["# MARSIS: the paper beside the project", "",
           "Generated by `marsis report`. Paper: *Multibody Dynamics Modeling of Segmented Booms of the Mars "
-          f"Express Spacecraft* (AAS/AIAA 03-0156). Project values: the `{DEFAULT_SET}` parameter set (the bus "
-          "of the mass budget); model-side "
-          "numbers from `marsis audit`, time-domain numbers from the recorded ROS runs below. The last "
-          "columns are the `calibrated` set (its bus's pitch inertia fitted to the measured 0.081 Hz: no mass "
-          "budget allows it) and the labelled `paper_replica` set (tuned on purpose to the paper's tables), where "
-          "the audit computes them.", "",
+          f"Express Spacecraft* (AAS/AIAA 03-0156). Verdicts are for the `{PAPER_SET}` set, the one the paper's "
+          "scenarios run: " + _realism_sentence() + " Beside it, the "
+          f"`{BUDGET_SET}` set (the bus of the mass budget, no frequency used to build it; the `predictive_*` "
+          "scenarios) with its own difference, and the labelled `paper_replica` set (tuned on purpose to the "
+          "paper's tables) where the audit computes it. Model-side numbers come from `marsis audit`, "
+          "time-domain numbers from the recorded ROS runs below.", "",
           f"Verdicts ({len(lines)} numbers): {n['agrees']} agree (within {100 * AGREE:g} % unless a row says "
           f"otherwise), {n['close']} close (within {100 * CLOSE:g} %), {n['differs']} differ, "
           f"{n['not evaluable']} not evaluable from the runs (the row says why).", "",
@@ -232,12 +262,13 @@ def markdown(lines: list[Line], figures: list[Path], out: Path, bags: dict[str, 
     for ln in lines:
         if ln.section != section:
             section = ln.section
-            md += ["", f"## {section}", "", f"| item | paper | project ({DEFAULT_SET}) | unit | difference | verdict "
-                   "| why | calibrated set | paper_replica set |", "|---|---|---|---|---|---|---|---|---|"]
+            md += ["", f"## {section}", "", f"| item | paper | {PAPER_SET} (the paper's scenarios) | unit | difference "
+                   f"| verdict | {BUDGET_SET} (the mass budget's bus) | difference | paper_replica set | why |",
+                   "|---|---|---|---|---|---|---|---|---|---|"]
         paper = "- (target 0)" if ln.target_zero else format_value(ln.paper)
         md.append(f"| {ln.item} | {paper} | {format_value(ln.ours)} | {ln.unit} | {ln.difference()} | "
-                  f"{ln.verdict()} | {ln.why if ln.verdict() != 'agrees' else ''} | {format_value(ln.calibrated)} | "
-                  f"{format_value(ln.replica)} |")
+                  f"{ln.verdict()} | {format_value(ln.predictive)} | {ln.difference(which='predictive')} | "
+                  f"{format_value(ln.replica)} | {ln.why if ln.verdict() != 'agrees' else ''} |")
     b = aud["bounds"]
     md += ["", "## Bounds: why some numbers cannot be met by physical parameters", "",
            f"- Bus mass that lifts the symmetric dipole pair 12 % above its cantilever value: "
@@ -255,6 +286,13 @@ def markdown(lines: list[Line], figures: list[Path], out: Path, bags: dict[str, 
     return "\n".join(md)
 
 
+def _realism_sentence() -> str:
+    from ..bag.run_record import describe_vehicle
+    from ..params import plant_parameters
+    from ..physics.vehicle.bus_sets import realism
+    return describe_vehicle(realism(plant_parameters(PAPER_SET))) + "."
+
+
 def write_report(out: str | Path, rerun: bool = False, show_progress: bool = True) -> Path:
     """Write ``out/report.md``; prints what each part cost (the runs, the audit, the figures)."""
     import time
@@ -270,11 +308,12 @@ def write_report(out: str | Path, rerun: bool = False, show_progress: bool = Tru
         series = series_from_bag(open_bag(d))
         runs[name] = analyze(series, th)
         runs[name]["_series"] = (series.t_s, series.euler_rad[:, 1])     # the residual's fit (below)
-    cost["the four runs and their analysis"], t = time.perf_counter() - t, time.perf_counter()
+    cost["the seven runs and their analysis"], t = time.perf_counter() - t, time.perf_counter()
     print("report: model-side numbers (marsis audit)")
     aud = audit()
     cost["the audit"], t = time.perf_counter() - t, time.perf_counter()
     figures = plot_runs([bags[n] for n in SCENARIOS[:3]], out / "figures")
+    figures += plot_runs([bags[n] for n in PREDICTIVE_SCENARIOS], out / "figures" / BUDGET_SET)
     lines = lines_from(aud, runs)
     f = out / "report.md"
     f.write_text(markdown(lines, figures, out, bags, aud))

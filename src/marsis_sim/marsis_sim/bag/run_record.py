@@ -8,6 +8,8 @@ before it stopped the nodes, else what the recorder saw itself. Keys:
     scenario, planned_duration_s, step_s, planned_steps, mode, epoch_utc,
     disturbance: {start_s, end_s} | null      (the profile's planned span, simulation time)
     progress_topic                             (one message per step: the plant's attitude)
+    vehicle: {set, bus_pitch_inertia_kgm2, budget_pitch_inertia_kgm2, max_realisable_pitch_kgm2,
+              realisable} | {set: rigid, pitch_inertia_kgm2} | null   (the parameter set that ran)
     end: completed | interrupted | node_failed | timed_out | disk_full | unknown
     end_detail: one line (which signal, which node, ...)
     recorded_steps                             (steps of the progress topic in the bag)
@@ -24,13 +26,13 @@ END_FILE = "run_end.json"
 
 
 def plan(scenario: str, duration_s: float, step_s: float, mode: str, epoch_utc: str | None,
-         disturbance: tuple[float, float] | None, progress_topic: str) -> dict:
+         disturbance: tuple[float, float] | None, progress_topic: str, vehicle: dict | None = None) -> dict:
     """The planned run, as the launcher knows it before the first step."""
     return {"scenario": scenario, "planned_duration_s": float(duration_s), "step_s": float(step_s),
             "planned_steps": int(round(duration_s / step_s)), "mode": mode, "epoch_utc": epoch_utc,
             "disturbance": None if disturbance is None else
             {"start_s": float(disturbance[0]), "end_s": float(disturbance[1])},
-            "progress_topic": progress_topic}
+            "progress_topic": progress_topic, "vehicle": vehicle}
 
 
 def completed(plan_: dict) -> dict:
@@ -98,6 +100,19 @@ def describe(run: dict) -> str:
         return f"completed: {where}" if where else "completed"
     detail = run.get("end_detail") or end.replace("_", " ")
     return f"{end.replace('_', ' ')}: {detail}" + (f"; {where}" if where else "")
+
+
+def describe_vehicle(r: dict | None) -> str:
+    """One line of the record's ``vehicle`` (``physics.vehicle.bus_sets.realism``): the set that
+    ran and its cost in realism; '' without one."""
+    if not r:
+        return ""
+    if r["set"] == "rigid":
+        return f"rigid bus of spacecraft.yaml, no booms (pitch inertia {r['pitch_inertia_kgm2']:.1f} kg m^2)"
+    J, b, most = r["bus_pitch_inertia_kgm2"], r["budget_pitch_inertia_kgm2"], r["max_realisable_pitch_kgm2"]
+    cost = (f"realisable (the mass budget's masses allow up to {most:.1f})" if r["realisable"] else
+            f"NOT realisable: {J / most:.2f} times the {most:.1f} the mass budget's masses allow at most")
+    return f"`{r['set']}` set: bus pitch inertia {J:.1f} kg m^2 (the mass budget's {b:.1f}), {cost}"
 
 
 def _s(x: float) -> str:

@@ -24,12 +24,14 @@ class RunSummary:
     incomplete: str = ""          # why the bag is not the whole run ("" when it is)
     loop: str = ""                # the plant's stepping statistics, from the run's launch log
     run: str = ""                 # how the run ended, from the bag's run record
+    vehicle: str = ""             # the parameter set that ran and its cost in realism (the run record)
 
     def text(self) -> str:
         e = self.peak_error_deg
         return "\n".join([
             "MARSIS run summary",
             f"  duration        : {self.duration_s:.3f} s simulated, {self.steps} steps",
+            *([f"  vehicle         : {self.vehicle}"] if self.vehicle else []),
             "  peak |attitude error| vs LVLH (Z-X-Y Euler):",
             *(f"    {ax:<5}: {e[ax]:.6f} deg  ({e[ax] * 3600:.2f} arcsec)" for ax in ("roll", "pitch", "yaw")),
             f"  peak wheel momentum: {self.peak_wheel_momentum_nms:.4f} N m s ({self.peak_wheel_name} wheel)",
@@ -69,7 +71,8 @@ def summarize(bag_dir: str | Path) -> RunSummary:
     return RunSummary(Path(bag_dir), float(t[-1] - t[0]), len(att) - 1,
                       {"roll": peak[0], "pitch": peak[1], "yaw": peak[2]},
                       float(h.max()), names[i] if i < len(names) else str(i), incomplete,
-                      stats.text() if (stats := loop_stats(bag_dir)) else "", run_record.describe(bag.run))
+                      stats.text() if (stats := loop_stats(bag_dir)) else "", run_record.describe(bag.run),
+                      run_record.describe_vehicle(bag.run.get("vehicle")))
 
 
 @dataclass

@@ -8,6 +8,11 @@ momentum, as the paper's doublet), an output of the sampled linear closed loop a
 zero-sum plane), maximised over k and both signs. Without the zero-sum constraint it is
 ``a max_k sum_i |G[k, i]|``, reached by the bang-bang profile ``L_i = sign(G[k, i])``.
 
+The limit is solved at the scenario's control period (``levels_at_step``: one level per step
+over the profile's span), since the wheels can change torque every period: a profile on
+coarser intervals (the search's) is one such profile, so its own program's value (``bound``
+over ``levels``) is at most the limit, and the limit is what a search is judged against.
+
 The loop is :func:`~..physics.vehicle.statespace.closed_loop`, sampled with a zero-order hold
 at the scenario's step (the command of step k from the state at t_k, as the lock-step loop),
 with the flight software's PD gains and the disturbance through the wheels as the
@@ -32,11 +37,36 @@ class Bound:
     levels_box: np.ndarray      # the bang-bang profile that reaches ``bound_box``
     doublet: float              # the paper's doublet (first half +1, second half -1), same output
     norm_upper: float | None = None   # tip outputs: an upper bound on the deflection's norm
+    # the same programs with one level per control period over the profile's span (the limit)
+    step_s: float | None = None
+    bound_step: float | None = None       # zero-sum, one level per control period
+    bound_box_step: float | None = None
+    levels_step: np.ndarray | None = None       # the profile that reaches ``bound_step``
+    levels_box_step: np.ndarray | None = None
+
+    def limit(self, zero_sum: bool) -> float:
+        """The physical limit: at the control period where it was solved, else over the levels."""
+        if self.bound_step is not None:
+            return self.bound_step if zero_sum else self.bound_box_step
+        return self.bound if zero_sum else self.bound_box
 
 
-def response_matrix(sc, output: str) -> tuple[np.ndarray, float, np.ndarray]:
+def at_control_period(prof, step_s: float):
+    """The profile's span as one level per control period (its levels repeated), or None when
+    its intervals are not whole control periods."""
+    from ..physics.disturbance import TorqueProfile
+    k = prof.pulse_s / step_s
+    if abs(k - round(k)) > 1e-9 or round(k) < 1:
+        return None
+    k = int(round(k))
+    return TorqueProfile(prof.kind, prof.axis_body, prof.amplitude_nm, prof.start_s, step_s, route=prof.route,
+                         levels=tuple(x for x in prof.levels for _ in range(k)))
+
+
+def response_matrix(sc, output: str, per_step: bool = False) -> tuple[np.ndarray, float, np.ndarray]:
     """``(G (steps + 1, levels), amplitude [N m], t [s])`` of a checked scenario with a
-    ``piecewise`` disturbance: ``output`` "pitch" [deg] or ``tip:<boom>:<axis index>`` [m]."""
+    ``piecewise`` disturbance: ``output`` "pitch" [deg] or ``tip:<boom>:<axis index>`` [m];
+    ``per_step``: one level per control period over the profile's span."""
     from ..launch.run import plant_parameters
     from ..physics.disturbance import TorqueProfile, sample_time_s, stamp_parts
     from ..physics.vehicle.model import Vehicle, VehicleParams
@@ -44,6 +74,10 @@ def response_matrix(sc, output: str) -> tuple[np.ndarray, float, np.ndarray]:
     prof = TorqueProfile.from_dict(sc.merged["disturbance"])
     if prof.kind != "piecewise":
         raise ValueError(f"the linear-program bound needs a piecewise disturbance, the scenario has {prof.kind!r}")
+    if per_step:
+        prof = at_control_period(prof, sc.step_s)
+        if prof is None:
+            raise ValueError("the profile's intervals are not whole control periods")
     pp = plant_parameters(sc)
     v = Vehicle(VehicleParams.from_dict(pp))
     lin = state_space(v)
@@ -57,19 +91,18 @@ def response_matrix(sc, output: str) -> tuple[np.ndarray, float, np.ndarray]:
     row = _output_row(lin, v, output)
     N = len(prof.levels)
     G = np.zeros((n + 1, N))
-    for i in range(N):
-        unit = TorqueProfile(prof.kind, prof.axis_body, 1.0, prof.start_s, prof.pulse_s, route=prof.route,
-                             levels=tuple(1.0 if j == i else 0.0 for j in range(N)))
-        x = np.zeros(A.shape[0])
-        for k in range(n):
-            d = unit.torque_body_nm(times[k])
-            u = np.zeros(B.shape[1])
-            if prof.route == "wheels":
-                u[:lin.n_wheels] = -P @ d
-            else:
-                u[lin.n_wheels:lin.n_wheels + 3] = d
-            x = A @ x + B @ u
-            G[k + 1, i] = float(C[row] @ x)
+    units = [TorqueProfile(prof.kind, prof.axis_body, 1.0, prof.start_s, prof.pulse_s, route=prof.route,
+                           levels=tuple(1.0 if j == i else 0.0 for j in range(N))) for i in range(N)]
+    X = np.zeros((A.shape[0], N))                # every unit level's state, side by side
+    for k in range(n):
+        D = np.column_stack([u.torque_body_nm(times[k]) for u in units])      # 3 x N
+        U = np.zeros((B.shape[1], N))
+        if prof.route == "wheels":
+            U[:lin.n_wheels] = -P @ D
+        else:
+            U[lin.n_wheels:lin.n_wheels + 3] = D
+        X = A @ X + B @ U
+        G[k + 1] = C[row] @ X
     scale = np.rad2deg(1.0) if output == "pitch" else 1.0
     return G * scale, float(abs(prof.amplitude_nm)), t0 + np.arange(n + 1) * sc.step_s
 
@@ -118,9 +151,11 @@ def bound_of(G: np.ndarray, amplitude: float, zero_sum: bool) -> tuple[float, in
     return best, k_best, L_best
 
 
-def disturbance_bound(sc, output: str, zero_sum: bool = True) -> Bound:
+def disturbance_bound(sc, output: str, zero_sum: bool = True, per_step: bool = True) -> Bound:
     """The physical limit of ``output`` (``pitch``, or ``tip:<boom>`` for a boom's tip: the
-    largest of its three components, with an upper bound on the norm) for the scenario ``sc``."""
+    largest of its three components, with an upper bound on the norm) for the scenario ``sc``:
+    over the profile's own levels, and (``per_step``, where its intervals are whole control
+    periods) over one level per control period, the limit."""
     if output.startswith("tip:"):
         parts = [(response_matrix(sc, f"{output}:{i}")) for i in range(3)]
         per = [bound_of(G, a, zero_sum) for G, a, _ in parts]
@@ -128,12 +163,28 @@ def disturbance_bound(sc, output: str, zero_sum: bool = True) -> Bound:
         G, a, _ = parts[i]
         box, kb, _ = bound_of(G, a, False)
         doublet = _doublet(G, a)
-        return Bound(f"{output}:{'xyz'[i]}", per[i][0], box, per[i][1], per[i][2], np.sign(G[kb]), doublet,
-                     float(np.sqrt(sum(p[0] ** 2 for p in per))))
-    G, a, _ = response_matrix(sc, output)
-    b, k, L = bound_of(G, a, zero_sum)
-    box, kb, _ = bound_of(G, a, False)
-    return Bound(output, b, box, k, L, np.sign(G[kb]), _doublet(G, a))
+        b = Bound(f"{output}:{'xyz'[i]}", per[i][0], box, per[i][1], per[i][2], np.sign(G[kb]), doublet,
+                  float(np.sqrt(sum(p[0] ** 2 for p in per))))
+        outputs = [f"{output}:{i}"]
+    else:
+        G, a, _ = response_matrix(sc, output)
+        bz, k, L = bound_of(G, a, zero_sum)
+        box, kb, _ = bound_of(G, a, False)
+        b = Bound(output, bz, box, k, L, np.sign(G[kb]), _doublet(G, a))
+        outputs = [output]
+    prof = profile_of(sc)
+    if per_step and at_control_period(prof, sc.step_s) is not None:
+        Gs, a, _ = response_matrix(sc, outputs[0], per_step=True)
+        b.step_s = sc.step_s
+        b.bound_step, _, b.levels_step = bound_of(Gs, a, zero_sum)
+        b.bound_box_step, kb, _ = bound_of(Gs, a, False)
+        b.levels_box_step = np.sign(Gs[kb])
+    return b
+
+
+def profile_of(sc):
+    from ..physics.disturbance import TorqueProfile
+    return TorqueProfile.from_dict(sc.merged["disturbance"])
 
 
 def _doublet(G: np.ndarray, a: float) -> float:

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..params import ParameterError
+from .dists import UNBOUNDED_SIGMAS
 from .spec import CampaignSpec, Dispersion, get_in, set_in, split_path
 
 CONTROLLER_NODES = ("adcs", "controller")
@@ -180,19 +181,41 @@ def preflight(spec: CampaignSpec) -> None:
             load_factory(factory, spec.path.parent)
         except ParameterError as exc:
             raise ParameterError(f"{spec.path}:{lines.get(('campaign', 'controller'), '?')}: {exc}") from None
+    for disp in spec.dispersions:             # an unbounded one, alone at its far values
+        at = f"{spec.path}:{lines.get(('dispersions', disp.name), '?')}: dispersions.{disp.name}"
+        for dim in disp.dims:
+            dist = disp.dist_of(dim)
+            if dist.kind != "normal":
+                continue
+            for sgn in (-1.0, 1.0):
+                far = dist.a + sgn * UNBOUNDED_SIGMAS * dist.b
+                draws = {k: _bound(d, k, None) for d in spec.dispersions for k in d.dims} | {dim: far}
+                try:
+                    _check_case(spec, base, draws, "")
+                except ParameterError as exc:
+                    raise ParameterError(f"{at}: a normal distribution can draw any value, and {far:g} (mean "
+                                         f"{'+' if sgn > 0 else '-'} {UNBOUNDED_SIGMAS:g} sigma) is refused: "
+                                         f"{str(exc).split(': ', 2)[-1]}; give a truncnormal with low and high "
+                                         f"inside the allowed range") from None
     for label, pick in (("low", 0), ("high", 1)):
         draws = {dim: _bound(d, dim, pick) for d in spec.dispersions for dim in d.dims}
-        _check_case(spec, base, draws, f"the dispersions at their {label} bounds")
+        _check_case(spec, base, draws, f"the dispersions at the {label} end of what they can draw")
     _check_case(spec, base, None, "case 0")
 
 
-def _bound(d: Dispersion, dim: str, pick: int):
+def _bound(d: Dispersion, dim: str, pick: int | None):
+    """A value the dispersion can draw: the low (0) or high (1) end of its support (a normal's
+    at mean -/+ UNBOUNDED_SIGMAS sigma, its unbounded check above), or None: its middle."""
     dist = d.dist_of(dim)
     if dist.kind == "choice":
-        return dist.values[0 if pick == 0 else -1]
+        return dist.values[0 if pick in (0, None) else -1]
     if dist.kind == "fixed":
         return dist.a
-    lo, hi = dist.bounds()
+    lo, hi = dist.support()
+    if dist.kind == "normal":
+        lo, hi = dist.a - UNBOUNDED_SIGMAS * dist.b, dist.a + UNBOUNDED_SIGMAS * dist.b
+    if pick is None:
+        return dist.ppf(0.5)
     return lo if pick == 0 else hi
 
 

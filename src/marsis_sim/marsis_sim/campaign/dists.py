@@ -4,8 +4,9 @@ Each distribution maps a uniform number ``u`` in [0, 1) to a value by its invers
 (:meth:`Dist.ppf`), which the quasi-random samplers (Latin hypercube, scrambled Sobol:
 ``scipy.stats.qmc``) use; the pseudo-random sampler draws with :meth:`Dist.draw` from a
 generator of its own per case and dispersion. The truncated normal is the normal restricted
-to its bounds (rejection, or its exact inverse CDF): it never leaves them and is not piled up
-at them, as clamping would.
+to its bounds, drawn by its inverse CDF (a uniform number through it, never by rejection):
+it never leaves them, is not piled up at them as clamping would, and a pair of bounds far in
+a tail (little probability inside them) costs nothing more and cannot fail.
 
     {dist: uniform, low, high}      {dist: normal, mean, sigma}
     {dist: truncnormal, mean, sigma, low, high}   {dist: loguniform, low, high}
@@ -25,7 +26,9 @@ KINDS = ("uniform", "normal", "truncnormal", "loguniform", "choice", "fixed")
 KEYS = {"uniform": ("low", "high"), "normal": ("mean", "sigma"), "truncnormal": ("mean", "sigma", "low", "high"),
         "loguniform": ("low", "high"), "choice": ("values", "weights"), "fixed": ("value",)}
 OPTIONAL = {"weights"}
-MAX_REJECTIONS = 10000
+#: an unbounded (normal) dispersion is checked against its parameter's range at mean +/- this
+#: many sigmas: a draw beyond is a 1.5e-23 event, inside it any value is a draw it can make
+UNBOUNDED_SIGMAS = 10.0
 
 
 def _number(v, where: str) -> float:
@@ -105,24 +108,29 @@ class Dist:
             return float(stats.norm.ppf(u, self.a, self.b))
         if self.kind == "truncnormal":
             lo, hi = (self.low - self.a) / self.b, (self.high - self.a) / self.b
-            return float(min(max(stats.truncnorm.ppf(u, lo, hi, self.a, self.b), self.low), self.high))
+            if hi <= 0:        # all in the lower tail: its mirror image, where scipy's tail is exact
+                z = -float(stats.truncnorm.ppf(1.0 - u, -hi, -lo))
+            else:
+                z = float(stats.truncnorm.ppf(u, lo, hi))
+            return float(min(max(self.a + self.b * z, self.low), self.high))
         if self.kind == "choice":
             return self.values[min(int(np.searchsorted(np.cumsum(self.weights), u, side="right")),
                                    len(self.values) - 1)]
         return self.a
 
     def draw(self, rng: np.random.Generator):
-        """One pseudo-random value (the truncated normal by rejection)."""
+        """One pseudo-random value (the truncated normal by its inverse CDF)."""
         if self.kind == "normal":
             return float(rng.normal(self.a, self.b))
-        if self.kind == "truncnormal":
-            for _ in range(MAX_REJECTIONS):
-                x = float(rng.normal(self.a, self.b))
-                if self.low <= x <= self.high:
-                    return x
-            raise ParameterError(f"truncated normal N({self.a:g}, {self.b:g}) in [{self.low:g}, {self.high:g}]: "
-                                 f"{MAX_REJECTIONS} draws fell outside (the bounds hold almost no probability)")
         return self.ppf(float(rng.random()))
+
+    def support(self) -> tuple[float, float]:
+        """Everything a draw can be: (-inf, inf) for a normal (see :data:`UNBOUNDED_SIGMAS`)."""
+        if self.kind == "normal":
+            return -math.inf, math.inf
+        if self.kind == "truncnormal":
+            return self.low, self.high
+        return self.bounds()
 
     def bounds(self) -> tuple[float, float]:
         """The search box of a worst-case search: the support, or mean +/- 3 sigma for a normal."""

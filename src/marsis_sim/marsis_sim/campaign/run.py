@@ -77,11 +77,12 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
     progress = Progress(len(todo), quiet)
     t0 = time.monotonic()
     ran = failed = passed = 0
-    stop = {"sig": 0}
+    stop = {"sig": 0, "writing": False}
 
     def on_signal(signum, _frame):
         stop["sig"] = signum
-        raise KeyboardInterrupt
+        if not stop["writing"]:          # a batch's file and its record are written to their end
+            raise KeyboardInterrupt
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     eng = None
     try:
@@ -94,7 +95,13 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
             if b.index in written:             # a batch Dask ran twice: counted once
                 continue
             written.add(b.index)
-            store.write_batch(out, b.index, rows)
+            stop["writing"] = True
+            try:
+                store.write_batch(out, b.index, rows)
+            finally:
+                stop["writing"] = False
+            if stop["sig"]:
+                raise KeyboardInterrupt
             ran += len(rows)
             failed += sum(1 for r in rows if r["status"] != "ok")
             passed += sum(1 for r in rows if r.get("passed"))

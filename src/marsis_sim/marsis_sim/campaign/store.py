@@ -73,10 +73,54 @@ def read_manifest(d: Path) -> list[dict]:
 
 
 def append(d: Path, record: dict) -> None:
-    with open(Path(d) / MANIFEST, "a") as fh:
-        fh.write(json.dumps(record) + "\n")
+    """One record, on a line of its own: a line cut by a killed coordinator is ended first, so
+    that it never swallows the record after it."""
+    path = Path(d) / MANIFEST
+    with open(path, "a+b") as fh:
+        fh.seek(0, os.SEEK_END)
+        cut = False
+        if fh.tell() > 0:
+            fh.seek(-1, os.SEEK_END)
+            cut = fh.read(1) != b"\n"
+        fh.seek(0, os.SEEK_END)
+        fh.write((b"\n" if cut else b"") + (json.dumps(record) + "\n").encode())
         fh.flush()
         os.fsync(fh.fileno())
+
+
+def batch_record(f: Path) -> dict | None:
+    """The manifest record of a batch file, from the file itself (None if it is not readable)."""
+    import pyarrow.parquet as pq
+    try:
+        t = pq.read_table(f, columns=["case", "status"])
+    except Exception:
+        return None
+    return {"event": "batch", "file": f.name, "cases": [int(c) for c in t.column("case").to_pylist()],
+            "failed": sum(1 for st in t.column("status").to_pylist() if st != "ok")}
+
+
+def reconcile(d: Path) -> list[dict]:
+    """Give every finished batch file its manifest record: a coordinator stopped between a
+    batch's rename and its record leaves the file, whose own rows say what the record says.
+    The manifest's batch records are then the files', each once; returns those it added."""
+    d = Path(d)
+    recorded = {r.get("file") for r in read_manifest(d) if r.get("event") == "batch"}
+    added = []
+    for f in sorted((d / RESULTS).glob("batch_*.parquet")):
+        if f.name not in recorded and (rec := batch_record(f)) is not None:
+            append(d, rec)
+            added.append(rec)
+    return added
+
+
+def batch_records(d: Path) -> list[dict]:
+    """The manifest's batch records, one per file (the first of a batch recorded twice)."""
+    seen, out = set(), []
+    for r in read_manifest(Path(d)):
+        if r.get("event") == "batch" and r.get("file") not in seen:
+            seen.add(r.get("file"))
+            out.append(r)
+    return out
 
 
 def begin(d: Path, spec, total: int, resume: bool) -> set[int]:
@@ -108,6 +152,7 @@ def begin(d: Path, spec, total: int, resume: bool) -> set[int]:
     if head["cases"] != first["cases"] and spec.sampling in ("lhs", "saltelli"):
         raise ParameterError(f"{d}: cannot resume with {head['cases']} cases: a {spec.sampling} design of "
                              f"{first['cases']} cases is not the start of one of {head['cases']}")
+    reconcile(d)
     append(d, {**head, "event": "resume"})
     return done_cases(d)
 
@@ -124,7 +169,8 @@ def done_cases(d: Path) -> set[int]:
 
 
 def write_batch(d: Path, index: int, rows: list[dict]) -> Path:
-    """The rows of one finished batch, atomically (a killed coordinator leaves no half file)."""
+    """The rows of one finished batch, atomically (a killed coordinator leaves no half file),
+    then its manifest record; a stop between the two is mended by :func:`reconcile`."""
     import pandas as pd
     f = Path(d) / RESULTS / f"batch_{index:06d}.parquet"
     tmp = f.with_suffix(".parquet.tmp")

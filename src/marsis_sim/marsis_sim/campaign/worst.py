@@ -365,23 +365,50 @@ def _shown(ev: Evaluator) -> str:
 
 
 def _limit(spec: CampaignSpec, ev: Evaluator, output: str, found: float, zero_sum: bool) -> dict:
-    """The linear program's limit, the doublet on the same intervals run on the nonlinear plant,
-    and the search's value, each as a fraction of the limit."""
+    """The linear program's limit at the control period, the program over the search's own
+    levels, the doublet on the same intervals and the limit's optimal profile run on the
+    nonlinear plant, and the search's value, each as a fraction of the limit."""
     from .bound import disturbance_bound
     from .case import base_scenario
     sc = base_scenario(spec)
     b = disturbance_bound(sc, output, zero_sum=True)          # (its bound_box: without the constraint)
-    limit = b.bound if zero_sum else b.bound_box
+    limit = b.limit(zero_sum)
     N = len(ev.space.dims)
     doublet = None
     if N % 2 == 0:
         levels = [1.0] * (N // 2) + [-1.0] * (N // 2)
         (row,) = ev.rows_of([{k: v for k, v in zip(ev.space.dims, levels)}])
         doublet = float(row.get(ev.column, math.nan))
-    return {"output": b.output, "zero_sum": zero_sum, "limit": limit, "limit_zero_sum": b.bound,
-            "limit_box": b.bound_box, "norm_upper": b.norm_upper, "levels": b.levels.tolist() if zero_sum
-            else b.levels_box.tolist(), "doublet_linear": b.doublet, "doublet": doublet, "search": found,
-            "doublet_fraction": None if doublet is None else doublet / limit, "search_fraction": found / limit}
+    best_levels = b.levels_step if zero_sum else b.levels_box_step
+    lp_nonlinear = None if best_levels is None else _run_profile(spec, sc, ev.column, best_levels)
+    frac = (lambda v: None if v is None else v / limit)
+    return {"output": b.output, "zero_sum": zero_sum, "limit": limit, "step_s": b.step_s,
+            "limit_zero_sum": b.bound_step if b.bound_step is not None else b.bound,
+            "limit_box": b.bound_box_step if b.bound_box_step is not None else b.bound_box,
+            "limit_over_levels": b.bound if zero_sum else b.bound_box,
+            "levels_fraction": frac(b.bound if zero_sum else b.bound_box),
+            "norm_upper": b.norm_upper, "levels": b.levels.tolist() if zero_sum else b.levels_box.tolist(),
+            "levels_at_step": None if best_levels is None else best_levels.tolist(),
+            "doublet_linear": b.doublet, "doublet": doublet, "search": found,
+            "limit_profile_nonlinear": lp_nonlinear, "limit_profile_fraction": frac(lp_nonlinear),
+            "doublet_fraction": frac(doublet), "search_fraction": found / limit}
+
+
+def _run_profile(spec: CampaignSpec, sc, column: str, levels) -> float:
+    """The metric ``column`` of the base scenario with its disturbance one level per control
+    period (``levels``), on the nonlinear plant in process (a case outside the search's rows)."""
+    import copy
+    from .case import Case, _absolute
+    from .inprocess import run_case
+    prof = dict(sc.merged["disturbance"]["profile"])
+    d = _absolute(spec, spec.scenario)
+    d = copy.deepcopy(d)
+    dist = d["nodes"]["disturbance"].setdefault("overrides", {})
+    dist["profile"] = {**(dist.get("profile") or {}), "kind": "piecewise", "pulse_s": sc.step_s,
+                       "start_s": prof["start_s"], "levels": [float(x) for x in levels]}
+    d["name"] = f"{spec.name}_limit_profile"
+    row = run_case(spec, Case(-1, {}, d))
+    return float(row.get(column, math.nan))
 
 
 def _begin(out: Path, spec: CampaignSpec, metric: str, zero_sum: bool) -> None:
@@ -413,10 +440,17 @@ def cmd(a) -> int:
         L = r.limit
         unit = "deg" if L["output"] == "pitch" else "m"
         what = "zero net momentum" if L["zero_sum"] else "no momentum constraint"
-        print(f"  physical limit (linear program, {what}): {L['limit']:.6g} {unit} = 1.000")
+        per = f"one level per {L['step_s']:g} s control period" if L["step_s"] else "over the profile's levels"
+        print(f"  physical limit (linear program, {what}, {per}): {L['limit']:.6g} {unit} = 1.0000")
+        if L["step_s"]:
+            print(f"  the same program over the search's {len(r.draws)} levels: {L['limit_over_levels']:.6g} {unit} "
+                  f"= {L['levels_fraction']:.4f} of the limit")
+        if L["limit_profile_nonlinear"] is not None:
+            print(f"  the limit's profile on the nonlinear plant: {L['limit_profile_nonlinear']:.6g} {unit} = "
+                  f"{L['limit_profile_fraction']:.4f} of the limit")
         if L["doublet"] is not None:
-            print(f"  the paper's doublet:  {L['doublet']:.6g} {unit} = {L['doublet_fraction']:.3f} of the limit")
-        print(f"  the search's worst:   {L['search']:.6g} {unit} = {L['search_fraction']:.3f} of the limit")
+            print(f"  the paper's doublet:  {L['doublet']:.6g} {unit} = {L['doublet_fraction']:.4f} of the limit")
+        print(f"  the search's worst:   {L['search']:.6g} {unit} = {L['search_fraction']:.4f} of the limit")
     print("  levels: " + ", ".join(f"{v:+.3f}" for v in r.draws.values()))
     return 0
 

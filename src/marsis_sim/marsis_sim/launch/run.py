@@ -107,9 +107,11 @@ def _node_parameters(sc: Scenario, nodes: dict, bag_dir: Path, required: list[st
 
 def run_plan(sc: Scenario) -> dict:
     """The run's plan, as the recorder writes it into the bag (and an in-process run makes it)."""
+    from ..physics.vehicle.bus_sets import realism
     return run_record.plan(sc.name, sc.duration_s, sc.step_s, sc.mode,
                            sc.epoch_utc or sc.merged.get("plant", {}).get("epoch_utc"), sc.disturbance_span_s(),
-                           TRUTH_ATTITUDE if sc.faults else "/marsis/attitude")
+                           TRUTH_ATTITUDE if sc.faults else "/marsis/attitude",
+                           realism(sc.merged["plant"]) if "plant" in sc.merged else None)
 
 
 def plant_parameters(sc: Scenario) -> dict:

@@ -153,6 +153,7 @@ class Scenario:
         faults = d.get("faults")
         if faults is not None:
             _check_faults(path, faults, merged["plant"])
+        _check_fsw_model(path, merged)
         layout = d.get("layout", "processes")
         if layout not in LAYOUTS:
             raise ParameterError(f"{path}: 'layout' = {layout!r}: allowed {', '.join(LAYOUTS)}")
@@ -215,6 +216,19 @@ def _node(path: Path, pdir: Path, name, nd) -> NodeSpec:
         load_yaml(fp)   # malformed YAML is reported now, not by a node later
         files.append(fp)
     return NodeSpec(name, cmd, files, nd.get("overrides") or {})
+
+
+def _check_fsw_model(path: Path, merged: dict) -> None:
+    """The flight software's vehicle model (``spacecraft.model_set`` of an ``adcs_inertia_*``
+    file) is of the set the flexible plant runs: its feed-forward assumes that inertia."""
+    plant, adcs = merged.get("plant") or {}, merged.get("adcs") or {}
+    if (plant.get("plant") or {}).get("model", "flexible") == "rigid" or not adcs:
+        return
+    model = (adcs.get("spacecraft") or {}).get("model_set")
+    ran = (plant.get("vehicle") or {}).get("set")
+    if model is not None and ran is not None and model != ran:
+        raise ParameterError(f"{path}: node 'adcs': spacecraft.model_set = {model!r} (its adcs_inertia_*.yaml) but "
+                             f"the plant runs the {ran!r} vehicle: give the adcs node adcs_inertia_{ran}.yaml")
 
 
 def _check_faults(path: Path, faults, plant_params: dict) -> None:
