@@ -21,13 +21,15 @@ bench: bootstrap
 	@$(ENV) && python -m benchmarks.run_all
 
 # the documentation site into site/: the generated pages first (from the code, a run made now and
-# the last measurements), then mkdocs with --strict (a broken link or reference fails the build)
+# the last measurements), then mkdocs with --strict (a broken link or reference fails the build), then
+# the built site opened from disk in a headless Chromium, offline (tools/check_site.py)
 docs: bootstrap
-	@$(ENV) && python tools/gen_docs.py && NO_MKDOCS_2_WARNING=1 python -m mkdocs build --strict --quiet && echo "docs: site/index.html"
+	@$(ENV) && python tools/gen_docs.py && NO_MKDOCS_2_WARNING=1 python -m mkdocs build --strict --quiet && python tools/check_site.py && echo "docs: site/index.html"
 
 # curated domain mutations (each must be killed) and mutmut's generic score; minutes, not CI
+# (ARGS=--curated-only, --check: only that each curated mutation still applies, as the suite does)
 mutate: bootstrap
-	@$(ENV) && python tools/mutation/run.py
+	@$(ENV) && python tools/mutation/run.py $(ARGS)
 
 clean:
 	rm -rf ros_ws/build ros_ws/install ros_ws/log ros_ws/colcon_build.log site docs/generated

@@ -7,8 +7,14 @@ strict: true
 exclude_docs: |
   generated/*.md
   generated/*.txt
+  javascripts/mathjax/README.md
+  javascripts/iframe-worker/README.md
+# the site works opened from disk (site/index.html): page links name their files, the search
+# index is loaded without a server (the offline plugin), and MathJax is bundled (no CDN)
+use_directory_urls: false
 theme:
   name: material
+  font: false                  # the system's fonts: no request to a font service (offline)
   features: [navigation.sections, navigation.top, search.highlight, content.code.copy]
   palette:
     - scheme: default
@@ -20,11 +26,15 @@ markdown_extensions:
   - pymdownx.details
   - pymdownx.arithmatex: {generic: true}
   - pymdownx.snippets: {base_path: [docs], check_paths: true}
+extra:
+  # the search's worker shim for file://, bundled (the offline plugin would name a CDN's)
+  polyfills: [javascripts/iframe-worker/shim.js]
 extra_javascript:
   - javascripts/mathjax.js
-  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
+  - javascripts/mathjax/tex-svg-full.js
 plugins:
   - search
+  - offline
   - mkdocstrings:
       handlers:
         python:

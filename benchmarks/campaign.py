@@ -62,14 +62,35 @@ def costs(out: Path) -> dict:
         "cases": len(df), "simulated_s": float(df["m.duration_s"].sum())}
 
 
+def findings(out: Path) -> dict:
+    """What the shipped campaign finds (the numbers of `marsis campaign report`): per
+    requirement the cases, passes, the pass rate's exact 95 % interval and the reliability
+    demonstrated at 95 % confidence, and the worst case's measured value."""
+    from marsis_sim.campaign.report import build_report
+    rep = build_report(out)
+    reqs = []
+    for r in rep["requirements"]:
+        worst = (rep["worst"].get(r["requirement"]) or [{}])[0]
+        reqs.append({"requirement": r["requirement"], "cases": r["cases"], "passed": r["passed"],
+                     "ci95": list(r["ci95"]), "demonstrated_95": r["demonstrated"][0.95],
+                     "worst_measured": worst.get("measured"), "worst_case": worst.get("case")})
+    return {"cases": rep["cases"], "requirements": reqs}
+
+
+def paper_campaign(tmp: Path) -> dict:
+    """The shipped 1109-case campaign: its wall time, its per-case costs, what it finds."""
+    wall = run(SPEC, tmp / "paper")
+    c = costs(tmp / "paper")
+    return {"wall_s": wall, "cases": c["cases"], **c, "findings": findings(tmp / "paper")}
+
+
 def main() -> dict:
     cores = os.cpu_count() or 1
     res = {}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        wall = run(SPEC, tmp / "paper")
-        c = costs(tmp / "paper")
-        res["paper_1109"] = {"wall_s": wall, "cases": c["cases"], **c}
+        res["paper_1109"] = p = paper_campaign(tmp)
+        wall, c = p["wall_s"], p
         print(f"  paper closed loop, {c['cases']} cases of 130 s, local engine ({cores} workers): {wall:.1f} s "
               f"(goal 120 s: {'met' if wall <= 120 else 'NOT met'}); per case median prep {c['prep_s']:.0f} ms, "
               f"stepping {c['step_s']:.0f} ms, analysis {c['analysis_s']:.0f} ms")
@@ -132,12 +153,16 @@ def main() -> dict:
                 w = json.loads((out / "worst.json").read_text())
                 lim = w["limit"]
                 key = f"{metric}{' (no momentum constraint)' if free else ''}"
-                res["worst"][key] = {"limit": lim["limit"], "doublet_fraction": lim["doublet_fraction"],
-                                     "search_fraction": lim["search_fraction"], "cases": w["evaluations"],
-                                     "wall_s": time.perf_counter() - t}
-                print(f"  worst case of {key}: limit {lim['limit']:.5g}; the doublet {lim['doublet_fraction']:.3f} of "
-                      f"it, the search {lim['search_fraction']:.3f} ({w['evaluations']} cases, "
-                      f"{time.perf_counter() - t:.0f} s)")
+                res["worst"][key] = {"limit": lim["limit"], "step_s": lim["step_s"],
+                                     "doublet_fraction": lim["doublet_fraction"],
+                                     "search_fraction": lim["search_fraction"],
+                                     "levels_fraction": lim["levels_fraction"],
+                                     "limit_profile_fraction": lim["limit_profile_fraction"],
+                                     "cases": w["evaluations"], "wall_s": time.perf_counter() - t}
+                print(f"  worst case of {key}: limit {lim['limit']:.5g} (one level per {lim['step_s']:g} s); the "
+                      f"doublet {lim['doublet_fraction']:.4f} of it, the search {lim['search_fraction']:.4f}, the "
+                      f"12-level program {lim['levels_fraction']:.4f}, the limit's profile on the nonlinear plant "
+                      f"{lim['limit_profile_fraction']:.4f} ({w['evaluations']} cases, {time.perf_counter() - t:.0f} s)")
     return res
 
 
@@ -145,3 +170,21 @@ if __name__ == "__main__":
     from benchmarks import use_installed_packages
     use_installed_packages()
     main()
+
+
+if __name__ == "__main__":
+    # `python -m benchmarks.campaign --paper`: the shipped campaign alone, into the last results
+    # (benchmarks/results/latest.json, marked with the commit it ran at)
+    import json
+    from benchmarks import use_installed_packages
+    use_installed_packages()
+    if sys.argv[1:] != ["--paper"]:
+        raise SystemExit("usage: python -m benchmarks.campaign --paper")
+    f = ROOT / "benchmarks" / "results" / "latest.json"
+    res = json.loads(f.read_text()) if f.is_file() else {}
+    with tempfile.TemporaryDirectory() as tmp:
+        p = paper_campaign(Path(tmp))
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
+    res.setdefault("campaigns", {})["paper_1109"] = {**p, "measured_at_commit": commit}
+    f.write_text(json.dumps(res, indent=1, default=float))
+    print(f"the paper campaign: {p['cases']} cases in {p['wall_s']:.1f} s; wrote {f}")

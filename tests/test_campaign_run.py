@@ -78,22 +78,29 @@ def test_growing_a_campaign_keeps_its_first_cases(spec, reference, tmp_path):
 
 
 def test_an_interrupted_campaign_resumes_to_the_uninterrupted_rows(spec, reference, tmp_path):
-    """Ctrl-C after the first batch: exit 130, the finished batches kept; --resume runs the
-    rest only (the manifest says which), and the rows are the uninterrupted campaign's."""
+    """Ctrl-C after the first batch, as a terminal sends it (to the whole process group, the
+    case processes too): exit 130, no traceback, the finished batches kept; the printed resume
+    command runs the rest only (the manifest says which), and the rows are the uninterrupted
+    campaign's."""
+    import re
     out = tmp_path / "cut"
     p = subprocess.Popen([sys.executable, "-m", "marsis_sim.cli", "campaign", "run", str(spec), "--out", str(out),
                           "--quiet", "--workers", "1"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True)
+                         text=True, start_new_session=True)
     t0 = time.monotonic()
     while not list((out / "results").glob("batch_*.parquet")) and time.monotonic() - t0 < 120:
         time.sleep(0.05)
-    p.send_signal(signal.SIGINT)
-    stdout, _ = p.communicate(timeout=60)
+    os.killpg(p.pid, signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=60)
     assert p.returncode == 130, stdout
-    assert "--resume" in stdout
+    assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
+    m = re.search(r"`marsis (campaign run .* --resume)`", stdout)
+    assert m, stdout
     first = rows(out)
     assert 0 < len(first) < 12
-    run(spec, out, "--resume")
+    r = subprocess.run([sys.executable, "-m", "marsis_sim.cli", *m[1].split(), "--quiet"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
     same_rows(reference, rows(out))
     import json
     batches = [json.loads(line) for line in (out / "manifest.jsonl").read_text().splitlines()
@@ -102,13 +109,20 @@ def test_an_interrupted_campaign_resumes_to_the_uninterrupted_rows(spec, referen
     assert sorted(ran) == list(range(12))                     # each case once
 
 
-def test_a_resume_is_refused_when_the_spec_changed(spec, tmp_path):
+def test_a_resume_is_refused_when_the_spec_changed(spec, reference, tmp_path):
+    """A change of what the cases are (the seed) is refused, naming it; a change of how they
+    are run (batch_cases, case_timeout_s: no row depends on them) resumes to the same rows."""
     import shutil
     s2 = tmp_path / "spec2" / spec.name
     s2.parent.mkdir()
     shutil.copy(spec, s2)
     out = tmp_path / "changed"
     run(s2, out, "--cases", "4")
+    text = s2.read_text()
+    assert "batch_cases: 4" in text and "case_timeout_s: 60" in text
+    s2.write_text(text.replace("batch_cases: 4", "batch_cases: 3").replace("case_timeout_s: 60", "case_timeout_s: 90"))
+    run(s2, out, "--resume")
+    same_rows(reference, rows(out))
     s2.write_text(s2.read_text().replace("seed: 4", "seed: 5"))
     r = run(s2, out, "--resume", check=False)
     assert r.returncode == 2
@@ -190,3 +204,80 @@ def test_a_running_dask_scheduler_takes_the_campaign(spec, reference, tmp_path):
         cluster.stdin.close()
         cluster.wait(timeout=60)
     same_rows(reference, rows(tmp_path / "sched"))
+
+
+def test_a_dead_scheduler_address_is_one_line_and_writes_nothing(spec, tmp_path):
+    """No scheduler at the address: one line naming it within --connect-timeout, exit 2, no
+    output directory (a second run is not refused); --scheduler without --engine dask too."""
+    out = tmp_path / "dead"
+    t0 = time.monotonic()
+    r = run(spec, out, "--engine", "dask", "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1", check=False)
+    assert r.returncode == 2 and time.monotonic() - t0 < 20, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "tcp://127.0.0.1:9" in lines[0] and "--connect-timeout" in lines[0], r.stderr
+    assert not out.exists()
+    r = run(spec, out, "--scheduler", "tcp://127.0.0.1:9", check=False)
+    assert r.returncode == 2 and "add --engine dask" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_a_scheduler_killed_mid_run_is_one_line_and_resumes(spec, reference, tmp_path):
+    """A `dask scheduler` with two `dask worker` processes, the scheduler killed once a batch
+    is written: one line naming it with the resume command (exit 1), the finished batches
+    kept; that command, with a new scheduler at another port, gives the reference's rows."""
+    import re
+    import socket
+
+    def cluster():
+        with socket.socket() as s:
+            s.bind(("127.0.0.1", 0))
+            port = s.getsockname()[1]
+        addr = f"tcp://127.0.0.1:{port}"
+        bin_ = os.path.dirname(sys.executable)
+        sched = subprocess.Popen([f"{bin_}/dask", "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                  "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                 start_new_session=True)
+        workers = [subprocess.Popen([f"{bin_}/dask", "worker", addr, "--nworkers", "1", "--nthreads", "1",
+                                     "--no-dashboard", "--no-nanny"], stdout=subprocess.DEVNULL,
+                                    stderr=subprocess.DEVNULL, start_new_session=True) for _ in range(2)]
+        return addr, sched, workers
+
+    def stop(procs):
+        for p in procs:
+            if p.poll() is None:
+                os.killpg(p.pid, signal.SIGKILL)
+            p.wait(timeout=30)
+    out = tmp_path / "sched_killed"
+    addr, sched, workers = cluster()
+    try:
+        p = subprocess.Popen([sys.executable, "-m", "marsis_sim.cli", "campaign", "run", str(spec), "--out", str(out),
+                              "--quiet", "--engine", "dask", "--scheduler", addr, "--connect-timeout", "30",
+                              "--cases", "40"],
+                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        t0 = time.monotonic()
+        while not list((out / "results").glob("batch_*.parquet")) and time.monotonic() - t0 < 120 \
+                and p.poll() is None:
+            time.sleep(0.05)
+        os.killpg(sched.pid, signal.SIGKILL)
+        _, err = p.communicate(timeout=120)
+    finally:
+        stop([sched, *workers])
+    assert p.returncode == 1, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and addr in lines[0] and "Traceback" not in err, err
+    m = re.search(r"`(marsis campaign run .* --resume)`", lines[0])
+    assert m and "--scheduler" in m[1] and "--cases 40" in m[1], lines[0]
+    kept = rows(out)
+    assert 0 < len(kept) < 40
+    addr2, sched2, workers2 = cluster()
+    try:
+        words = m[1].split()[1:]
+        words[words.index("--scheduler") + 1] = addr2
+        r = subprocess.run([sys.executable, "-m", "marsis_sim.cli", *words, "--quiet"], cwd=ROOT,
+                           capture_output=True, text=True, timeout=300)
+    finally:
+        stop([sched2, *workers2])
+    assert r.returncode == 0, r.stdout + r.stderr
+    got = rows(out)
+    assert list(got["case"]) == list(range(40)) and (got["status"] == "ok").all()
+    same_rows(reference, got[got["case"] < 12].reset_index(drop=True))       # a grown campaign's first cases

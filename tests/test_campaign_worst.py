@@ -131,3 +131,24 @@ def test_the_limit_is_solved_at_the_control_period():
     assert b.limit(True) == b.bound_step and b.limit(False) == b.bound_box_step
     p = disturbance_bound(sc, "pitch")
     assert p.bound_step >= p.bound * (1 - 1e-12) and bound_of(G, a, False)[0] == pytest.approx(b.bound_box_step)
+
+
+def test_a_shipped_monte_carlo_spec_can_be_searched(tmp_path):
+    """The fault campaign's spec as it ships: its fixed run length is held (never a search
+    variable), its choices (which wheel fails, how) are searched by their index and come back
+    as their values, and the worst case printed names each draw."""
+    import json
+    out = tmp_path / "w"
+    r = subprocess.run([sys.executable, "-m", "marsis_sim.cli", "campaign", "worst", "paper_closed_loop_faults",
+                        "--metric", "axes.pitch.peak_error_deg", "--out", str(out), "--popsize", "1",
+                        "--maxiter", "0", "--refine", "1"], capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert r.returncode == 0, r.stdout + r.stderr
+    from marsis_sim.campaign import load
+    df = load(out)
+    assert len(df) >= 8 and (df["draw.run_length"] == 130.0).all()
+    assert set(df["draw.failed_wheel"]) <= {"roll", "yaw", "pitch"} and df["draw.failed_wheel"].nunique() > 1
+    res = json.loads((out / "worst.json").read_text())
+    assert res["draws"]["run_length"] == 130.0 and res["draws"]["failed_wheel"] in ("roll", "yaw", "pitch")
+    assert "draws: run_length = 130" in r.stdout and res["limit"] is None
+    row = df[df["case"] == res["case"]].iloc[0]
+    assert row["m.axes.pitch.peak_error_deg"] == pytest.approx(res["value"], rel=1e-12)

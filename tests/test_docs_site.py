@@ -51,6 +51,12 @@ def test_the_cli_reference_lists_every_command(tmp_path, monkeypatch):
         for a in p._actions:
             for opt in a.option_strings:
                 assert f"`{opt}" in page or opt in ("-h", "--help"), (words, opt)
+    # every argument says what it is when not given (a flag: off; an option: its value or none)
+    rows = [r for r in page.splitlines() if r.startswith("| `")]
+    assert len(rows) > 80
+    empty = [r for r in rows if r.rstrip().endswith("|  |")]
+    assert not empty, empty[:3]
+    assert "| `--quiet` | no progress lines | off |" in page
 
 
 def test_the_exit_codes_table_is_the_codes_the_code_returns():

@@ -134,9 +134,10 @@ def _two_s(tmp_path, name, **changes):
 
 def test_a_run_of_forked_nodes_records_the_bag_of_fresh_interpreters(tmp_path):
     """The same 2 s closed loop, nodes forked and nodes exec'd: the same messages, to the
-    byte, on every topic of the loop (the log time of each is its step's time in both); the
-    scene's and /tf decode equal (their serializer leaves CDR padding bytes uninitialised,
-    which differ between any two processes)."""
+    byte, on every topic the run's simulation decides (the log time of each is its step's time
+    in both), the scene and /tf included (their CDR padding zeroed: rclpy's serialiser leaves
+    it as its buffer held it). Left out: the topics that carry the wall clock by nature (log
+    lines, parameter events, the recorder's own status)."""
     from marsis_sim.bag.reader import decoded
     from marsis_sim.launch import Scenario, run_scenario
     from mcap.reader import make_reader
@@ -161,13 +162,9 @@ def test_a_run_of_forked_nodes_records_the_bag_of_fresh_interpreters(tmp_path):
         return out
     a, b = messages(bags["fork"]), messages(bags["exec"])
     assert sorted(a) == sorted(b)
-    for topic in ("/marsis/attitude", "/marsis/wheel_cmd", "/marsis/booms", "/marsis/wheels", "/marsis/orbit",
-                  "/marsis/disturbance", "/marsis/adcs/status", "/clock", "/marsis/state_sample"):
+    assert {"/marsis/scene", "/tf", "/marsis/attitude", "/marsis/state_sample"} <= set(a)
+    for topic in a:
         assert a[topic] == b[topic], topic
-    drawn = {k: decoded(v, topics=["/marsis/scene", "/tf"]) for k, v in bags.items()}
-    for topic in ("/marsis/scene", "/tf"):
-        assert [t for t, _ in a[topic]] == [t for t, _ in b[topic]]
-        assert repr(drawn["fork"][topic]) == repr(drawn["exec"][topic]), topic
     assert len(a["/marsis/attitude"]) == 21 and len(a["/marsis/scene"]) == 2
     assert [m.step for m in decoded(bags["fork"], topics=["/marsis/attitude"])["/marsis/attitude"]] == list(range(21))
 

@@ -19,7 +19,7 @@ def short_scenario(tmp_path: Path, duration_s=0.5) -> Path:
                     "plant": {"params": ["timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml",
                                          "booms_calibrated.yaml", "vehicle.yaml"]},
                     "disturbance": {"params": ["timing.yaml", "disturbance.yaml"]},
-                    "adcs": {"params": ["timing.yaml", "spacecraft.yaml", "adcs.yaml"]}}}
+                    "adcs": {"params": ["timing.yaml", "spacecraft.yaml", "adcs_inertia_predictive.yaml", "adcs.yaml"]}}}
     f = tmp_path / "short.yaml"
     f.write_text(yaml.safe_dump(sc))
     return f
@@ -159,3 +159,29 @@ def test_marsis_check_runs_the_pre_flight_alone(tmp_path):
     bad = marsis("check", str(f))
     assert bad.returncode == 2 and "did you mean 'step_s'?" in bad.stderr
     assert len(bad.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("adcs_files, words", [
+    (["timing.yaml", "spacecraft.yaml", "adcs.yaml"], "is spacecraft.yaml's rigid bus, not the flexible 'calibrated'"),
+    (["timing.yaml", "spacecraft.yaml", "adcs_inertia_predictive.yaml", "adcs.yaml"],
+     "spacecraft.model_set = 'predictive' (its adcs_inertia_*.yaml) but the plant runs the 'calibrated' vehicle"),
+])
+def test_the_flight_softwares_inertia_is_the_vehicle_that_runs(tmp_path, adcs_files, words):
+    """The feed-forward's inertia comes from the set the plant runs (adcs_inertia_<set>.yaml,
+    written with it): another is refused before anything runs, naming the file to give; a
+    knowledge error on purpose says so (model_set: assumed) and runs."""
+    from marsis_sim.launch import Scenario
+    from marsis_sim.params import ParameterError
+    d = yaml.safe_load((ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text())
+    d["params_dir"] = str(CONFIG)
+    d["nodes"]["adcs"]["params"] = adcs_files
+    f = tmp_path / "mine.yaml"
+    f.write_text(yaml.safe_dump(d))
+    with pytest.raises(ParameterError, match=re.escape(words)):
+        Scenario.load(f, tmp_path / "bags")
+    d["nodes"]["adcs"]["overrides"] = {"spacecraft": {"model_set": "assumed",
+                                                      "inertia_kgm2": [1200.0, 0, 0, 0, 1700.0, 0, 0, 0, 1900.0]}}
+    d["nodes"]["adcs"]["params"] = ["timing.yaml", "spacecraft.yaml", "adcs_inertia_calibrated.yaml", "adcs.yaml"]
+    f.write_text(yaml.safe_dump(d))
+    sc = Scenario.load(f, tmp_path / "bags")
+    assert sc.merged["adcs"]["spacecraft"]["inertia_kgm2"][0] == 1200.0

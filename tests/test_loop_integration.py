@@ -27,7 +27,7 @@ def scenario(tmp_path: Path, name: str, adcs=True, controller=None, overrides=No
              "disturbance": {"params": ["timing.yaml", "disturbance.yaml"],
                              "overrides": {"profile": {"start_s": 0.5, "pulse_s": 0.5}}}}
     if adcs:
-        nodes["adcs"] = {"params": ["timing.yaml", "spacecraft.yaml", "adcs.yaml"]}
+        nodes["adcs"] = {"params": ["timing.yaml", "spacecraft.yaml", "adcs_inertia_predictive.yaml", "adcs.yaml"]}
     if controller:
         nodes["controller"] = {"command": [sys.executable, str(ROOT / "tests/helpers/quitting_controller.py"),
                                            *controller]}

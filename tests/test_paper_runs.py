@@ -202,6 +202,10 @@ def test_the_foxglove_layout_reads_the_bags_topics_and_frames(closed):
         col = bag[topic][re.sub(r"\[\d+\]", "", rest)]
         v = col[:, idx[0]] if idx else col
         assert v.shape == (len(bag[topic]),) and np.isfinite(v).all() and np.abs(v).max() > 0, path
+    # each plot's title under the current key (Foxglove reads a panel's title from
+    # foxglovePanelTitle; a plot config's own "title" is the deprecated key)
+    plots = {k: c for k, c in layout["configById"].items() if k.startswith("Plot!")}
+    assert all("title" not in c and c.get("foxglovePanelTitle") for c in plots.values()), plots
     d3 = layout["configById"]["3D!marsis_scene"]
     assert set(d3["topics"]) == {"/marsis/scene"} and "/marsis/scene" in bag.topics
     tf = decoded(bag.path, topics=["/tf"])["/tf"][0]

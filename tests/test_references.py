@@ -152,7 +152,7 @@ def test_rigid_closed_loop_equals_the_independent_sampled_linear_loop():
     from marsis_sim.analysis.audit import doublet
     dt = 0.1
     m = PlantModel(plant_params(plant={"model": "rigid"}))
-    tr = simulate(m, dt, 1000, adcs_controller(CONFIG, dt), doublet())
+    tr = simulate(m, dt, 1000, adcs_controller(CONFIG, dt, None), doublet())      # (the rigid bus's model)
     a = adcs_params()
     kp, kd = a["gains"]["pitch"]["kp_nm_per_rad"], a["gains"]["pitch"]["kd_nms_per_rad"]
     Jz = m.inertia_kgm2[2, 2]

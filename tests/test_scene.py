@@ -94,6 +94,41 @@ def test_the_template_payload_is_the_full_serialisation(rigid):
     assert ("hinges" in kinds) is not rigid
 
 
+def test_the_torque_arrows_start_beside_the_vehicle_and_cross_no_part_of_it(model):
+    """Each arrow starts outside every drawn solid, and its shaft for a torque about any body
+    axis (the doublet's is about pitch, +Z: through the +Z wing from the bus's centre) stays
+    clear of them; the scene's arrow ends are the anchor plus the scaled torque."""
+    from marsis_sim.nodes.scene_node import SceneMarkers
+    from marsis_sim.visual.scene import solid_bounds
+    boxes = [solid_bounds(sol) for sol in model.solids]
+    assert any(lo[2] < 3.0 < hi[2] for lo, hi in boxes)          # the +Z wing is there to be hit
+    for a in model.arrow_anchors_body_m:
+        for axis in np.eye(3):
+            for sign in (1.0, -1.0):
+                for t in np.linspace(0.0, 5.0, 201):               # up to 5 m of shaft
+                    p = a + sign * t * axis
+                    assert not any(np.all(p > lo) and np.all(p < hi) for lo, hi in boxes), (a, axis, t)
+    sm = SceneMarkers(model, SceneParams())
+    f = model.frame(1.0, [0, 0, 0, 1.0], np.zeros(model.n_modes), (0.0, 0.0, 0.33), np.zeros(3))
+    arrows = [mk for mk in sm.update(f, Time(sec=1, nanosec=0)).markers if mk.ns == "torques"]
+    start = np.array([[mk.points[0].x, mk.points[0].y, mk.points[0].z] for mk in arrows])
+    end = np.array([[mk.points[1].x, mk.points[1].y, mk.points[1].z] for mk in arrows])
+    np.testing.assert_array_equal(start, model.arrow_anchors_body_m)
+    k = SceneParams().torque_arrow_m_per_nm
+    np.testing.assert_allclose(end[0] - start[0], [0.0, 0.0, k * 0.33], atol=1e-12)
+
+
+def test_each_boom_has_one_colour_in_the_scene_and_every_figure(model):
+    from marsis_sim.analysis import mode_plots
+    from marsis_sim.analysis.style import BOOM_COLOURS, rgba
+    from marsis_sim.nodes.scene_node import SceneMarkers
+    sm = SceneMarkers(model, SceneParams())
+    for mk, b in zip(sm.booms, model.nodes):
+        assert (mk.color.r, mk.color.g, mk.color.b) == pytest.approx(rgba(BOOM_COLOURS[b.name])[:3])
+    assert mode_plots.COLOURS is BOOM_COLOURS
+    assert len(set(BOOM_COLOURS.values())) == 3
+
+
 # ---- animations ------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def track():

@@ -69,6 +69,22 @@ def campaign_keys() -> None:
     write("campaign_keys.md", "\n".join(L))
 
 
+def cli_default(a: argparse.Action) -> str:
+    """What an argument is when it is not given, said for every kind of argument."""
+    if not a.option_strings:
+        return "required" if a.nargs not in ("?", "*") else ("none" if a.default is None else f"`{a.default}`")
+    if isinstance(a, (argparse._StoreTrueAction, argparse._StoreFalseAction)):
+        return "off" if isinstance(a, argparse._StoreTrueAction) else "on"
+    if a.required:
+        return "required"
+    if a.default is None:
+        m = re.search(r"\(default:? ([^)]*)\)", a.help or "")
+        return m[1] if m else "none"
+    if isinstance(a.default, list):
+        return " ".join(f"`{x}`" for x in a.default) or "none"
+    return f"`{a.default}`"
+
+
 def cli_reference() -> None:
     from marsis_sim.cli import build_parser, subcommands
     L = []
@@ -80,8 +96,7 @@ def cli_reference() -> None:
             L += ["| argument | meaning | default |", "|---|---|---|"]
             for a in opts:
                 flag = ", ".join(a.option_strings) or a.dest
-                default = "" if a.default in (None, False, argparse.SUPPRESS) or not a.option_strings else f"`{a.default}`"
-                L.append(f"| `{flag}` | {cell(a.help or '')} | {default} |")
+                L.append(f"| `{flag}` | {cell(a.help or '')} | {cli_default(a)} |")
             L.append("")
     write("cli.md", "\n".join(L))
 
@@ -164,6 +179,8 @@ def runs(tmp: Path) -> Path:
     bags = tmp / "bags"
     r = marsis("launch", "paper_closed_loop_flex_2pct", "--out", bags, cwd=tmp)
     write("make_run.txt", re.sub(r"pid \d+", "pid N", r.stdout.replace(str(tmp), "/home/user/marsis")))
+    a = marsis("analyze", bags / "paper_closed_loop_flex_2pct", cwd=tmp)
+    write("analyze.txt", a.stdout.replace(str(tmp), "/home/user/marsis"))
     marsis("launch", "paper_open_loop_flex_2pct", "--out", bags, "--quiet", cwd=tmp)
     marsis("plot", bags / "paper_open_loop_flex_2pct", bags / "paper_closed_loop_flex_2pct", "--out",
            OUT / "figures", cwd=tmp)
@@ -289,6 +306,34 @@ def benchmarks() -> None:
     write("benchmarks.md", "\n".join(L))
 
 
+def campaign_findings() -> None:
+    """What the shipped paper campaign finds, from the last measurement of it (make bench, or
+    python -m benchmarks.campaign --paper): the sentences the campaigns tutorial quotes."""
+    f = ROOT / "benchmarks" / "results" / "latest.json"
+    p = (json.loads(f.read_text()).get("campaigns", {}) if f.is_file() else {}).get("paper_1109", {})
+    fi = p.get("findings")
+    if not fi:
+        write("campaign_findings.md", "The shipped campaign has not been measured in this tree "
+              "(`python -m benchmarks.campaign --paper` runs it).")
+        return
+    at = p.get("measured_at_commit") or json.loads(f.read_text())["machine"]["commit"]
+    reqs = fi["requirements"]
+    every = next(r for r in reqs if r["requirement"] == "*")
+    L = [f"The shipped `paper_closed_loop` campaign ({fi['cases']} cases; measured at commit `{at[:12]}`): "
+         f"**{every['passed']} of {every['cases']}** cases meet every requirement, the pass rate's exact 95 % "
+         f"interval is {100 * every['ci95'][0]:.2f} to {100 * every['ci95'][1]:.2f} %, and the reliability "
+         f"demonstrated at 95 % confidence is **{100 * every['demonstrated_95']:.2f} %**"
+         + (" (every case passed: the success-run figure)." if every["passed"] == every["cases"] else
+            " (some cases fail: a campaign that finds them is doing its job; the report's worst cases say which)."),
+         "", "| requirement | passed | of | demonstrated at 95 % | worst case (measured) |", "|---|---|---|---|---|"]
+    for r in reqs:
+        if r["requirement"] == "*":
+            continue
+        w = "" if r["worst_measured"] is None else f"case {r['worst_case']}: {r['worst_measured']:.4g}"
+        L.append(f"| {r['requirement']} | {r['passed']} | {r['cases']} | {100 * r['demonstrated_95']:.2f} % | {w} |")
+    write("campaign_findings.md", "\n".join(L))
+
+
 def tests() -> None:
     """Per test file: tests and time, from the last ``make test`` (its JUnit file)."""
     import xml.etree.ElementTree as ET
@@ -321,6 +366,7 @@ def main() -> None:
         topics(bags)
         model(tmp)
     benchmarks()
+    campaign_findings()
     tests()
     print(f"gen_docs: wrote {len(list(OUT.rglob('*')))} files into {OUT}")
 

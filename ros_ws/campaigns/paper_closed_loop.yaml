@@ -1,7 +1,8 @@
 # The paper's closed-loop doublet (paper_closed_loop_flex_2pct) over the uncertainties a
 # verification campaign disperses, judged by the paper's requirements. Version 1.
-# 1109 cases with no failure show the requirements met in at least 99.73 % of cases with 95 %
-# confidence (success-run theorem: n = ln(1 - C) / ln(R)).
+# 1109 cases: were none to fail, they would show the requirements met in at least 99.73 % of
+# cases with 95 % confidence (success-run theorem: n = ln(1 - C) / ln(R)); what they find is
+# `marsis campaign report`'s (the campaigns tutorial quotes the last measured run).
 # The runs last 130 s, not the paper's 100 s: the settling requirement (within 75 s of the
 # doublet's end, which comes up to 24 s in) must be seen to hold for a period of the residual
 # oscillation (about 16 s) before the run ends, else it is not evaluable and fails.

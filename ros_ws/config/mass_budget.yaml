@@ -1,7 +1,10 @@
 # Mass budget of the Mars Express bus at the MARSIS phase (booms deployed in Mars orbit, 2005;
 # lander released). Version 1. The bus's mass, centre of mass and inertia are computed from
-# these items (`marsis calibrate --vehicle` writes them into vehicle_predictive.yaml and, with
-# the calibration, vehicle.yaml); the MARSIS booms are the flexible model, not items here.
+# these items (`marsis budget --write` writes them into vehicle.yaml, the `predictive` set, and,
+# with the pitch inertia fitted, vehicle_calibrated.yaml); the MARSIS booms are the flexible
+# model, not items here. The reaction wheels are not items of their own: their mass is in the
+# platform's (a uniform box), and their rotors count as locked (their 0.2 kg m^2 spin inertia
+# each, [P], not added apart: under 0.2 % of every moment of the bus).
 # Body axes: X roll (the dipoles, along the flight direction), Y yaw (nadir, the monopole),
 # Z pitch (orbit normal); origin at the centre of the bus box. SI units.
 # Sources:

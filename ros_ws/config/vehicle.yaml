@@ -18,7 +18,8 @@
       bus:
         mass_kg: 655.000000
         com_m: [-0.012824, 0.003969, 0.000000]
-        # about the bus centre of mass, wheels included as locked rotors [kg m^2]
+        # about the bus centre of mass [kg m^2]; the wheels' mass is in the platform item, their
+        # rotors locked (mass_budget.yaml)
         inertia_kgm2: [552.908484, -0.033344, 0.000000,
                        -0.033344, 574.317093, 0.000000,
                        0.000000, 0.000000, 198.582243]

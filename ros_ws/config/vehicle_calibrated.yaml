@@ -17,7 +17,8 @@
       bus:
         mass_kg: 655.000000
         com_m: [-0.012824, 0.003969, 0.000000]
-        # about the bus centre of mass, wheels included as locked rotors [kg m^2]
+        # about the bus centre of mass [kg m^2]; the wheels' mass is in the platform item, their
+        # rotors locked (mass_budget.yaml)
         inertia_kgm2: [1095.057607, -0.033344, 0.000000,
                        -0.033344, 1247.486372, 0.000000,
                        0.000000, 0.000000, 1413.900645]

@@ -1,9 +1,10 @@
 # Software-in-the-loop requirements of the paper's closed-loop doublet scenario.
-# Version 2 (the settling time re-derived for the mass-budget vehicle, the default set since
-# version 2 of vehicle.yaml). Checked by `marsis sil` and the pytest harness against the
-# recorded bag; `marsis sil` prints each measured value beside its limit.
-# Sources: [P] the paper's text; [M] the project's choice: a margin over what the shipped
-# flight software does on paper_closed_loop_flex_2pct and _5pct (tested: it passes every one).
+# Version 3 (each requirement's origin stated). Checked by `marsis sil` and the pytest harness
+# against the recorded bag, and by the campaigns case by case; `marsis sil` prints each measured
+# value beside its limit.
+# Origins: [P] the paper's text, as the paper states it; [M] the project's choice, with how it
+# was derived. An [M] limit set as a margin over the nominal loop is a design choice, not a
+# measurement: a dispersed campaign may and does find cases beyond it (the campaign's report).
 requirements:
   max_pointing_error_deg:          # peak |error| vs LVLH, Z-X-Y Euler angles
     roll: 0.01                     # [P] "roll and yaw essentially unaffected"
@@ -15,7 +16,12 @@ requirements:
                                    # would ask for 0.002 deg peak to peak over a period, the paper's
                                    # open-loop figure, which the shipped loop does not reach in 100 s)
                                    # [M] the size of the paper's 0.002 deg figure, as a band
-    max_s: 75.0                    # [M] about 14 s over the shipped loop's at 2 % damping (the slower)
+    max_s: 75.0                    # [M] a margin over the nominal loop of the slower vehicle set
+                                   # (the mass budget's bus, predictive_closed_loop_flex_2pct;
+                                   # the paper's scenarios settle sooner): the paper's own figure,
+                                   # sub-arcsecond within 10 s of the input's end, no PD loop with
+                                   # Table 3's gains on a vehicle of this inertia can meet (marsis
+                                   # report: the pitch pole's time constant)
   min_oscillation_damping:         # the residual after the disturbance (damped-sine fit from 10 s on)
     axis: pitch
     ratio: 0.1                     # [M] the loop, not only the booms' 2 % structural damping, takes

@@ -7,6 +7,11 @@ from marsis_adcs.config import load_params_files
 from marsis_adcs.inprocess import controller
 
 
-def adcs_controller(config_dir, dt: float):
-    """``controller(outputs) -> motor torques`` as the ADCS node computes them."""
-    return controller(load_params_files([config_dir / "spacecraft.yaml", config_dir / "adcs.yaml"]), dt)
+def adcs_controller(config_dir, dt: float, vehicle_set: str | None = "predictive"):
+    """``controller(outputs) -> motor torques`` as the ADCS node computes them, with the
+    flight software's model of the ``vehicle_set`` vehicle (its feed-forward inertia, as a
+    scenario of that set gives it; None: spacecraft.yaml's rigid bus, as the rigid scenario)."""
+    files = [config_dir / "spacecraft.yaml"]
+    if vehicle_set is not None:
+        files.append(config_dir / f"adcs_inertia_{vehicle_set}.yaml")
+    return controller(load_params_files([*files, config_dir / "adcs.yaml"]), dt)

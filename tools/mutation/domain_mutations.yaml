@@ -62,11 +62,11 @@ mutations:
     find: "k2 = f(x2, u_motor_nm, tau_ext(t + 0.5 * dt, x2))"
     replace: "k2 = f(x2, u_motor_nm, tau_ext(t, x2))"
     checks: a time-varying external torque against solve_ivp (fourth order in time)
-  - id: rigid_wheel_relative_speed
-    file: src/marsis_sim/marsis_sim/physics/spacecraft.py
-    find: "return h / w.spin_inertia_kgm2 - w.axes_body.T @ om"
-    replace: "return h / w.spin_inertia_kgm2 + w.axes_body.T @ om"
-    checks: wheel speed relative to a rotating bus
+  - id: wheel_relative_speed
+    file: src/marsis_sim/marsis_sim/physics/batch.py
+    find: "    return h / Js - At_om"
+    replace: "    return h / Js + At_om"
+    checks: wheel speed relative to a rotating bus (the rigid and the flexible plant share it)
   - id: flex_wheel_reaction_sign
     file: src/marsis_sim/marsis_sim/physics/vehicle/dynamics.py
     find: "return (w2 * H1 - w1 * H2 - u0 + e0, w0 * H2 - w2 * H0 - u1 + e1,"
@@ -87,11 +87,6 @@ mutations:
     find: "fa = torque(ra, hh, t + hh, qa)"
     replace: "fa = torque(ra, hh, t + hh, q0)"
     checks: an attitude-dependent external torque on the flexible plant against solve_ivp
-  - id: flex_wheel_relative_speed
-    file: src/marsis_sim/marsis_sim/physics/vehicle/dynamics.py
-    find: "return x[7:7 + self.N] / self.Js - self.AT @ x[4:7]"
-    replace: "return x[7:7 + self.N] / self.Js + self.AT @ x[4:7]"
-    checks: wheel speed relative to a rotating bus (flexible plant)
   - id: flex_modal_damping
     file: src/marsis_sim/marsis_sim/physics/vehicle/dynamics.py
     find: "self.C_diag = 2 * self.zeta * lam"
@@ -119,19 +114,19 @@ mutations:
     checks: boom tip deflection in body axes (the dipole tips move along body X/Z under pitch)
   # ---- plant model ------------------------------------------------------------------------
   - id: wheel_route_sign
-    file: src/marsis_sim/marsis_sim/physics/plant_model.py
-    find: "u -= self.A_pinv @ np.asarray(disturbance_wheels_body_nm, dtype=float)"
-    replace: "u += self.A_pinv @ np.asarray(disturbance_wheels_body_nm, dtype=float)"
+    file: src/marsis_sim/marsis_sim/physics/batch.py
+    find: "return u if d_wheels is None else u - rows_dot(A_pinv, np.asarray(d_wheels, dtype=float))"
+    replace: "return u if d_wheels is None else u + rows_dot(A_pinv, np.asarray(d_wheels, dtype=float))"
     checks: a disturbance routed through the wheels is the torque on the bus it names
   - id: plant_momentum_limit_sign
-    file: src/marsis_sim/marsis_sim/physics/spacecraft.py
-    find: "um = min(max(u, min((-h_max - h) / dt, 0.0)), max((h_max - h) / dt, 0.0))"
-    replace: "um = min(max(u, min((-h_max + h) / dt, 0.0)), max((h_max - h) / dt, 0.0))"
+    file: src/marsis_sim/marsis_sim/physics/batch.py
+    find: "lo = np.minimum((-h_max - h_rel) / dt, 0.0)"
+    replace: "lo = np.minimum((-h_max + h_rel) / dt, 0.0)"
     checks: the plant's wheel momentum limit in both directions
   - id: outputs_lvlh_rate_sign
-    file: src/marsis_sim/marsis_sim/physics/plant_model.py
-    find: "om - np.array((n * r20, n * r21, n * r22))"
-    replace: "om + np.array((n * r20, n * r21, n * r22))"
+    file: src/marsis_sim/marsis_sim/physics/batch.py
+    find: "return omega - np.stack([n * r20, n * r21, n * r22], axis=1)"
+    replace: "return omega + np.stack([n * r20, n * r21, n * r22], axis=1)"
     checks: the body rate relative to LVLH is zero at nadir hold
   - id: outputs_pitch_sign
     file: src/marsis_sim/marsis_sim/physics/frames.py
@@ -161,9 +156,14 @@ mutations:
     checks: eq. 28's feedforward J alpha_cmd
   - id: adcs_error_short_way
     file: src/marsis_adcs/marsis_adcs/attitude.py
-    find: "    if w < 0.0:\n        x, y, z, w = -x, -y, -z, -w\n"
+    find: "        if w < 0.0:\n            x, y, z, w = -x, -y, -z, -w\n"
     replace: "\n"
-    checks: the eigenaxis error takes the shorter way round
+    checks: the eigenaxis error takes the shorter way round (one spacecraft)
+  - id: adcs_error_short_way_batch
+    file: src/marsis_adcs/marsis_adcs/attitude.py
+    find: "    neg = w < 0.0\n"
+    replace: "    neg = w < -2.0\n"
+    checks: the eigenaxis error takes the shorter way round (a campaign's batch of cases)
   - id: adcs_rate_command_frame
     file: src/marsis_adcs/marsis_adcs/control_law.py
     find: "z_body = rotate_to_body(q, (0.0, 0.0, 1.0))"
@@ -171,8 +171,8 @@ mutations:
     checks: the commanded LVLH rate seen in the current body axes (off-nominal attitude)
   - id: allocation_sign
     file: src/marsis_adcs/marsis_adcs/allocation.py
-    find: "u = -(cfg.pinv @ tau)"
-    replace: "u = (cfg.pinv @ tau)"
+    find: "return [-(row[0] * tau[0] + row[1] * tau[1] + row[2] * tau[2]) for row in P]"
+    replace: "return [(row[0] * tau[0] + row[1] * tau[1] + row[2] * tau[2]) for row in P]"
     checks: a motor torque u applies -u a to the bus; the closed loop against the linear loop
   - id: allocation_momentum_bound
     file: src/marsis_adcs/marsis_adcs/allocation.py

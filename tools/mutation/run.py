@@ -10,7 +10,7 @@
    printed. (The boom and vehicle model builders are held by the curated list and by the
    analytic and cross-model tests; their generic run takes hours on two cores.)
 
-Usage: ``python tools/mutation/run.py [--curated-only | --generic-only] [--only ID ...]
+Usage: ``python tools/mutation/run.py [--curated-only | --generic-only | --check] [--only ID ...]
 [--sample N | --mutants NAME ...]``.
 Exit status 1 when a curated mutation survives or a generic survivor is not explained in
 ``survivors.yaml`` (each entry: the mutant, its mutated line, equivalent or not observable, why).
@@ -46,16 +46,33 @@ def _copy_tree(dst: Path) -> None:
             shutil.copy2(s, d)
 
 
-def load_mutations(path: Path = HERE / "domain_mutations.yaml") -> list[dict]:
-    """The curated list, each ``find`` checked to occur exactly once in its file."""
+def mutation_problems(path: Path = HERE / "domain_mutations.yaml", root: Path = ROOT) -> list[str]:
+    """Every curated mutation that no longer applies, one line each: its file gone, or its
+    ``find`` not exactly once in it (the code it mutates moved); ids given twice."""
     muts = yaml.safe_load(path.read_text())["mutations"]
+    out, seen = [], set()
     for m in muts:
-        text = (ROOT / m["file"]).read_text()
-        n = text.count(m["find"])
+        if m["id"] in seen:
+            out.append(f"mutation {m['id']}: the id is given twice")
+        seen.add(m["id"])
+        f = root / m["file"]
+        if not f.is_file():
+            out.append(f"mutation {m['id']}: no file {m['file']}")
+            continue
+        n = f.read_text().count(m["find"])
         if n != 1:
-            raise SystemExit(f"{path.name}: mutation {m['id']}: 'find' occurs {n} times in {m['file']} "
-                             f"(must be exactly once)")
-    return muts
+            out.append(f"mutation {m['id']}: 'find' occurs {n} times in {m['file']} (must be exactly once)")
+        elif m["find"] == m["replace"]:
+            out.append(f"mutation {m['id']}: 'replace' is 'find'")
+    return out
+
+
+def load_mutations(path: Path = HERE / "domain_mutations.yaml") -> list[dict]:
+    """The curated list, every mutation checked to apply (all problems said at once)."""
+    bad = mutation_problems(path)
+    if bad:
+        raise SystemExit(f"{path.name}: {len(bad)} curated mutations do not apply:\n  " + "\n  ".join(bad))
+    return yaml.safe_load(path.read_text())["mutations"]
 
 
 def _pytest(tree: Path, args: list[str], timeout: float) -> tuple[int, str]:
@@ -260,12 +277,17 @@ def main() -> None:
     g = ap.add_mutually_exclusive_group()
     g.add_argument("--curated-only", action="store_true")
     g.add_argument("--generic-only", action="store_true")
+    g.add_argument("--check", action="store_true", help="only check that every curated mutation applies (seconds)")
     ap.add_argument("--only", nargs="+", help="curated mutation ids to run")
     ap.add_argument("--max-children", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--sample", type=int, default=300,
                     help="generic mutants to run, evenly over the sorted names (0: all)")
     ap.add_argument("--mutants", nargs="+", help="generic mutants to run by name (instead of the sample)")
     a = ap.parse_args()
+    if a.check:
+        n = len(load_mutations())
+        print(f"all {n} curated mutations apply")
+        raise SystemExit(0)
     ok = True
     if not a.generic_only:
         ok = run_curated(a.only)

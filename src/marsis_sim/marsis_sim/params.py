@@ -84,7 +84,8 @@ PARAMETER_SETS = {
     # the default: the bus of the mass budget, no frequency used to build it
     "predictive": ("timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml",
                    "booms_calibrated.yaml", "vehicle.yaml"),
-    # the same, the bus's pitch inertia fitted to the measured 0.081 Hz (needs a bus no budget allows)
+    # the same, the bus's pitch inertia fitted to the paper's 0.0835 Hz bus oscillation (needs a bus
+    # no budget allows): the set the paper's scenarios run
     "calibrated": ("timing.yaml", "spacecraft.yaml", "orbit.yaml", "plant.yaml",
                    "booms_calibrated.yaml", "vehicle_calibrated.yaml"),
     # fitted to the paper's Table 2 on purpose: not physical

@@ -20,7 +20,7 @@ from ..physics.vehicle.shapes import BOX_EDGES, boom_nodes, bus_box_corners
 from .style import pyplot, save
 
 N_FLEXIBLE = 12
-COLOURS = {"dipole_minus_x": "#1f77b4", "dipole_plus_x": "#2ca02c", "monopole": "#d62728"}
+from .style import BOOM_COLOURS as COLOURS
 
 
 def _dominant_boom_mode(v, eta: np.ndarray) -> str:

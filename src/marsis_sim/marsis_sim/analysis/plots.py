@@ -14,6 +14,9 @@ import numpy as np
 
 from ..bag.dataset import Bag, open_bag
 from ..bag.reader import BagError
+from .style import boom_colour
+
+LINESTYLES = ("-", "--", ":", "-.")
 
 RPM = 60.0 / (2 * np.pi)
 
@@ -96,14 +99,15 @@ def plot_runs(bag_paths, out_dir: str | Path, fields=()) -> list[Path]:
     _save(fig, ax, out, "wheels.png", written)
     fig, ax = _figure(plt, "Boom tip deflection (elastic; each boom's largest body-axis component)",
                       "deflection [m]")
-    for label, bag in bags:
+    for i, (label, bag) in enumerate(bags):         # each boom its colour, each bag its line style
         if "/marsis/booms" in bag and len(bag["/marsis/booms"]):
             b = bag["/marsis/booms"]
             if b["tip_deflection_body_m.x"].ndim == 2 and b["tip_deflection_body_m.x"].shape[1]:
                 tips = b.vector("tip_deflection_body_m")            # n x booms x 3
                 for j, name in enumerate(b["boom_names"][0]):
                     k = int(np.argmax(np.abs(tips[:, j]).max(axis=0)))
-                    ax.plot(b.t, tips[:, j, k], label=f"{label}: {name} ({'xyz'[k]})", lw=1.0)
+                    ax.plot(b.t, tips[:, j, k], label=f"{label}: {name} ({'xyz'[k]})", lw=1.0,
+                            color=boom_colour(name), ls=LINESTYLES[i % len(LINESTYLES)])
     _save(fig, ax, out, "booms.png", written)
     fig, ax = _figure(plt, "Modal coordinates (first six)", "eta [sqrt(kg) m]")
     for label, bag in bags:

@@ -10,6 +10,21 @@ STYLE = {
 }
 
 
+#: each boom's colour in every figure and the 3D scene (plot, animate, modes, /marsis/scene)
+BOOM_COLOURS = {"dipole_minus_x": "#1f77b4", "dipole_plus_x": "#2ca02c", "monopole": "#d62728"}
+OTHER_BOOM = "#7f7f7f"
+
+
+def boom_colour(name: str) -> str:
+    return BOOM_COLOURS.get(name, OTHER_BOOM)
+
+
+def rgba(hex_colour: str, alpha: float = 1.0) -> tuple[float, float, float, float]:
+    """``#rrggbb`` as four floats in [0, 1] (a ROS ColorRGBA's)."""
+    h = hex_colour.lstrip("#")
+    return tuple(int(h[i:i + 2], 16) / 255.0 for i in (0, 2, 4)) + (float(alpha),)
+
+
 def pyplot():
     """matplotlib's pyplot on the Agg backend, with :data:`STYLE`."""
     import matplotlib

@@ -169,6 +169,12 @@ def preflight(spec: CampaignSpec) -> None:
                                          f"fault keys: {', '.join(FAULT_KEYS)}")
                 if disp.how != "value":
                     raise ParameterError(f"{at}: path {p!r}: a fault has no base value to scale: give 'value'")
+                if idx is not None:
+                    have = _lookup(spec.scenario.get("faults") or {}, keys[1:])
+                    n = len(have) if isinstance(have, list) else 3       # a fault vector: 3 components
+                    if not 0 <= idx < n:
+                        raise ParameterError(f"{at}: path {p!r}: '{'.'.join(keys)}' has {n} components: "
+                                             f"allowed [0] to [{n - 1}]")
     if spec.controller_command is not None and spec.tier == "inprocess" and spec.controller is None:
         raise ParameterError(f"{where}: 'campaign.controller_command' runs in the ros tier only: in process, "
                              f"'campaign.controller' names the same controller's Python factory")

@@ -23,11 +23,46 @@ def spec_file(s: str) -> Path:
     return p
 
 
-def cmd_run(a) -> int:
-    from .run import run_campaign
-    from .spec import CampaignSpec
+def check_engine_options(a) -> None:
+    """--scheduler and --connect-timeout go with --engine dask; --workers is 1 or more."""
     if a.workers is not None and a.workers < 1:
         raise ParameterError(f"--workers = {a.workers}: allowed 1 or more")
+    if a.scheduler and a.engine != "dask":
+        raise ParameterError(f"--scheduler {a.scheduler}: a scheduler is Dask's; add --engine dask (the engine is "
+                             f"{a.engine!r})")
+    if not 0 < a.connect_timeout <= 3600:
+        raise ParameterError(f"--connect-timeout = {a.connect_timeout:g}: allowed above 0 and up to 3600 s")
+
+
+def resume_command(a, out: Path) -> str:
+    """The command that resumes this run: its spec, cases, output and engine as given."""
+    import shlex
+    words = ["marsis", "campaign", "run", a.spec, "--out", str(out)]
+    if a.cases is not None:
+        words += ["--cases", str(a.cases)]
+    if a.engine != "local":
+        words += ["--engine", a.engine]
+    if a.scheduler:
+        words += ["--scheduler", a.scheduler]
+    return " ".join(shlex.quote(w) for w in words + ["--resume"])
+
+
+def results_dir(s: str) -> Path:
+    """A campaign's results directory: as given, else (a relative path that is not there) the
+    same path in the workspace, where ``campaign run`` puts them by default."""
+    from ..workspace import root
+    p = Path(s)
+    if p.exists() or p.is_absolute():
+        return p
+    cand = root() / p
+    return cand if cand.exists() else p
+
+
+def cmd_run(a) -> int:
+    import sys
+    from .run import run_campaign
+    from .spec import CampaignSpec
+    check_engine_options(a)
     spec = CampaignSpec.load(spec_file(a.spec), a.cases)
     out = Path(a.out) if a.out else default_out(spec)
     if a.dry_run:
@@ -41,26 +76,29 @@ def cmd_run(a) -> int:
         print("  case 0: " + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}"
                                        for k, v in case.draws.items()))
         return 0
-    r = run_campaign(spec, out, a.engine, a.workers, a.scheduler, a.resume, a.quiet)
+    r = run_campaign(spec, out, a.engine, a.workers, a.scheduler, a.resume, a.quiet, a.connect_timeout)
+    if r.lost:
+        print(f"marsis: error: {r.lost} after {r.ran} of {r.cases} cases: the finished batches are kept in "
+              f"{r.out_dir}; `{resume_command(a, r.out_dir)}` runs the rest", file=sys.stderr)
+        return 1
     print(f"campaign {spec.name}: {r.ran} cases run in {r.wall_s:.1f} s ({r.failed} failed to run, "
           f"{r.passed} passed every requirement); results in {r.out_dir}")
     if r.interrupted:
-        print(f"interrupted: the finished batches are kept; `marsis campaign run {a.spec} --out {r.out_dir} "
-              f"--resume` runs the rest")
+        print(f"interrupted: the finished batches are kept; `{resume_command(a, r.out_dir)}` runs the rest")
         return r.interrupted
     return 0
 
 
 def cmd_report(a) -> int:
     from .report import write_report
-    f = write_report(Path(a.dir), Path(a.out) if a.out else None, a.target, a.confidence)
+    f = write_report(results_dir(a.dir), Path(a.out) if a.out else None, a.target, a.confidence)
     print(f"wrote {f}")
     return 0
 
 
 def cmd_rerun(a) -> int:
     from .rerun import rerun
-    return rerun(Path(a.dir), a.case, Path(a.out) if a.out else None, quiet=a.quiet)
+    return rerun(results_dir(a.dir), a.case, Path(a.out) if a.out else None, quiet=a.quiet)
 
 
 def cmd_worst(a) -> int:
@@ -84,6 +122,8 @@ def add_parsers(sub) -> None:
                    help="local: threads of this process, each with a case process (default); dask: a "
                         "distributed.LocalCluster, or the scheduler of --scheduler")
     r.add_argument("--scheduler", help="address of a running Dask scheduler (with --engine dask)")
+    r.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
+                   help="how long the scheduler of --scheduler has to answer [s] (default 10)")
     r.add_argument("--workers", type=int, help="workers (default: the machine's cores)")
     r.add_argument("--resume", action="store_true", help="run only the cases the results directory lacks")
     r.add_argument("--dry-run", action="store_true", help="check the spec and show the plan; nothing runs")
@@ -110,6 +150,8 @@ def add_parsers(sub) -> None:
     r.add_argument("--out", help="results directory (default: campaigns/<name>_worst in the workspace)")
     r.add_argument("--engine", choices=("local", "dask"), default="local")
     r.add_argument("--scheduler", help="address of a running Dask scheduler (with --engine dask)")
+    r.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
+                   help="how long the scheduler of --scheduler has to answer [s] (default 10)")
     r.add_argument("--workers", type=int, help="workers (default: the machine's cores)")
     r.add_argument("--popsize", type=int, default=10, help="differential evolution's population per dimension")
     r.add_argument("--maxiter", type=int, default=30, help="differential evolution's generations")

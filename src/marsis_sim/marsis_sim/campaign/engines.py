@@ -55,16 +55,32 @@ class LocalEngine:
         self.close(cancel=exc[0] is not None)
 
 
+class EngineLost(Exception):
+    """The engine stopped answering mid-run (a Dask scheduler killed or unreachable)."""
+
+
+#: how long a client waits for a scheduler given by address to answer [s] (--connect-timeout)
+CONNECT_TIMEOUT_S = 10.0
+
+
 class DaskEngine:
     """A Dask client: of a new LocalCluster of ``workers`` one-thread workers, or of the
-    scheduler at ``address``."""
+    scheduler at ``address`` (which must answer within ``connect_timeout_s``)."""
 
-    def __init__(self, workers: int, address: str | None = None):
+    def __init__(self, workers: int, address: str | None = None, connect_timeout_s: float = CONNECT_TIMEOUT_S):
         import distributed
         self.distributed = distributed
+        self.address = address
         if address:
+            from ..errors import ParameterError
             self.cluster = None
-            self.client = distributed.Client(address, set_as_default=False)
+            try:
+                self.client = distributed.Client(address, set_as_default=False, timeout=connect_timeout_s)
+            except (OSError, TimeoutError, ValueError, TypeError) as exc:
+                why = str(exc).split("\n")[0] or type(exc).__name__
+                raise ParameterError(f"--scheduler {address}: no Dask scheduler answered within "
+                                     f"{connect_timeout_s:g} s ({why}); start one (dask scheduler), or give "
+                                     f"--connect-timeout more time") from None
         else:
             import dask
             # workers that may start processes: each runs its cases in a case process of its
@@ -94,10 +110,20 @@ class DaskEngine:
         except self.distributed.KilledWorker as exc:
             return [failed_row(c, "crashed", f"its worker died while running it, and again on retry "
                                              f"({type(exc).__name__})", {}, 0.0) for c in batch.cases]
+        except (self.distributed.comm.CommClosedError, OSError, TimeoutError,
+                self.distributed.client.FutureCancelledError) as exc:
+            raise EngineLost(f"the Dask scheduler{' at ' + self.address if self.address else ''} stopped "
+                             f"answering ({type(exc).__name__})") from None
 
     def close(self, cancel: bool = False) -> None:
+        import contextlib
+        import logging
+        # a scheduler already gone: the client's close says so in tracebacks on its logger
+        for name in ("distributed", "distributed.client", "distributed.comm", "tornado"):
+            logging.getLogger(name).setLevel(logging.CRITICAL)
         try:
-            self.client.close()
+            with contextlib.suppress(Exception):
+                self.client.close(timeout=5)
         finally:
             if self.cluster is not None:
                 self.cluster.close()
@@ -109,7 +135,7 @@ class DaskEngine:
         self.close(cancel=exc[0] is not None)
 
 
-def engine(name: str, workers: int, scheduler: str | None = None):
+def engine(name: str, workers: int, scheduler: str | None = None, connect_timeout_s: float = CONNECT_TIMEOUT_S):
     if name == "dask":
-        return DaskEngine(workers, scheduler)
+        return DaskEngine(workers, scheduler, connect_timeout_s)
     return LocalEngine(workers)

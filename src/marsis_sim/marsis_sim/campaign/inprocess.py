@@ -151,14 +151,22 @@ def _json_default(x):
     raise TypeError(type(x))
 
 
+#: the metrics that are groups of numbers, or None when a run has none
+GROUPS = ("oscillation", "realtime")
+
+
 def metric_columns(m: dict) -> dict:
     """Every number of the metrics as a column ``m.<path>`` (events and thresholds left out;
-    a metric that is not evaluable is NaN, ``not_evaluable`` holds why)."""
+    a metric that is not evaluable is NaN, ``not_evaluable`` holds why). A group that a run
+    does not have (no oscillation to fit on an axis, no real-time figures in lock step) gives
+    no column of its own: its numbers are NaN where another case has them."""
     out = {}
 
     def walk(d, prefix):
         for k, v in d.items():
             path = f"{prefix}.{k}"
+            if v is None and k in GROUPS:
+                continue
             if isinstance(v, dict):
                 walk(v, path)
             elif isinstance(v, bool):
@@ -186,7 +194,8 @@ def verdict_columns(verdicts) -> dict:
         out[f"{k}.limit"] = float(v.limit)
         out[f"{k}.margin"] = v.margin()
         out[f"{k}.sense"] = v.sense
-        out[f"{k}.unit"] = v.unit
+        if v.unit:                     # (a yes/no requirement has none)
+            out[f"{k}.unit"] = v.unit
     return out
 
 

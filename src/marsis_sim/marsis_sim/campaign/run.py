@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import store
-from .engines import Batch, engine
+from .engines import CONNECT_TIMEOUT_S, Batch, EngineLost, engine
 from .spec import CampaignSpec
 
 
@@ -22,6 +22,7 @@ class CampaignResult:
     passed: int              # of those, every requirement met
     wall_s: float
     interrupted: int = 0     # 128 + the signal, when stopped
+    lost: str = ""           # why the engine stopped answering mid-run ('' when it did not)
 
 
 class Progress:
@@ -58,15 +59,24 @@ def plan_batches(todo: list[int], batch_cases: int, first_index: int = 0) -> lis
 
 
 def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "local", workers: int | None = None,
-                 scheduler: str | None = None, resume: bool = False, quiet: bool = False) -> CampaignResult:
+                 scheduler: str | None = None, resume: bool = False, quiet: bool = False,
+                 connect_timeout_s: float = CONNECT_TIMEOUT_S) -> CampaignResult:
     """Run every case of ``spec`` not yet in ``out_dir``; interrupted (Ctrl-C, SIGTERM), it
-    keeps every finished batch and returns ``interrupted`` = 128 + the signal."""
+    keeps every finished batch and returns ``interrupted`` = 128 + the signal; an engine that
+    stops answering (a Dask scheduler killed) keeps them too and returns ``lost``. Nothing is
+    written before the engine answers (a scheduler address that does not: ParameterError)."""
     import signal
     out = Path(out_dir).resolve()
     total = spec.total_cases
-    done = store.begin(out, spec, total, resume)
-    todo = [c for c in range(total) if c not in done]
+    store.check_out(out, resume)
     workers = workers or max(os.cpu_count() or 1, 1)
+    eng = engine(engine_name, workers, scheduler, connect_timeout_s)
+    try:
+        done = store.begin(out, spec, total, resume)
+    except BaseException:
+        eng.close()
+        raise
+    todo = [c for c in range(total) if c not in done]
     # one BLAS thread in every case process, as in every node (the plant's matrices are small,
     # and a case's numbers then do not depend on how a library split its sums)
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -84,9 +94,8 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
         if not stop["writing"]:          # a batch's file and its record are written to their end
             raise KeyboardInterrupt
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-    eng = None
+    lost = ""
     try:
-        eng = engine(engine_name, workers, scheduler)
         pending = {eng.submit(spec_ref, b, spec.case_timeout_s): b for b in batches}
         written: set[int] = set()
         for fut in eng.as_completed(list(pending)):
@@ -108,6 +117,8 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
             progress.show(ran, failed, ran - passed)
     except KeyboardInterrupt:
         stop["sig"] = stop["sig"] or signal.SIGINT
+    except EngineLost as exc:
+        lost = str(exc)
     finally:
         signal.signal(signal.SIGINT, signal.SIG_IGN)        # the shutdown runs to its end
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
@@ -115,11 +126,10 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
             if stop["sig"]:
                 from .runner import kill_all
                 kill_all()
-            if eng is not None:
-                eng.close(cancel=bool(stop["sig"]))
+            eng.close(cancel=bool(stop["sig"] or lost))
         finally:
             for s, h in previous.items():
                 signal.signal(s, h)
     progress.show(ran, failed, ran - passed, final=True)
     return CampaignResult(out, total, ran, failed, passed, time.monotonic() - t0,
-                          128 + stop["sig"] if stop["sig"] else 0)
+                          128 + stop["sig"] if stop["sig"] else 0, lost)

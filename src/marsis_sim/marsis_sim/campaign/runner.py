@@ -149,10 +149,17 @@ class CaseProcess:
         if _stopping.is_set():
             raise RuntimeError("the campaign is stopping")
         _all.add(self)
+        import signal
         self.conn, child = self.ctx.Pipe()
         self.proc = self.ctx.Process(target=_child, args=(child, *self.args), daemon=True)
-        with _main_script_hidden():
-            self.proc.start()
+        # the case process inherits Ctrl-C and SIGTERM blocked: the coordinator alone decides
+        # (it kills its case processes when stopped), and no case prints a KeyboardInterrupt
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+        try:
+            with _main_script_hidden():
+                self.proc.start()
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
         child.close()
 
     def stop(self) -> None:

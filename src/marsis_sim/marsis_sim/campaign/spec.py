@@ -168,10 +168,14 @@ class CampaignSpec:
 
     # ---- identity -----------------------------------------------------------------------
     def identity(self) -> dict:
-        """What defines every case but the number of cases: the spec (without ``cases``) and
-        the SHA-256 of each file it names (scenario, requirements, the scenario's parameter files)."""
+        """What defines every case but the number of cases: the spec (without ``cases``, and
+        without how the cases are run, which no row depends on: ``batch_cases`` (rows are
+        the same bits in any batch) and ``case_timeout_s`` (the limit a hung case is stopped
+        at)) and the SHA-256 of each file it names (scenario, requirements, the scenario's
+        parameter files)."""
         doc = load_yaml(self.path, "campaign spec")
-        doc["campaign"].pop("cases", None)
+        for k in RUN_OPTIONS:
+            doc["campaign"].pop(k, None)
         files = {f"{Path(f).parent.name}/{Path(f).name}": hashlib.sha256(Path(f).read_bytes()).hexdigest()[:16]
                  for f in [self.scenario_path, self.requirements_path, *self.parameter_files()]}
         return {"spec": json.loads(json.dumps(doc, default=str)), "files": files}
@@ -218,6 +222,10 @@ class CampaignSpec:
                 pts = unit_points(self.sampling, self.total_cases, len(self.dims), self.seed)
             self._pts = pts
         return pts
+
+
+#: campaign keys that say how the cases are run, not what they are (not in the identity)
+RUN_OPTIONS = ("cases", "batch_cases", "case_timeout_s")
 
 
 def identity_changes(old: dict, new: dict) -> list[str]:

@@ -8,7 +8,9 @@
 
 One row per case: ``case``, ``status`` (ok | error | timeout | crashed), ``reason``, ``passed``,
 ``wall_s``, ``draw.<dimension>``, ``applied.<dispersion>.<path>`` (as the model applied it),
-``m.<metric path>`` (the metrics of ``marsis analyze``, NaN when not evaluable),
+``m.<metric path>`` (the metrics of ``marsis analyze BAG --requirements <the spec's requirements>``:
+the requirements set the settling band and hold, so without the option a few differ; NaN when
+not evaluable),
 ``req.<requirement>.passed|measured|limit|margin|sense|unit``, ``metrics_json`` (the full metrics)
 and ``time.prep_s|step_s|analysis_s`` (in process: where the case's wall time went; its share
 of its batch's stepping).
@@ -121,6 +123,22 @@ def batch_records(d: Path) -> list[dict]:
             seen.add(r.get("file"))
             out.append(r)
     return out
+
+
+def check_out(d: Path, resume: bool) -> None:
+    """What ``begin`` will refuse about the directory itself, checked before anything starts:
+    a path under a regular file, and (without ``resume``) a directory that holds files but no
+    campaign (results would mix into it)."""
+    d = Path(d)
+    for p in (d, *d.parents):
+        if p.exists() and not p.is_dir():
+            raise ParameterError(f"--out {d}: {p} is a file, not a directory")
+        if p.exists():
+            break
+    if not resume and d.is_dir() and not (d / MANIFEST).exists() and any(d.iterdir()):
+        raise ParameterError(f"--out {d}: the directory holds files and no campaign: give a new or empty directory")
+    if resume and not (d / MANIFEST).is_file():
+        raise ParameterError(f"{d}: no campaign to resume (no {MANIFEST})")
 
 
 def begin(d: Path, spec, total: int, resume: bool) -> set[int]:

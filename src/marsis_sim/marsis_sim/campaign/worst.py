@@ -46,15 +46,21 @@ class Space:
     groups: list[tuple[list[str], str]] = field(default_factory=list)   # (free members, dependent)
     dep_lo: dict = field(default_factory=dict)      # a dependent member's bounds
     dep_hi: dict = field(default_factory=dict)
+    fixed: dict = field(default_factory=dict)       # a ``fixed`` dispersion's value: not searched
+    choices: dict = field(default_factory=dict)     # a ``choice`` dimension's Dist: searched by its index
 
     def full(self, x: np.ndarray) -> dict:
         d = {name: float(v) for name, v in zip(self.free, x)}
         for members, dep in self.groups:
             d[dep] = -sum(d[m] for m in members)
+        d.update(self.fixed)
+        for k, dist in self.choices.items():
+            d[k] = dist.from_unit(d[k])
         return {k: d[k] for k in self.dims}
 
     def free_of(self, draws: dict) -> np.ndarray:
-        return np.array([draws[k] for k in self.free])
+        return np.array([float(self.choices[k].values.index(draws[k])) if k in self.choices else draws[k]
+                         for k in self.free])
 
     def constraints(self, lo_of: dict, hi_of: dict):
         """The dependent members' bounds as linear constraints on the free variables."""
@@ -72,13 +78,15 @@ class Space:
 
 
 def search_space(spec: CampaignSpec, zero_sum: bool = True) -> tuple[Space, dict, dict]:
-    lo_of, hi_of = {}, {}
+    lo_of, hi_of, fixed, choices = {}, {}, {}, {}
     for d in spec.dispersions:
         for dim in d.dims:
             dist = d.dist_of(dim)
-            if dist.kind in ("choice", "fixed"):
-                raise ParameterError(f"{spec.path}: dispersion {d.name}: a {dist.kind} distribution has no range to "
-                                     f"search: the worst-case search needs continuous dispersions")
+            if dist.kind == "fixed":                # (a run length, say): held at its value
+                fixed[dim] = dist.a
+                continue
+            if dist.kind == "choice":               # searched by its index, each value a band
+                choices[dim] = dist
             lo, hi = dist.bounds()
             if not math.isfinite(lo):
                 lo = dist.ppf(TAIL)
@@ -89,11 +97,17 @@ def search_space(spec: CampaignSpec, zero_sum: bool = True) -> tuple[Space, dict
     groups, dependent = [], set()
     for g in (spec.worst.get("zero_sum", []) if zero_sum else []):
         members = [dim for name in g for dim in _dims_of(spec, name)]
+        bad = [m for m in members if m in fixed or m in choices]
+        if bad:
+            raise ParameterError(f"{spec.path}: worst.zero_sum: {bad[0]!r} is a {'fixed' if bad[0] in fixed else 'choice'}"
+                                 f" dispersion: a zero-sum group sums numbers drawn from ranges")
         groups.append((members[:-1], members[-1]))
         dependent.add(members[-1])
-    free = [k for k in dims if k not in dependent]
+    free = [k for k in dims if k not in dependent and k not in fixed]
+    if not free:
+        raise ParameterError(f"{spec.path}: every dispersion is fixed: nothing to search")
     return (Space(dims, free, np.array([lo_of[k] for k in free]), np.array([hi_of[k] for k in free]), groups,
-                  {k: lo_of[k] for k in dependent}, {k: hi_of[k] for k in dependent}), lo_of, hi_of)
+                  {k: lo_of[k] for k in dependent}, {k: hi_of[k] for k in dependent}, fixed, choices), lo_of, hi_of)
 
 
 def _dims_of(spec: CampaignSpec, name: str) -> list[str]:
@@ -115,11 +129,11 @@ class Evaluator:
     """Points as cases, through the campaign's engine, each a row of the results directory."""
 
     def __init__(self, spec: CampaignSpec, out: Path, engine_name: str, workers: int, scheduler, metric: str,
-                 space: Space):
+                 space: Space, connect_timeout_s: float = 10.0):
         from .engines import engine
         self.spec, self.out, self.space = spec, out, space
         self.column, self.sign = objective_of(metric)
-        self.eng = engine(engine_name, workers, scheduler)
+        self.eng = engine(engine_name, workers, scheduler, connect_timeout_s)
         self.spec_ref = (str(spec.path), spec.cases, spec.digest(), str(out))
         self.next_case = 0
         self.next_batch = 0
@@ -316,14 +330,19 @@ class WorstResult:
 
 def search(spec: CampaignSpec, metric: str, out: Path, engine_name: str = "local", workers: int = 2,
            scheduler=None, popsize: int = 10, maxiter: int = 30, seed: int | None = None, zero_sum: bool = True,
-           refine_iter: int = 20, quiet: bool = False) -> WorstResult:
+           refine_iter: int = 20, quiet: bool = False, connect_timeout_s: float = 10.0) -> WorstResult:
     """The worst case of ``metric`` over the spec's dispersions (see the module doc)."""
     from scipy.optimize import differential_evolution
     t0 = time.monotonic()
     space, lo_of, hi_of = search_space(spec, zero_sum)
     out = Path(out).resolve()
-    _begin(out, spec, metric, zero_sum)
-    ev = Evaluator(spec, out, engine_name, workers, scheduler, metric, space)
+    _check_out(out)
+    ev = Evaluator(spec, out, engine_name, workers, scheduler, metric, space, connect_timeout_s)
+    try:
+        _begin(out, spec, metric, zero_sum)
+    except BaseException:
+        ev.close()
+        raise
     say = (lambda *a: None) if quiet else (lambda *a: print("[worst]", *a, flush=True))
     try:
         mid = 0.5 * (space.lo + space.hi)                  # the box's centre first: the metric's name checked
@@ -348,7 +367,7 @@ def search(spec: CampaignSpec, metric: str, out: Path, engine_name: str = "local
             say(f"refined: {ev.evaluations} cases, best {metric} = {_shown(ev)}")
         value, row = ev.best
         res = WorstResult(metric, -value if ev.sign < 0 else value, int(row["case"]),
-                          {k[len("draw."):]: float(v) for k, v in row.items() if k.startswith("draw.")},
+                          {k[len("draw."):]: _number_or_value(v) for k, v in row.items() if k.startswith("draw.")},
                           ev.evaluations, time.monotonic() - t0)
         out_name = bound_output(metric)
         if out_name and levels_search(spec):
@@ -357,6 +376,13 @@ def search(spec: CampaignSpec, metric: str, out: Path, engine_name: str = "local
         ev.close()
     (out / "worst.json").write_text(json.dumps(res.__dict__, indent=1, default=float))
     return res
+
+
+def _number_or_value(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return v                     # a choice's value
 
 
 def _shown(ev: Evaluator) -> str:
@@ -411,9 +437,14 @@ def _run_profile(spec: CampaignSpec, sc, column: str, levels) -> float:
     return float(row.get(column, math.nan))
 
 
-def _begin(out: Path, spec: CampaignSpec, metric: str, zero_sum: bool) -> None:
+def _check_out(out: Path) -> None:
     if store.read_manifest(out) or (out / store.RESULTS).exists():
         raise ParameterError(f"{out} holds results already: give another --out")
+    store.check_out(out, resume=False)
+
+
+def _begin(out: Path, spec: CampaignSpec, metric: str, zero_sum: bool) -> None:
+    _check_out(out)
     out.mkdir(parents=True, exist_ok=True)
     (out / store.RESULTS).mkdir()
     (out / "spec.yaml").write_text(spec.text)
@@ -423,8 +454,9 @@ def _begin(out: Path, spec: CampaignSpec, metric: str, zero_sum: bool) -> None:
 
 def cmd(a) -> int:
     import os
-    from .cli import spec_file
+    from .cli import check_engine_options, spec_file
     from ..workspace import root
+    check_engine_options(a)
     spec = CampaignSpec.load(spec_file(a.spec))
     if a.popsize < 1 or a.maxiter < 0:
         raise ParameterError(f"--popsize = {a.popsize}, --maxiter = {a.maxiter}: allowed >= 1 and >= 0")
@@ -432,8 +464,15 @@ def cmd(a) -> int:
     workers = a.workers or max(os.cpu_count() or 1, 1)
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")
-    r = search(spec, a.metric, out, a.engine, workers, a.scheduler, a.popsize, a.maxiter, a.seed,
-               not a.unconstrained, a.refine)
+    from .engines import EngineLost
+    try:
+        r = search(spec, a.metric, out, a.engine, workers, a.scheduler, a.popsize, a.maxiter, a.seed,
+                   not a.unconstrained, a.refine, connect_timeout_s=a.connect_timeout)
+    except EngineLost as exc:
+        import sys
+        print(f"marsis: error: {exc}: the cases evaluated so far are kept in {out} (a search is not resumed: "
+              f"run it again with another --out)", file=sys.stderr)
+        return 1
     print(f"worst case of {a.metric}: {r.value:.6g} (case {r.case}, {r.evaluations} cases, {r.wall_s:.1f} s); "
           f"results in {out}")
     if r.limit:
@@ -451,7 +490,11 @@ def cmd(a) -> int:
         if L["doublet"] is not None:
             print(f"  the paper's doublet:  {L['doublet']:.6g} {unit} = {L['doublet_fraction']:.4f} of the limit")
         print(f"  the search's worst:   {L['search']:.6g} {unit} = {L['search_fraction']:.4f} of the limit")
-    print("  levels: " + ", ".join(f"{v:+.3f}" for v in r.draws.values()))
+    if r.limit:
+        print("  levels: " + ", ".join(f"{v:+.3f}" for v in r.draws.values()))
+    else:
+        print("  draws: " + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}"
+                                      for k, v in r.draws.items()))
     return 0
 
 

@@ -218,15 +218,27 @@ def _node(path: Path, pdir: Path, name, nd) -> NodeSpec:
     return NodeSpec(name, cmd, files, nd.get("overrides") or {})
 
 
+#: ``spacecraft.model_set`` of a flight software whose inertia is stated on purpose (a knowledge error)
+ASSUMED_MODEL = "assumed"
+
+
 def _check_fsw_model(path: Path, merged: dict) -> None:
     """The flight software's vehicle model (``spacecraft.model_set`` of an ``adcs_inertia_*``
-    file) is of the set the flexible plant runs: its feed-forward assumes that inertia."""
+    file) is of the set the flexible plant runs: its feed-forward assumes that inertia. An
+    inertia that differs on purpose says so: ``model_set: assumed`` beside it."""
     plant, adcs = merged.get("plant") or {}, merged.get("adcs") or {}
     if (plant.get("plant") or {}).get("model", "flexible") == "rigid" or not adcs:
         return
     model = (adcs.get("spacecraft") or {}).get("model_set")
     ran = (plant.get("vehicle") or {}).get("set")
-    if model is not None and ran is not None and model != ran:
+    if model == ASSUMED_MODEL or ran is None:
+        return
+    if model is None:
+        raise ParameterError(f"{path}: node 'adcs': its spacecraft.inertia_kgm2 is spacecraft.yaml's rigid bus, not "
+                             f"the flexible {ran!r} vehicle the plant runs: give the adcs node adcs_inertia_{ran}.yaml "
+                             f"after spacecraft.yaml (or, for a knowledge error on purpose, override "
+                             f"spacecraft.inertia_kgm2 and set spacecraft.model_set: {ASSUMED_MODEL})")
+    if model != ran:
         raise ParameterError(f"{path}: node 'adcs': spacecraft.model_set = {model!r} (its adcs_inertia_*.yaml) but "
                              f"the plant runs the {ran!r} vehicle: give the adcs node adcs_inertia_{ran}.yaml")
 

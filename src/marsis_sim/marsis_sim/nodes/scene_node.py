@@ -25,11 +25,13 @@ from geometry_msgs.msg import Point, TransformStamped
 from marsis_msgs.msg import StateSample
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.serialization import deserialize_message, serialize_message
+from rclpy.serialization import serialize_message
 from std_msgs.msg import ColorRGBA
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
+from ..analysis.style import boom_colour, rgba
+from ..bag.cdr_padding import PaddingZeroer
 from ..bag.cdr_template import TemplateError
 from ..params import require
 from ..physics.epoch import epoch_ns, sim_parts
@@ -125,8 +127,11 @@ class SceneFrames:
                                                parent, child, v[:3], v[3:])
                                     for i, ((parent, child), v) in enumerate(zip((("mci", "lvlh"), ("lvlh", "body")), s))])
         self.template = None
+        # every payload's padding zeroed (the serialiser leaves it as the buffer held it), so that
+        # two identical runs record the same bytes
+        self.zero = PaddingZeroer("tf2_msgs/msg/TFMessage")
         try:
-            t = CdrTemplate(serialize_message(msg))
+            t = CdrTemplate(self.zero(serialize_message(msg)))
             for i, v in enumerate(s):
                 t.doubles(v, f"transform {i}")
                 t.stamp(*sentinel_stamp(i), f"stamp {i}")
@@ -134,7 +139,7 @@ class SceneFrames:
             vals = [np.array([3.6e6, -564.4, -8847.0, 0.1, -0.2, 0.3, 0.927]), np.array([0, 0, 0, 0.01, 0.02, -0.03, 0.9993])]
             full = TFMessage(transforms=[_transform(st, "mci", "lvlh", vals[0][:3], vals[0][3:]),
                                          _transform(st, "lvlh", "body", vals[1][:3], vals[1][3:])])
-            if deserialize_message(t.fill(vals, (st.sec, st.nanosec)), TFMessage) != full:
+            if t.fill(vals, (st.sec, st.nanosec)) != self.zero(serialize_message(full)):
                 raise TemplateError("the template's transforms differ from the full serialisation")
             self.template = t
         except TemplateError:
@@ -142,9 +147,9 @@ class SceneFrames:
 
     def payload(self, f, st) -> bytes:
         if self.template is None:
-            return serialize_message(TFMessage(transforms=[
+            return self.zero(serialize_message(TFMessage(transforms=[
                 _transform(st, "mci", "lvlh", f.r_mci_m, f.q_mci_to_lvlh),
-                _transform(st, "lvlh", "body", (0.0, 0.0, 0.0), f.q_lvlh_to_body)]))
+                _transform(st, "lvlh", "body", (0.0, 0.0, 0.0), f.q_lvlh_to_body)])))
         return self.template.fill([np.concatenate([f.r_mci_m, f.q_mci_to_lvlh]),
                                    np.concatenate([np.zeros(3), f.q_lvlh_to_body])], (st.sec, st.nanosec))
 
@@ -190,6 +195,7 @@ class SceneMarkers:
         self.booms = []
         for i, b in enumerate(model.nodes):
             mk = marker("booms", i, Marker.LINE_STRIP, "boom")
+            mk.color = ColorRGBA(**dict(zip("rgba", rgba(boom_colour(b.name)))))    # as every figure's
             mk.scale.x = 0.06
             mk.points = [Point() for _ in b.x_m]
             self.booms.append(mk)
@@ -201,12 +207,13 @@ class SceneMarkers:
         for i, name in enumerate(("disturbance", "wheels")):
             mk = marker("torques", i, Marker.ARROW, name)
             mk.scale = vec3((0.08, 0.16, 0.25))
-            mk.points = [Point(), Point()]
+            mk.points = [_point(model.arrow_anchors_body_m[i]), Point()]      # from beside the vehicle
             self.arrows.append(mk)
         self.label = marker("labels", 0, Marker.TEXT_VIEW_FACING, "text")
         self.label.pose.position.y = -1.6
         self.label.scale.z = 0.4
         self.headers = [mk.header for mk in out]
+        self.zero = PaddingZeroer("visualization_msgs/msg/MarkerArray")       # (as SceneFrames')
         self.template = None
         try:
             self.template = self._template()
@@ -225,7 +232,9 @@ class SceneMarkers:
         vals = [b.nodes_body_m for b in f.booms]
         if self.hinges is not None:
             vals.append(np.concatenate([b.nodes_body_m[b.hinge] for b in f.booms]))
-        return vals + [k * np.asarray(f.disturbance_body_nm, float), k * np.asarray(f.wheel_torque_on_bus_body_nm, float)]
+        a = self.model.arrow_anchors_body_m
+        return vals + [a[0] + k * np.asarray(f.disturbance_body_nm, float),
+                       a[1] + k * np.asarray(f.wheel_torque_on_bus_body_nm, float)]
 
     def _template(self):
         """The serialised array with sentinels in every changing field, their places found;
@@ -253,7 +262,7 @@ class SceneMarkers:
             h.stamp = Time(sec=sentinel_stamp(i)[0], nanosec=sentinel_stamp(i)[1])
         sentinel_text = "~" * len(self.text(f))
         self.label.text = sentinel_text
-        t = CdrTemplate(serialize_message(self.array))
+        t = CdrTemplate(self.zero(serialize_message(self.array)))
         for i, v in enumerate(blocks):
             t.doubles(np.asarray(v).ravel(), f"block {i}")
         for i in range(len(self.headers)):
@@ -265,15 +274,14 @@ class SceneMarkers:
         g = m.frame(12.3, [0.01, -0.02, 0.03, 0.9993], eta, (0.0, 0.0, 0.33), rng.normal(size=m.wheel_axes_body.shape[1]))
         st = Time(sec=1119225612, nanosec=300000000)
         fast = t.fill(self._values(g), (st.sec, st.nanosec), [self.text(g)])
-        # (compared decoded: the serialiser leaves its padding bytes as they happen to be)
-        if deserialize_message(fast, MarkerArray) != deserialize_message(serialize_message(self.update(g, st)), MarkerArray):
+        if fast != self.zero(serialize_message(self.update(g, st))):
             raise TemplateError("the template's frame differs from the full serialisation")
         return t
 
     def payload(self, f, st) -> bytes:
         """The serialised array of frame ``f`` stamped ``st`` (the template's, else the full way)."""
         if self.template is None:
-            return serialize_message(self.update(f, st))
+            return self.zero(serialize_message(self.update(f, st)))
         return self.template.fill(self._values(f), (st.sec, st.nanosec), [self.text(f)])
 
     def update(self, f, st) -> MarkerArray:
@@ -288,9 +296,10 @@ class SceneMarkers:
                 pt = next(hinge_pts)
                 pt.x, pt.y, pt.z = x, y, z
         k = self.sp.torque_arrow_m_per_nm
-        for mk, tau in zip(self.arrows, (f.disturbance_body_nm, f.wheel_torque_on_bus_body_nm)):
+        for mk, a, tau in zip(self.arrows, self.model.arrow_anchors_body_m,
+                              (f.disturbance_body_nm, f.wheel_torque_on_bus_body_nm)):
             end = mk.points[1]
-            end.x, end.y, end.z = (k * float(v) for v in tau)
+            end.x, end.y, end.z = (float(x) + k * float(v) for x, v in zip(a, tau))
         self.label.text = self.text(f)
         return self.array
 

@@ -3,8 +3,8 @@
 Simulation time t starts at 0 at the epoch; every message stamp, ``/clock`` and so every bag
 log time is ``epoch + t`` in whole nanoseconds, so that bags show a real date. The epoch is
 ``epoch_utc`` (timing.yaml, or a scenario's ``epoch_utc``), an ISO 8601 UTC instant; the
-orbit's ``t_start_s`` counts from it (the paper scenario starts at periapsis, so the epoch is
-its periapsis passage). Integer nanoseconds throughout: taking the epoch off a stamp gives back
+plant's ``t_start_s`` (its step 0) and the orbit's ``t_periapsis_s`` count from it (the paper
+scenario starts at 0 and passes periapsis at 50 s, the middle of its 100 s). Integer nanoseconds throughout: taking the epoch off a stamp gives back
 exactly the simulation-time stamp, and the in-process loop samples at the same floats.
 """
 from __future__ import annotations

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..analysis.style import legend_below, pyplot
+from ..analysis.style import boom_colour, legend_below, pyplot
 from ..physics.frames import dcm
 from ..physics.vehicle.shapes import BOX_EDGES, axis_basis, bus_box_corners
 
@@ -40,11 +40,11 @@ class FramePlot:
         self.tip_axis = [int(np.argmax(np.sqrt(np.mean(tip[:, j] ** 2, axis=0)))) for j in range(tip.shape[1])]
         self.tip = np.column_stack([tip[:, j, a] for j, a in enumerate(self.tip_axis)]) if tip.size else np.zeros((t.size, 0))
         for j, name in enumerate(track.boom_names):
-            self.ax_t.plot(t, self.tip[:, j], color=f"C{j + 1}", label=f"{name} ({AXES[self.tip_axis[j]]})")
+            self.ax_t.plot(t, self.tip[:, j], color=boom_colour(name), label=f"{name} ({AXES[self.tip_axis[j]]})")
         self.ax_t.set(xlabel="time [s]", ylabel="tip deflection [m]", title="boom tip deflection (body axes)")
         legend_below(self.ax_t, below=0.32)
-        self.dots_t = [self.ax_t.plot([t[0]], [self.tip[0, j]], "o", color=f"C{j + 1}", ms=4)[0]
-                       for j in range(self.tip.shape[1])]
+        self.dots_t = [self.ax_t.plot([t[0]], [self.tip[0, j]], "o", color=boom_colour(name), ms=4)[0]
+                       for j, name in enumerate(track.boom_names)]
         self.cursors = [ax.axvline(t[0], color="0.3", lw=0.8, ls="--") for ax in (self.ax_p, self.ax_t)]
         self.title = self.fig.suptitle("")
         self.moving = ([a for _, _, a in self.solid_lines] + self.undeformed + self.boom_lines + self.hinges +
@@ -69,8 +69,8 @@ class FramePlot:
                 edges = np.array([[c[a], c[b], np.full(3, np.nan)] for a, b in BOX_EDGES]).reshape(-1, 3)
                 self.solid_lines.append((edges, None, ax.plot([], [], [], color=color, lw=0.8)[0]))
         self.undeformed = [ax.plot(*b.undeformed_body_m.T, color="0.75", lw=0.8, ls=":")[0] for b in m.nodes]
-        self.boom_lines = [ax.plot([], [], [], color=f"C{j + 1}", lw=2.0, label=b.name)[0]
-                           for j, b in enumerate(m.nodes)]
+        self.boom_lines = [ax.plot([], [], [], color=boom_colour(b.name), lw=2.0, label=b.name)[0]
+                           for b in m.nodes]
         self.hinges = [ax.plot([], [], [], ".", color="0.2", ms=3)[0] for _ in m.nodes]
         span = max(float(np.max(np.abs(b.undeformed_body_m))) for b in m.nodes) if m.nodes else 5.0
         ax.set(xlim=(-span, span), ylim=(-0.5 * span, 0.5 * span), zlim=(-0.3 * span, 0.3 * span),

@@ -86,6 +86,31 @@ def solids(budget, com_bus_m) -> list[Solid]:
     return out
 
 
+def solid_bounds(s: Solid) -> tuple[np.ndarray, np.ndarray]:
+    """The axis-aligned box a solid fills in the body frame ``(low, high)`` [m] (a disc: its
+    square about its axis)."""
+    c = np.asarray(s.center_body_m, dtype=float)
+    if s.shape == "disc":
+        half = np.full(3, s.radius_m)
+        half[int(np.argmax(np.abs(s.axis_body)))] = 0.01
+    else:
+        half = np.divide(s.size_m, 2)
+    return c - half, c + half
+
+
+def arrow_anchors(solids_: list[Solid], clearance_m: float = 0.6) -> np.ndarray:
+    """Where the torque arrows start (2 x 3, body frame [m]): off the vehicle's zenith side
+    (-Y, beyond the high-gain antenna) and beside it along X (the disturbance's at -X, the
+    wheels' at +X), each clear of every solid's box by ``clearance_m`` in both: an arrow along
+    any body axis from there passes no solid."""
+    if not solids_:
+        return np.array([[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0]])
+    lo = np.min([solid_bounds(s)[0] for s in solids_], axis=0)
+    hi = np.max([solid_bounds(s)[1] for s in solids_], axis=0)
+    y = lo[1] - clearance_m
+    return np.array([[lo[0] - clearance_m, y, 0.0], [hi[0] + clearance_m, y, 0.0]])
+
+
 def _inside(a, b) -> bool:
     """Whether box ``a`` lies within box ``b`` (budget items, their centres and sizes)."""
     if a.shape not in ("box", "plate"):
@@ -131,6 +156,7 @@ class SceneModel:
             r += n
         self._undeformed = [b.undeformed_body_m for b in self.nodes]
         self.solids = solids(budget, com)
+        self.arrow_anchors_body_m = arrow_anchors(self.solids)      # disturbance, wheels
         self.orbit = KeplerOrbit(OrbitParams.from_dict(plant_params))
 
     def booms(self, eta) -> tuple[Boom, ...]:

@@ -148,7 +148,8 @@ def block(bus: Bus, set_name: str) -> str:
              "      bus:",
              f"        mass_kg: {bus.mass_kg:.6f}",
              f"        com_m: [{', '.join(f'{x:.6f}' for x in bus.com_m)}]",
-             "        # about the bus centre of mass, wheels included as locked rotors [kg m^2]",
+             "        # about the bus centre of mass [kg m^2]; the wheels' mass is in the platform item, their",
+             "        # rotors locked (mass_budget.yaml)",
              "        inertia_kgm2: [" + rows.lstrip() + "]",
              "      " + END]
     return "\n".join(lines)
