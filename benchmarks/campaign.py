@@ -81,7 +81,36 @@ def paper_campaign(tmp: Path) -> dict:
     """The shipped 1109-case campaign: its wall time, its per-case costs, what it finds."""
     wall = run(SPEC, tmp / "paper")
     c = costs(tmp / "paper")
-    return {"wall_s": wall, "cases": c["cases"], **c, "findings": findings(tmp / "paper")}
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
+    return {"wall_s": wall, "cases": c["cases"], **c, "findings": findings(tmp / "paper"), "findings_commit": commit}
+
+
+def worst_searches(tmp: Path) -> dict:
+    """The worst-case searches of the pitch error and the dipole tip over the paper's disturbance
+    limits, with and without zero net momentum, each against the linear program's limit."""
+    import json
+    found = {}
+    for metric in ("axes.pitch.peak_error_deg", "booms.dipole_plus_x.peak_tip_deflection_m"):
+        for free in (False, True):
+            d = tmp / f"worst_{len(found)}"
+            t = time.perf_counter()
+            r = subprocess.run([sys.executable, "-m", "marsis_sim.cli", "campaign", "worst", "worst_disturbance",
+                                "--metric", metric, "--out", str(d), "--maxiter", "15"]
+                               + (["--unconstrained"] if free else []), capture_output=True, text=True, cwd=ROOT)
+            if r.returncode:
+                raise SystemExit(f"worst-case benchmark failed: {r.stderr[-2000:]}")
+            w = json.loads((d / "worst.json").read_text())
+            lim = w["limit"]
+            key = f"{metric}{' (no momentum constraint)' if free else ''}"
+            found[key] = {"limit": lim["limit"], "step_s": lim["step_s"], "doublet_fraction": lim["doublet_fraction"],
+                          "search_fraction": lim["search_fraction"], "levels_fraction": lim["levels_fraction"],
+                          "limit_profile_fraction": lim["limit_profile_fraction"], "cases": w["evaluations"],
+                          "wall_s": time.perf_counter() - t}
+            print(f"  worst case of {key}: limit {lim['limit']:.5g} (one level per {lim['step_s']:g} s); the "
+                  f"doublet {lim['doublet_fraction']:.4f} of it, the search {lim['search_fraction']:.4f}, the "
+                  f"12-level program {lim['levels_fraction']:.4f}, the limit's profile on the nonlinear plant "
+                  f"{lim['limit_profile_fraction']:.4f} ({w['evaluations']} cases, {time.perf_counter() - t:.0f} s)")
+    return found
 
 
 def main() -> dict:
@@ -139,52 +168,37 @@ def main() -> dict:
             w = run(f, tmp / f.stem, "--workers", str(n))
             res["ros"][n] = 60 * 4 * n / w
             print(f"  ROS tier, {n} at once: {60 * 4 * n / w:.1f} cases of 130 s per minute")
-        res["worst"] = {}
-        for metric in ("axes.pitch.peak_error_deg", "booms.dipole_plus_x.peak_tip_deflection_m"):
-            for free in (False, True):
-                out = tmp / f"worst_{len(res['worst'])}"
-                t = time.perf_counter()
-                r = subprocess.run([sys.executable, "-m", "marsis_sim.cli", "campaign", "worst", "worst_disturbance",
-                                    "--metric", metric, "--out", str(out), "--maxiter", "15"]
-                                   + (["--unconstrained"] if free else []), capture_output=True, text=True, cwd=ROOT)
-                if r.returncode:
-                    raise SystemExit(f"worst-case benchmark failed: {r.stderr[-2000:]}")
-                import json
-                w = json.loads((out / "worst.json").read_text())
-                lim = w["limit"]
-                key = f"{metric}{' (no momentum constraint)' if free else ''}"
-                res["worst"][key] = {"limit": lim["limit"], "step_s": lim["step_s"],
-                                     "doublet_fraction": lim["doublet_fraction"],
-                                     "search_fraction": lim["search_fraction"],
-                                     "levels_fraction": lim["levels_fraction"],
-                                     "limit_profile_fraction": lim["limit_profile_fraction"],
-                                     "cases": w["evaluations"], "wall_s": time.perf_counter() - t}
-                print(f"  worst case of {key}: limit {lim['limit']:.5g} (one level per {lim['step_s']:g} s); the "
-                      f"doublet {lim['doublet_fraction']:.4f} of it, the search {lim['search_fraction']:.4f}, the "
-                      f"12-level program {lim['levels_fraction']:.4f}, the limit's profile on the nonlinear plant "
-                      f"{lim['limit_profile_fraction']:.4f} ({w['evaluations']} cases, {time.perf_counter() - t:.0f} s)")
+        res["worst"] = worst_searches(tmp)
     return res
 
 
 if __name__ == "__main__":
-    from benchmarks import use_installed_packages
-    use_installed_packages()
-    main()
-
-
-if __name__ == "__main__":
-    # `python -m benchmarks.campaign --paper`: the shipped campaign alone, into the last results
-    # (benchmarks/results/latest.json, marked with the commit it ran at)
+    # `python -m benchmarks.campaign --paper`: what the shipped campaign finds, alone, into the last
+    # results (benchmarks/results/latest.json: its findings, marked with the commit they ran at;
+    # the timings there stay make bench's, measured side by side)
     import json
     from benchmarks import use_installed_packages
     use_installed_packages()
+    if not sys.argv[1:]:
+        main()
+        raise SystemExit(0)
+    if sys.argv[1:] == ["--worst"]:             # the searches alone, into the last results
+        f = ROOT / "benchmarks" / "results" / "latest.json"
+        res = json.loads(f.read_text()) if f.is_file() else {}
+        with tempfile.TemporaryDirectory() as tmp:
+            res.setdefault("campaigns", {})["worst"] = worst_searches(Path(tmp))
+        f.write_text(json.dumps(res, indent=1, default=float))
+        raise SystemExit(0)
     if sys.argv[1:] != ["--paper"]:
-        raise SystemExit("usage: python -m benchmarks.campaign --paper")
+        raise SystemExit("usage: python -m benchmarks.campaign [--paper | --worst]")
     f = ROOT / "benchmarks" / "results" / "latest.json"
     res = json.loads(f.read_text()) if f.is_file() else {}
     with tempfile.TemporaryDirectory() as tmp:
-        p = paper_campaign(Path(tmp))
+        wall = run(SPEC, Path(tmp) / "paper")
+        fi = findings(Path(tmp) / "paper")
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
-    res.setdefault("campaigns", {})["paper_1109"] = {**p, "measured_at_commit": commit}
+    res.setdefault("campaigns", {}).setdefault("paper_1109", {}).update(findings=fi, findings_commit=commit)
     f.write_text(json.dumps(res, indent=1, default=float))
-    print(f"the paper campaign: {p['cases']} cases in {p['wall_s']:.1f} s; wrote {f}")
+    every = fi["requirements"][0]
+    print(f"the paper campaign: {fi['cases']} cases in {wall:.1f} s, {every['passed']} meet every requirement; "
+          f"wrote its findings into {f}")

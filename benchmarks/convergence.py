@@ -22,7 +22,7 @@ def main() -> dict:
     from marsis_sim.params import plant_parameters
     from marsis_sim.physics.frames import axis_angle
     from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.physics.simulate import simulate
+    from marsis_sim.simulate import simulate
     from marsis_sim.physics.vehicle.dynamics import FlexibleSpacecraft
     from conftest import vehicle
 

@@ -28,9 +28,9 @@ import time
 from pathlib import Path
 
 from benchmarks import ROOT, use_installed_packages
+from benchmarks.runs import loop, machine, run_shipped
 
 import numpy as np
-import yaml
 
 use_installed_packages()
 
@@ -50,38 +50,6 @@ def pingpong(n: int = 5000) -> float:
         pong.wait()
         lock.close()
     return float(re.search(r"PINGPONG ([\d.]+)", out).group(1))
-
-
-def run_shipped(scenario: str, read, without: tuple = (), **changes):
-    """One run of a shipped scenario (less the nodes ``without``, its keys ``changes``) in a
-    temporary directory: ``read(result)`` of it, while its bag exists."""
-    from marsis_sim.launch import Scenario, run_scenario
-    sc = yaml.safe_load((ROOT / f"ros_ws/scenarios/{scenario}.yaml").read_text())
-    for n in without:
-        sc["nodes"].pop(n)
-    sc.update(params_dir=str(ROOT / "ros_ws/config"), **changes)
-    with tempfile.TemporaryDirectory() as tmp:
-        f = Path(tmp) / "s.yaml"
-        f.write_text(yaml.safe_dump(sc))
-        res = run_scenario(Scenario.load(f, Path(tmp) / "bags"), quiet=True)
-        if res.code:
-            raise SystemExit(f"benchmark run failed: {res.message}")
-        return read(res)
-
-
-def loop(step_s: float, duration_s: float, scenario: str = "paper_closed_loop_flex_2pct",
-         layout: str = "processes", without: tuple = (), cpu_s: dict | None = None) -> tuple[float, float, float]:
-    """One run of ``scenario`` (less the nodes ``without``): its speed-up on real time, its
-    steps per second and its fixed cost [s]; ``cpu_s`` gets each forked node's CPU time [s]."""
-    from marsis_sim.bag.summary import loop_stats
-
-    def read(res):
-        st = loop_stats(res.bag_dir)
-        if cpu_s is not None:
-            cpu_s.update(res.cpu_s)
-        return st.simulated_s / st.wall_s, st.steps / st.wall_s, res.wall_s - st.wall_s
-    return run_shipped(scenario, read, without, name=f"bench_{int(round(1 / step_s))}hz", step_s=step_s,
-                       duration_s=duration_s, layout=layout)
 
 
 def realtime_latency(duration_s: float = 20.0) -> dict:
@@ -197,18 +165,6 @@ def main():
                  f"{fixed[2]:.2f},{res['vehicle']['in_process_x_real_time'].get('closed flexible (C step)', 0):.0f},"
                  f"{res['campaigns']['paper_1109']['wall_s']:.1f}\n")
     print(f"wrote {out / 'latest.json'} and a line of {hist}")
-
-
-def machine() -> dict:
-    """Where and when the benchmarks ran."""
-    import datetime
-    import platform
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
-    dirty = bool(subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain"], capture_output=True,
-                                text=True).stdout.strip())
-    return {"date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-            "commit": commit, "dirty": dirty, "cores": os.cpu_count(), "python": platform.python_version(),
-            "machine": platform.machine()}
 
 
 if __name__ == "__main__":

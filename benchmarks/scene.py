@@ -14,7 +14,7 @@ GOAL = 0.95
 
 def _run(with_scene: bool, duration_s: float = 200.0) -> tuple[float, dict]:
     """Steps per second of one run, and each node's CPU time [s]."""
-    from benchmarks.run_all import loop
+    from benchmarks.runs import loop
     cpu: dict = {}
     rate = loop(0.1, duration_s, without=() if with_scene else ("scene",), cpu_s=cpu)[1]
     return rate, cpu
@@ -74,7 +74,7 @@ if __name__ == "__main__":
     import json
     from benchmarks import ROOT, use_installed_packages
     use_installed_packages()
-    from benchmarks.run_all import machine
+    from benchmarks.runs import machine
     f = ROOT / "benchmarks" / "results" / "latest.json"
     res = json.loads(f.read_text())
     res["scene"] = {**main(), "measured": machine()}

@@ -20,7 +20,7 @@ def in_process(root: Path, model: str, closed: bool, dt: float = 0.1, repeats: i
     from marsis_sim.analysis.audit import doublet
     from marsis_sim.params import plant_parameters
     from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.physics.simulate import simulate
+    from marsis_sim.simulate import simulate
     t0 = time.perf_counter()
     p = plant_parameters("predictive", plant={"model": model})
     m = PlantModel(p)

@@ -138,3 +138,22 @@ def test_a_bad_budget_item_is_named(tmp_path, change, words):
     with pytest.raises(ParameterError, match=None) as e:
         load_budget(f)
     assert words in str(e.value)
+
+
+def test_the_audit_says_which_calibrated_boom_parameters_sit_on_their_fit_bounds():
+    """The booms' calibration pushes EI to its ceiling and the line mass to its floor (below a
+    bare tube wall's): the audit lists each such parameter, and only those on a bound."""
+    import copy
+    from marsis_sim.analysis.audit import bounds_sentence
+    from marsis_sim.params import node_parameters
+    from marsis_sim.physics.structure.calibration import BOUNDS, fit_bounds_reached
+    booms = node_parameters(CONFIG / "booms_calibrated.yaml", "plant")["booms"]
+    at = {(x["boom"], x["parameter"], x["which"]) for x in fit_bounds_reached(booms)}
+    assert {("dipole", "EI_nm2", "ceiling"), ("dipole", "mass_per_length", "floor")} <= at
+    assert not any(p == "hinge_k_about_y" for _, p, _ in at)              # inside its range
+    moved = copy.deepcopy(booms)
+    moved["dipole"]["EI_nm2"] = 0.5 * BOUNDS["EI_nm2"][1]
+    assert ("dipole", "EI_nm2", "ceiling") not in {(x["boom"], x["parameter"], x["which"])
+                                                    for x in fit_bounds_reached(moved)}
+    s = bounds_sentence({"booms_at_fit_bounds": fit_bounds_reached(booms)})
+    assert "dipole EI_nm2 500 at its ceiling 500" in s and "below the bare 0.3 mm tube wall" in s

@@ -1,4 +1,4 @@
-"""A batch of cases stepped together (``physics.simulate.simulate_batch``: a campaign's
+"""A batch of cases stepped together (``marsis_sim.simulate.simulate_batch``: a campaign's
 in-process tier) against each case stepped alone (``simulate``: a batch of one, the arithmetic
 the plant node and the fault node run): every recorded number equal, bit for bit, whatever the
 case's neighbours, with the compiled step (shared matrices in blocks of four, or one set per
@@ -13,7 +13,7 @@ from marsis_sim.command_gate import CommandGate
 from marsis_sim.loop_params import LoopParams
 from marsis_sim.physics.disturbance import TorqueProfile
 from marsis_sim.physics.plant_model import PlantModel
-from marsis_sim.physics.simulate import simulate, simulate_batch
+from marsis_sim.simulate import simulate, simulate_batch
 from marsis_sim.sil.faults import FaultInjector, FaultPlan
 
 from conftest import CONFIG, ROOT, adcs_params, plant_params

@@ -1,5 +1,6 @@
 """Bad campaign specs: every mistake is one line naming the key (and its line in the file),
 `marsis campaign run` exits 2, and nothing is written."""
+from pathlib import Path
 import subprocess
 import sys
 
@@ -73,3 +74,21 @@ def test_a_dry_run_shows_the_plan_and_writes_nothing(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "4 cases" in r.stdout and "structural_damping" in r.stdout
     assert not (tmp_path / "out").exists()
+
+
+def test_a_campaigns_directory_is_found_from_any_directory(tmp_path, monkeypatch):
+    """`marsis campaign report campaigns/NAME` (the README's words) from outside the
+    repository: a relative path that is not there is the workspace's, where `campaign run`
+    puts its results by default; one that is there is taken as it is."""
+    import marsis_sim.workspace as ws
+    from marsis_sim.campaign.cli import results_dir
+    repo = tmp_path / "repo"
+    (repo / "campaigns" / "pc").mkdir(parents=True)
+    monkeypatch.setattr(ws, "root", lambda: repo)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    assert results_dir("campaigns/pc") == repo / "campaigns" / "pc"
+    (elsewhere / "campaigns" / "pc").mkdir(parents=True)
+    assert results_dir("campaigns/pc") == Path("campaigns/pc")             # the one here wins
+    assert results_dir("campaigns/none") == Path("campaigns/none")         # (then said missing)

@@ -74,6 +74,14 @@ def test_a_batch_recorded_twice_counts_once(tmp_path):
     assert [r["cases"] for r in store.batch_records(d)] == [[0, 1, 2]]
     assert list(store.load(d)["case"]) == [0, 1, 2]
     assert store.reconcile(d) == []
+    # a case in two batch files (a batch Dask ran twice, written under two names): one row,
+    # the first file's, and counted once as done
+    rows = _rows([2, 3])
+    rows[0]["m.x"] = 99.0
+    store.write_batch(d, 1, rows)
+    df = store.load(d)
+    assert list(df["case"]) == [0, 1, 2, 3] and float(df.loc[df["case"] == 2, "m.x"].iloc[0]) == 2.0
+    assert store.done_cases(d) == {0, 1, 2, 3}
 
 
 def test_twenty_interruptions_in_a_row_resume_to_the_uninterrupted_campaign(tmp_path):

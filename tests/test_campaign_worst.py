@@ -113,7 +113,7 @@ def test_the_limit_is_solved_at_the_control_period():
     dipole tip's limit at 0.1 s is 0.54 % (zero net momentum) and 1.12 % (without) above the
     program over the 12 levels; the per-period optimum, run on the linear loop, reaches it."""
     from marsis_sim.campaign.bound import bound_of, disturbance_bound, response_matrix
-    from marsis_sim.launch.scenario import Scenario
+    from marsis_sim.scenario.model import Scenario
     d = yaml.safe_load((ROOT / "ros_ws/scenarios/worst_disturbance_base.yaml").read_text())
     d["params_dir"] = str(ROOT / "ros_ws/config")
     d["nodes"]["plant"]["params"] = [p.replace("vehicle_calibrated.yaml", "vehicle.yaml") for p in d["nodes"]["plant"]["params"]]
@@ -152,3 +152,37 @@ def test_a_shipped_monte_carlo_spec_can_be_searched(tmp_path):
     assert "draws: run_length = 130" in r.stdout and res["limit"] is None
     row = df[df["case"] == res["case"]].iloc[0]
     assert row["m.axes.pitch.peak_error_deg"] == pytest.approx(res["value"], rel=1e-12)
+
+
+def test_each_row_of_a_search_is_its_own_points_with_several_batches_in_flight(tmp_path):
+    """Six points in three batches on two workers, finishing in any order: every row carries
+    its own point's draws, and its metric is that point's alone (run again as a batch of one),
+    so no row is matched to another point."""
+    from marsis_sim.campaign.case import build
+    from marsis_sim.campaign.inprocess import prepare, run_batch
+    from marsis_sim.campaign.spec import CampaignSpec
+    from marsis_sim.campaign.worst import Evaluator, search_space
+    (tmp_path / "s").mkdir()
+    f = spec(tmp_path / "s")
+    doc = yaml.safe_load(f.read_text())
+    doc["campaign"]["batch_cases"] = 2
+    f.write_text(yaml.safe_dump(doc, sort_keys=False))
+    s = CampaignSpec.load(f)
+    space, _, _ = search_space(s)
+    out = tmp_path / "out"
+    (out / "results").mkdir(parents=True)
+    ev = Evaluator(s, out, "local", 2, None, "axes.pitch.peak_error_deg", space)
+    rng = np.random.default_rng(3)
+    try:
+        points = [space.full(rng.uniform(space.lo, space.hi)) for _ in range(6)]
+        rows = ev.rows_of(points)
+    finally:
+        ev.close()
+    assert [r["case"] for r in rows] == list(range(6))
+    peaks = []
+    for p, r in zip(points, rows):
+        assert {k: r[f"draw.{k}"] for k in p} == p
+        alone = run_batch(s, [prepare(s, build(s, 0, draws=p))])[0]
+        assert r["m.axes.pitch.peak_error_deg"] == alone["m.axes.pitch.peak_error_deg"]
+        peaks.append(alone["m.axes.pitch.peak_error_deg"])
+    assert len(set(peaks)) == 6                       # six different answers: a swap would show

@@ -25,7 +25,7 @@ def test_no_issue_numbers_in_what_a_user_reads(page):
 def test_every_scenario_key_is_described_and_in_the_generated_reference(tmp_path, monkeypatch):
     sys.path.insert(0, str(ROOT / "tools"))
     import gen_docs
-    from marsis_sim.launch.scenario import SCENARIO_SCHEMA
+    from marsis_sim.scenario.model import SCENARIO_SCHEMA
     for key, (meaning, default) in SCENARIO_SCHEMA.items():
         assert meaning.strip() and default.strip(), f"scenario key {key!r} has no description"
     monkeypatch.setattr(gen_docs, "OUT", tmp_path)

@@ -106,3 +106,49 @@ def test_every_draw_comes_from_the_seed_and_the_step_alone():
     np.testing.assert_array_equal(first[2], again[0])
     other = FaultPlan(seed=8, attitude_noise_rad=1e-4).sensed(5, q, np.zeros(3))[0]
     assert not np.array_equal(first[0], other)
+
+
+def test_the_sensed_inertial_attitude_carries_the_same_error_as_the_lvlh_one():
+    """The controller's inertial attitude is the orbit frame (known exactly) composed with its
+    sensed LVLH attitude: MCI -> LVLH is the truth's, and the error in body axes is the same
+    rotation in both (checked with scipy's rotations, not the code's own quaternion product)."""
+    from scipy.spatial.transform import Rotation as R
+    from marsis_sim.sil.faults import sense_attitude
+    rng = np.random.default_rng(5)
+    plans = [FaultPlan.from_dict({"seed": s, "sensor": {"attitude_bias_rad": [2e-3, -1e-3, 3e-3],
+                                                        "attitude_noise_rad": 1e-3}}) for s in range(6)]
+    q_ml = R.random(6, random_state=1)
+    q_lb = R.from_rotvec(rng.normal(0, 0.3, (6, 3)))
+    q_mb = q_ml * q_lb
+    lb, mb = q_lb.as_quat(), q_mb.as_quat()                 # scalar last, as the plant's
+    qs_lb, qs_mb, *_ = sense_attitude(plans, 3, lb, mb, np.zeros((6, 3)), np.zeros((6, 3)))
+    S_lb, S_mb = R.from_quat(qs_lb), R.from_quat(qs_mb)
+    assert np.abs((S_mb * S_lb.inv() * q_ml.inv()).magnitude()).max() < 1e-12     # the orbit frame as it is
+    err_lvlh = (q_lb.inv() * S_lb).as_rotvec()
+    err_mci = (q_mb.inv() * S_mb).as_rotvec()
+    np.testing.assert_allclose(err_mci, err_lvlh, rtol=0, atol=1e-12)
+    assert np.abs(err_lvlh).max() > 1e-3                                         # there is an error
+
+
+def test_two_cases_and_two_dimensions_of_one_dispersion_draw_independently():
+    """The fault noise of two cases (their seeds from the campaign's seed and their ids) is
+    uncorrelated, and so are the numbers of one dispersion's dimensions (an inertia's three
+    scales) across cases: correlation within the bound of independent samples."""
+    from marsis_sim.campaign.case import fault_seed
+    from marsis_sim.campaign.spec import CampaignSpec
+    from conftest import ROOT
+    a = sensed(FaultPlan.from_dict({"seed": fault_seed(7, 0), "sensor": {"attitude_noise_rad": 1e-6}}))[0]
+    b = sensed(FaultPlan.from_dict({"seed": fault_seed(7, 1), "sensor": {"attitude_noise_rad": 1e-6}}))[0]
+    assert fault_seed(7, 0) != fault_seed(7, 1)
+    r = [np.corrcoef(a[:, i], b[:, j])[0, 1] for i in range(3) for j in range(3)]
+    assert np.all(np.abs(r) <= Z / np.sqrt(N)), r
+    spec = CampaignSpec.load(ROOT / "ros_ws" / "campaigns" / "paper_closed_loop.yaml", cases=2000)
+    inertia = next(d for d in spec.dispersions if d.name == "bus_inertia")
+    dims = [dm for dm in inertia.dims if "scale" in dm]
+    assert len(dims) == 3, inertia.dims
+    draws = np.array([[spec.draws(c)[dm] for dm in dims] for c in range(2000)])
+    c = np.corrcoef(draws.T)[np.triu_indices(3, 1)]
+    assert np.all(np.abs(c) <= Z / np.sqrt(2000)), c
+    # and each dimension is its law (uniform 0.9-1.1), not a copy of another
+    for j in range(3):
+        assert stats.kstest(draws[:, j], stats.uniform(0.9, 0.2).cdf).pvalue > ALPHA

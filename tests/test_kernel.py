@@ -14,7 +14,7 @@ import pytest
 from marsis_sim.analysis.audit import doublet
 from marsis_sim.physics.frames import axis_angle
 from marsis_sim.physics.plant_model import PlantModel
-from marsis_sim.physics.simulate import simulate
+from marsis_sim.simulate import simulate
 
 from conftest import CONFIG, ROOT, plant_params
 

@@ -266,7 +266,7 @@ def test_recorded_run_equals_the_in_process_simulation_with_an_external_torque(t
     from marsis_sim.bag.reader import decoded
     from marsis_sim.physics.disturbance import TorqueProfile
     from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.physics.simulate import simulate
+    from marsis_sim.simulate import simulate
     sys.path.insert(0, str(ROOT / "tests" / "helpers"))
     from inprocess import adcs_controller
     prof = {"kind": "sine", "route": "external", "axis_body": [0.6, 0.0, 0.8], "amplitude_nm": 0.2,

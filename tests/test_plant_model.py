@@ -6,7 +6,7 @@ import pytest
 from marsis_sim.params import ParameterError
 from marsis_sim.physics.disturbance import TorqueProfile
 from marsis_sim.physics.plant_model import PlantModel
-from marsis_sim.physics.simulate import simulate
+from marsis_sim.simulate import simulate
 from marsis_sim.physics.spacecraft import WheelParams
 
 from conftest import plant_params

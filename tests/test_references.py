@@ -17,7 +17,7 @@ from scipy.integrate import solve_ivp
 from marsis_sim.analysis.metrics import fit_damped_sine
 from marsis_sim.physics.frames import axis_angle, dcm, euler_zxy, from_euler_zxy
 from marsis_sim.physics.plant_model import PlantModel
-from marsis_sim.physics.simulate import simulate
+from marsis_sim.simulate import simulate
 from marsis_sim.physics.spacecraft import RigidSpacecraft, SpacecraftParams
 
 from conftest import CONFIG, adcs_params, plant_params

@@ -255,7 +255,7 @@ def test_the_settling_requirement_names_its_definition_and_uses_the_same_metric_
 def test_times_are_exact_decimals_in_the_metrics_json():
     """Was: 0.10000000000000142 and 0.30000000000000004 in the JSON and CSV."""
     import json
-    from marsis_sim.physics.simulate import Trajectory
+    from marsis_sim.simulate import Trajectory
     from marsis_sim.analysis.run_metrics import series_from_trajectory
     n = 31
     t = np.cumsum(np.full(n, 0.1)) - 0.1                            # 0.1 + 0.1 + 0.1 = 0.30000000000000004
@@ -266,3 +266,23 @@ def test_times_are_exact_decimals_in_the_metrics_json():
     assert [repr(float(x)) for x in s.t_s[:4]] == ["0.0", "0.1", "0.2", "0.3"]
     text = json.dumps(analyze(s), default=str)
     assert "0000000" not in text and "9999999" not in text
+
+
+def test_a_peak_is_the_largest_excursion_whichever_its_sign():
+    """Pitch swings to -0.5 deg and only +0.1 deg, a wheel's momentum to -0.7 N m s and +0.2,
+    a tip to -0.06 m along z: each peak is the negative excursion's size (a peak taken as the
+    signal's max would say 0.1, 0.2 and 0.0)."""
+    pitch = np.deg2rad(np.where(T < 30, -0.5 * np.sin(np.pi * T / 30), 0.1 * np.sin(np.pi * (T - 30) / 70)))
+    h = np.zeros((T.size, 3))
+    h[:, 1] = np.where(T < 50, -0.7 * np.sin(np.pi * T / 50), 0.2 * np.sin(np.pi * (T - 50) / 50))
+    s = series(pitch, momentum=h)
+    s.boom_names = ("a",)
+    tips = np.zeros((T.size, 1, 3))
+    tips[200, 0, 2] = -0.06
+    tips[300, 0, 2] = 0.01
+    s.tip_deflection_body_m = tips
+    m = analyze(s)
+    assert m["axes"]["pitch"]["peak_error_deg"] == pytest.approx(0.5, rel=1e-4)
+    assert m["axes"]["pitch"]["peak_error_arcsec"] == pytest.approx(1800.0, rel=1e-4)
+    assert m["wheels"]["yaw"]["peak_momentum_nms"] == pytest.approx(0.7, rel=1e-4)
+    assert m["booms"]["a"]["peak_tip_deflection_m"] == pytest.approx(0.06)

@@ -135,7 +135,7 @@ def track():
     """A closed-loop doublet of 40 s in process (the Python API's path)."""
     from marsis_sim.physics.disturbance import TorqueProfile
     from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.physics.simulate import simulate
+    from marsis_sim.simulate import simulate
     from marsis_sim.visual.animate import Track
     from helpers.inprocess import adcs_controller
     from conftest import CONFIG
@@ -167,6 +167,31 @@ def test_an_animation_of_an_in_process_run(track, tmp_path):
     peak = np.max(np.linalg.norm(tr.tip_deflection_body_m, axis=2))
     assert s * peak <= 2.0 < 2.5 * s * peak            # a round factor: the peak at 1/10 of 20 m, at most
     assert s / 10 ** np.floor(np.log10(s)) in (1.0, 2.0, 5.0)
+
+
+def test_the_cursor_of_each_frame_is_at_its_simulation_time(track):
+    """Frame k shows the sample at k * speed / fps (within one sample: the first at or after
+    it), the last the run's end; the frame's cursors, dots and title are at that sample's time."""
+    from marsis_sim.visual.animate import frame_indices
+    from marsis_sim.visual.frames_plot import FramePlot
+    tr, params = track
+    speed, fps = 10.0, 10.0
+    idx = frame_indices(tr.t_s, speed, fps)
+    dt = float(tr.t_s[1] - tr.t_s[0])
+    times = tr.t_s[idx]
+    assert len(idx) == int(tr.t_s[-1] / speed * fps) + 1 and times[-1] == tr.t_s[-1]
+    step = tr.t_s[-1] / (len(idx) - 1)
+    assert np.all(times >= np.arange(len(idx)) * step - 1e-9) and np.all(times < np.arange(len(idx)) * step + dt)
+    fp = FramePlot(tr, SceneModel(params), 5.0, speed, 60)
+    try:
+        for i in (int(idx[3]), int(idx[-1])):
+            fp.render(i)
+            assert [c.get_xdata()[0] for c in fp.cursors] == [tr.t_s[i]] * 2
+            assert fp.dot_p.get_xdata()[0] == tr.t_s[i]
+            assert fp.dot_p.get_ydata()[0] == pytest.approx(np.rad2deg(tr.pitch_rad[i]))
+            assert f"t = {tr.t_s[i]:6.1f} s" in fp.title.get_text()
+    finally:
+        fp.close()
 
 
 def test_mp4_goes_through_ffmpeg_or_falls_back_to_gif(track, tmp_path, monkeypatch):

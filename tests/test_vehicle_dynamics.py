@@ -11,7 +11,7 @@ from marsis_sim.physics.vehicle.model import load_vehicle
 from marsis_sim.analysis.metrics import fit_damped_sine
 from marsis_sim.physics.frames import axis_angle, qconj, qmul
 from marsis_sim.physics.plant_model import PlantModel
-from marsis_sim.physics.simulate import simulate
+from marsis_sim.simulate import simulate
 from marsis_sim.physics.vehicle.dynamics import FlexibleSpacecraft
 from marsis_sim.physics.vehicle.modes import vehicle_modes
 from marsis_sim.physics.vehicle.statespace import state_space

@@ -52,7 +52,7 @@ def cell(s) -> str:
 
 # ---- reference ---------------------------------------------------------------------------
 def scenario_keys() -> None:
-    from marsis_sim.launch.scenario import SCENARIO_SCHEMA
+    from marsis_sim.scenario.model import SCENARIO_SCHEMA
     rows = [f"| `{k}` | {cell(m)} | {cell(d)} |" for k, (m, d) in SCENARIO_SCHEMA.items()]
     write("scenario_keys.md", "| key | meaning | default |\n|---|---|---|\n" + "\n".join(rows))
 
@@ -294,9 +294,17 @@ def benchmarks() -> None:
           "- The ROS tier: " + ", ".join(f"{v:.1f} cases of 130 s per minute with {k} at once" for k, v in cp["ros"].items())
           + "."]
     if cp.get("worst"):
-        L += ["", "The worst-case searches over the paper's disturbance limits (12 intervals of 1 s, |tau| <= 0.33 N m):", "",
-              "| metric | limit (linear program) | the paper's doublet | the search | cases |", "|---|---|---|---|---|"]
-        L += [f"| {k} | {v['limit']:.5g} | {v['doublet_fraction']:.3f} of it | {v['search_fraction']:.3f} of it | {v['cases']} |"
+        def frac(v, key):
+            return "-" if v.get(key) is None else f"{v[key]:.4f}"
+        per = next((v.get("step_s") for v in cp["worst"].values() if v.get("step_s")), None)
+        L += ["", "The worst-case searches over the paper's disturbance limits (|tau| <= 0.33 N m over the doublet's "
+              "12 s; the search over 12 intervals of 1 s), each as a fraction of the limit: the linear program "
+              + (f"with one level per {per:g} s control period (the wheels can change torque every period)" if per
+                 else "over the 12 intervals (measured before the limit was solved at the control period)") + ":", "",
+              "| metric | limit | the paper's doublet | the search | the 12-level program | the limit's profile, nonlinear plant | cases |",
+              "|---|---|---|---|---|---|---|"]
+        L += [f"| {k} | {v['limit']:.5g} | {frac(v, 'doublet_fraction')} | {frac(v, 'search_fraction')} | "
+              f"{frac(v, 'levels_fraction')} | {frac(v, 'limit_profile_fraction')} | {v['cases']} |"
               for k, v in cp["worst"].items()]
     hist = ROOT / "benchmarks" / "results" / "history.csv"
     if hist.is_file():
@@ -316,7 +324,7 @@ def campaign_findings() -> None:
         write("campaign_findings.md", "The shipped campaign has not been measured in this tree "
               "(`python -m benchmarks.campaign --paper` runs it).")
         return
-    at = p.get("measured_at_commit") or json.loads(f.read_text())["machine"]["commit"]
+    at = p.get("findings_commit") or json.loads(f.read_text())["machine"]["commit"]
     reqs = fi["requirements"]
     every = next(r for r in reqs if r["requirement"] == "*")
     L = [f"The shipped `paper_closed_loop` campaign ({fi['cases']} cases; measured at commit `{at[:12]}`): "

@@ -1,4 +1,4 @@
-"""The shipped flight software as an in-process controller for `marsis_sim.physics.simulate`
+"""The shipped flight software as an in-process controller for `marsis_sim.simulate`
 (tests and benchmarks only: the simulator package itself never imports marsis_adcs), from the
 parameter files of ``config_dir`` (the ADCS's own factory, ``marsis_adcs.inprocess``)."""
 from __future__ import annotations

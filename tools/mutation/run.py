@@ -32,8 +32,12 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
-COPY = ("src", "tests", "examples", "VERSION", "pytest.ini", "ros_ws/config", "ros_ws/scenarios", "ros_ws/requirements")
-FAST = ["-m", "not integration"]
+COPY = ("src", "tests", "examples", "VERSION", "pytest.ini", "ros_ws/config", "ros_ws/scenarios", "ros_ws/requirements",
+        "ros_ws/campaigns", "README.md", "CHANGELOG.md", "docs", "tools", "mkdocs.yml", "Makefile", ".ci", "benchmarks")
+#: the check that each curated mutation applies fails on every mutated copy by construction (its
+#: text changed): it is no test of the physics, so it never counts as the kill
+NOT_A_KILL = ["--ignore=tests/test_mutation_list.py"]
+FAST = ["-m", "not integration", *NOT_A_KILL]
 
 
 def _copy_tree(dst: Path) -> None:
@@ -90,7 +94,7 @@ def _pytest(tree: Path, args: list[str], timeout: float) -> tuple[int, str]:
 
 def _test_args(m: dict) -> list[str]:
     if m.get("tests", "fast") == "integration":
-        return ["-m", "integration", "-k", m["select"]]
+        return ["-m", "integration", "-k", m["select"], *NOT_A_KILL]
     return FAST
 
 
@@ -142,7 +146,7 @@ only_mutate=
     src/marsis_sim/physics/spacecraft.py
     src/marsis_sim/physics/plant_model.py
     src/marsis_sim/physics/disturbance.py
-    src/marsis_sim/physics/simulate.py
+    src/marsis_sim/simulate.py
     src/marsis_sim/physics/vehicle/dynamics.py
     src/marsis_adcs/attitude.py
     src/marsis_adcs/control_law.py

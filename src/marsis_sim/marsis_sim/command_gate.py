@@ -1,5 +1,5 @@
 """The plant's rules for the wheel commands of each step (no ROS imports): one place, used by
-the plant node (one case) and by the in-process loop (:func:`marsis_sim.physics.simulate.
+the plant node (one case) and by the in-process loop (:func:`marsis_sim.simulate.
 simulate_batch`, B cases at once).
 
 docs/reference/controller-interface.md: a command with no torques is "no command for this step"

@@ -20,7 +20,7 @@ from scipy.optimize import brentq
 from ..params import DEFAULT_SET, PARAMETER_SETS, config_dir, node_parameters, plant_parameters
 from ..physics.disturbance import TorqueProfile
 from ..physics.plant_model import PlantModel
-from ..physics.simulate import simulate
+from ..simulate import simulate
 from ..physics.structure.report import reference
 from ..physics.vehicle.model import Vehicle, load_vehicle, with_bus
 from ..physics.vehicle.modes import free_free_eigen, vehicle_modes
@@ -291,9 +291,28 @@ def audit(dt: float = 0.1, duration_s: float = 100.0) -> dict:
         "wheel_rpm_for_1p66nms": 1.66 / 0.2 * RPM,
         "wheel_nms_for_475rpm": 475 / RPM * 0.2,
         "doublet_pulse_nms": prof.amplitude_nm * prof.pulse_s,
+        "booms_at_fit_bounds": _booms_at_bounds(),
     }
     return {"rows": [r.__dict__ for r in rows], "integrated": integrated, "table4": tab4, "runs": runs,
             "residual": residual, "bounds": bounds, "default_set": DEFAULT}
+
+
+def _booms_at_bounds() -> list[dict]:
+    from ..physics.structure.calibration import fit_bounds_reached
+    return fit_bounds_reached(node_parameters(config_dir() / "booms_calibrated.yaml", "plant")["booms"])
+
+
+def bounds_sentence(b: dict) -> str:
+    """The calibrated booms that sit on their fit bounds, in one sentence ('' if none)."""
+    from ..physics.structure.calibration import BARE_WALL_KG_M
+    at = b.get("booms_at_fit_bounds") or []
+    if not at:
+        return ""
+    parts = [f"{x['boom']} {x['parameter']} {x['value']:.4g} at its {x['which']} {x['bound']:g}" for x in at]
+    wall = any(x["parameter"] == "mass_per_length" and x["which"] == "floor" for x in at)
+    return ("the calibrated booms sit on their fit bounds: " + "; ".join(parts) +
+            (f" (that floor is below the bare 0.3 mm tube wall's {BARE_WALL_KG_M:g} kg/m)" if wall else "") +
+            ": the fit pushes against what such a tube can be, so Table 2's columns are met to their RMS only")
 
 
 def format_value(x) -> str:
@@ -366,7 +385,8 @@ def table_text(a: dict) -> str:
               (f" (range {b['closed_loop_pitch_mode_range_hz'][0]:.4f}-{b['closed_loop_pitch_mode_range_hz'][1]:.4f} Hz)"
                if b["closed_loop_pitch_mode_range_hz"] else ""),
               f"  wheel: 1.66 N m s = {b['wheel_rpm_for_1p66nms']:.1f} rpm; 475 rpm = "
-              f"{b['wheel_nms_for_475rpm']:.2f} N m s; doublet pulse = {b['doublet_pulse_nms']:.2f} N m s"]
+              f"{b['wheel_nms_for_475rpm']:.2f} N m s; doublet pulse = {b['doublet_pulse_nms']:.2f} N m s",
+              *([f"  {bounds_sentence(b)}"] if bounds_sentence(b) else [])]
     return "\n".join(lines)
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 from ..params import DEFAULT_SET, config_dir, node_parameters
 from ..physics.structure import analytic
 from ..physics.structure.report import reference
-from .audit import audit, format_value
+from .audit import audit, bounds_sentence, format_value
 from .plots import plot_runs
 from .run_metrics import Thresholds, analyze, series_from_bag
 
@@ -229,7 +229,7 @@ def _why(item: str, note: str, b: dict, aud: dict) -> str:
         roll = next((r for r in aud["rows"] if r["item"].startswith("Table 4 closed-loop pole, mode 7")), None)
         rel = {s: (roll["values"].get(s) or math.nan) / roll["paper"] - 1 for s in (PAPER_SET, BUDGET_SET)} \
             if roll else {}
-        why = (f"Table 3's gains with each vehicle's inertia put the rigid roll pole "
+        why = ("Table 3's gains with each vehicle's inertia put the rigid roll pole "
                + ", ".join(f"{100 * v:+.0f} % off the paper's ({k})" for k, v in rel.items())
                + f"; 1.44 Hz and 4.2351 Hz as real poles need J = {b['inertia_for_real_pole_1p44hz_pitch_gains_kgm2']:.1f}"
                f" and {b['inertia_for_real_pole_4p2351hz_yaw_gains_kgm2']:.2f} kg m^2")
@@ -280,6 +280,7 @@ def markdown(lines: list[Line], figures: list[Path], out: Path, bags: dict[str, 
            f"is {b['rigid_peak_pitch']['max_peak_pitch_deg']:.4f} deg, at J = "
            f"{b['rigid_peak_pitch']['at_inertia_kgm2']:.0f} kg m^2.",
            f"- Wheel: 1.66 N m s = {b['wheel_rpm_for_1p66nms']:.1f} rpm; 475 rpm = {b['wheel_nms_for_475rpm']:.2f} N m s.",
+           *([f"- {bounds_sentence(b)[0].upper()}{bounds_sentence(b)[1:]}."] if bounds_sentence(b) else []),
            "", "## Figures", ""]
     for f in figures:
         md += [f"![{f.stem}]({f.relative_to(out)})", ""]

@@ -157,7 +157,7 @@ def _latency(att, cmd) -> tuple[np.ndarray, int]:
 
 
 def series_from_trajectory(tr, wheel_names, boom_names=(), run: dict | None = None) -> RunSeries:
-    """The series of an in-process :class:`~marsis_sim.physics.simulate.Trajectory`
+    """The series of an in-process :class:`~marsis_sim.simulate.Trajectory`
     (``run``: its record, as :func:`marsis_sim.bag.run_record.plan` makes it, with ``end``)."""
     # times as the messages stamp them, whole nanoseconds, so that both sources agree exactly
     t_ns = np.array([sec * 1_000_000_000 + ns for sec, ns in map(stamp_parts, tr.t_s)], dtype=np.int64)

@@ -67,7 +67,7 @@ def response_matrix(sc, output: str, per_step: bool = False) -> tuple[np.ndarray
     """``(G (steps + 1, levels), amplitude [N m], t [s])`` of a checked scenario with a
     ``piecewise`` disturbance: ``output`` "pitch" [deg] or ``tip:<boom>:<axis index>`` [m];
     ``per_step``: one level per control period over the profile's span."""
-    from ..launch.run import plant_parameters
+    from ..scenario.derived import plant_parameters
     from ..physics.disturbance import TorqueProfile, sample_time_s, stamp_parts
     from ..physics.vehicle.model import Vehicle, VehicleParams
     from ..physics.vehicle.statespace import closed_loop, pd_gain, state_space

@@ -11,13 +11,17 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 from pathlib import Path
 
 import numpy as np
 
 from ..params import ParameterError
 from .dists import UNBOUNDED_SIGMAS
-from .spec import CampaignSpec, Dispersion, get_in, set_in, split_path
+from .paths import get_in, set_in, split_path
+
+if TYPE_CHECKING:                          # (annotations only: the spec is above the cases)
+    from .spec import CampaignSpec, Dispersion
 
 CONTROLLER_NODES = ("adcs", "controller")
 DEFAULT_FACTORY = "marsis_adcs.inprocess:controller"
@@ -32,7 +36,7 @@ class Case:
 
 def base_scenario(spec: CampaignSpec):
     """The base scenario, checked (its nodes' merged parameters in ``.merged``)."""
-    from ..launch.scenario import Scenario
+    from ..scenario.model import Scenario
     return Scenario.from_dict(_absolute(spec, spec.scenario), spec.scenario_path)
 
 
@@ -143,7 +147,7 @@ def preflight(spec: CampaignSpec) -> None:
     where = f"{spec.path}"
     base = base_scenario(spec)
     load_requirements(spec.requirements_path)
-    from ..preflight import closest, key_lines
+    from ..keycheck import closest, key_lines
     lines = key_lines(spec.path)
     for disp in spec.dispersions:
         at = f"{spec.path}:{lines.get(('dispersions', disp.name), '?')}: dispersions.{disp.name}"
@@ -226,7 +230,7 @@ def _bound(d: Dispersion, dim: str, pick: int | None):
 
 
 def _check_case(spec: CampaignSpec, base, draws, label: str) -> None:
-    from ..launch.scenario import Scenario
+    from ..scenario.model import Scenario
     try:
         case = build(spec, 0, base, draws)
         Scenario.from_dict(case.scenario, spec.scenario_path)
@@ -235,7 +239,7 @@ def _check_case(spec: CampaignSpec, base, draws, label: str) -> None:
 
 
 def _check_reads(at: str, p: str, params: dict, keys: tuple, idx, who: str) -> None:
-    from ..preflight import closest
+    from ..keycheck import closest
     node = params
     for i, k in enumerate(keys):
         if not isinstance(node, dict) or k not in node:

@@ -102,8 +102,62 @@ def cmd_rerun(a) -> int:
 
 
 def cmd_worst(a) -> int:
-    from .worst import cmd
-    return cmd(a)
+    """``marsis campaign worst``: the search (:func:`.worst.search`) and its limit, printed."""
+    import os
+    from ..workspace import root
+    check_engine_options(a)
+    from .spec import CampaignSpec
+    from .worst import search
+    spec = CampaignSpec.load(spec_file(a.spec))
+    if a.popsize < 1 or a.maxiter < 0:
+        raise ParameterError(f"--popsize = {a.popsize}, --maxiter = {a.maxiter}: allowed >= 1 and >= 0")
+    out = Path(a.out) if a.out else root() / "campaigns" / f"{spec.name}_worst"
+    workers = a.workers or max(os.cpu_count() or 1, 1)
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+    from .engines import EngineLost
+    try:
+        r = search(spec, a.metric, out, a.engine, workers, a.scheduler, a.popsize, a.maxiter, a.seed,
+                   not a.unconstrained, a.refine, connect_timeout_s=a.connect_timeout)
+    except EngineLost as exc:
+        import sys
+        print(f"marsis: error: {exc}: the cases evaluated so far are kept in {out} (a search is not resumed: "
+              f"run it again with another --out)", file=sys.stderr)
+        return 1
+    print(f"worst case of {a.metric}: {r.value:.6g} (case {r.case}, {r.evaluations} cases, {r.wall_s:.1f} s); "
+          f"results in {out}")
+    if r.limit:
+        L = r.limit
+        unit = "deg" if L["output"] == "pitch" else "m"
+        what = "zero net momentum" if L["zero_sum"] else "no momentum constraint"
+        per = f"one level per {L['step_s']:g} s control period" if L["step_s"] else "over the profile's levels"
+        print(f"  physical limit (linear program, {what}, {per}): {L['limit']:.6g} {unit} = 1.0000")
+        if L["step_s"]:
+            print(f"  the same program over the search's {len(r.draws)} levels: {L['limit_over_levels']:.6g} {unit} "
+                  f"= {L['levels_fraction']:.4f} of the limit")
+        if L["limit_profile_nonlinear"] is not None:
+            print(f"  the limit's profile on the nonlinear plant: {L['limit_profile_nonlinear']:.6g} {unit} = "
+                  f"{L['limit_profile_fraction']:.4f} of the limit")
+        if L["doublet"] is not None:
+            print(f"  the paper's doublet:  {L['doublet']:.6g} {unit} = {L['doublet_fraction']:.4f} of the limit")
+        print(f"  the search's worst:   {L['search']:.6g} {unit} = {L['search_fraction']:.4f} of the limit")
+    if r.limit:
+        print("  levels: " + ", ".join(f"{v:+.3f}" for v in r.draws.values()))
+    else:
+        print("  draws: " + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}"
+                                      for k, v in r.draws.items()))
+    return 0
+
+
+def engine_options(r) -> None:
+    """Where the cases run: the options of ``campaign run`` and ``campaign worst``."""
+    r.add_argument("--engine", choices=("local", "dask"), default="local",
+                   help="local: threads of this process, each with a case process (default); dask: a "
+                        "distributed.LocalCluster, or the scheduler of --scheduler")
+    r.add_argument("--scheduler", help="address of a running Dask scheduler (with --engine dask)")
+    r.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
+                   help="how long the scheduler of --scheduler has to answer [s] (default 10)")
+    r.add_argument("--workers", type=int, help="workers (default: the machine's cores)")
 
 
 def add_parsers(sub) -> None:
@@ -118,13 +172,7 @@ def add_parsers(sub) -> None:
     r.add_argument("spec", help="campaign spec file, or the name of one in ros_ws/campaigns")
     r.add_argument("--cases", type=int, help="number of cases (default: the spec's)")
     r.add_argument("--out", help="results directory (default: campaigns/<name> in the workspace)")
-    r.add_argument("--engine", choices=("local", "dask"), default="local",
-                   help="local: threads of this process, each with a case process (default); dask: a "
-                        "distributed.LocalCluster, or the scheduler of --scheduler")
-    r.add_argument("--scheduler", help="address of a running Dask scheduler (with --engine dask)")
-    r.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
-                   help="how long the scheduler of --scheduler has to answer [s] (default 10)")
-    r.add_argument("--workers", type=int, help="workers (default: the machine's cores)")
+    engine_options(r)
     r.add_argument("--resume", action="store_true", help="run only the cases the results directory lacks")
     r.add_argument("--dry-run", action="store_true", help="check the spec and show the plan; nothing runs")
     r.add_argument("--quiet", action="store_true", help="no progress lines")
@@ -148,11 +196,7 @@ def add_parsers(sub) -> None:
                    help="metric to maximise (a metric path such as axes.pitch.peak_error_deg) or requirement "
                         "margin to minimise (req:<requirement name>)")
     r.add_argument("--out", help="results directory (default: campaigns/<name>_worst in the workspace)")
-    r.add_argument("--engine", choices=("local", "dask"), default="local")
-    r.add_argument("--scheduler", help="address of a running Dask scheduler (with --engine dask)")
-    r.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
-                   help="how long the scheduler of --scheduler has to answer [s] (default 10)")
-    r.add_argument("--workers", type=int, help="workers (default: the machine's cores)")
+    engine_options(r)
     r.add_argument("--popsize", type=int, default=10, help="differential evolution's population per dimension")
     r.add_argument("--maxiter", type=int, default=30, help="differential evolution's generations")
     r.add_argument("--seed", type=int, default=None, help="the search's seed (default: the spec's)")

@@ -50,7 +50,7 @@ class Dist:
     @classmethod
     def from_dict(cls, d, where: str) -> "Dist":
         """A distribution from its mapping; ParameterError naming ``where`` and the key."""
-        from ..preflight import closest
+        from ..keycheck import closest
         if not isinstance(d, dict) or "dist" not in d:
             raise ParameterError(f"{where}: allowed a mapping with 'dist' ({', '.join(KINDS)}), got {d!r}")
         kind = d["dist"]

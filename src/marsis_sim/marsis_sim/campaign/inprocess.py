@@ -1,4 +1,4 @@
-"""A case in process: the case's scenario through :func:`marsis_sim.physics.simulate.simulate`,
+"""A case in process: the case's scenario through :func:`marsis_sim.simulate.simulate`,
 with the plant the plant node builds from the same parameters, the fault injection and the
 plant's command rules the nodes apply, and the controller's in-process factory; then the
 same analysis and verdicts as ``marsis sil`` (no ROS imports).
@@ -18,7 +18,8 @@ import numpy as np
 
 from ..params import ParameterError
 from .case import DEFAULT_FACTORY, Case, controller_node, load_factory
-from .spec import CampaignSpec, get_in, split_path
+from .paths import get_in, split_path
+from .spec import CampaignSpec
 
 
 class CaseTimeout(Exception):
@@ -53,8 +54,8 @@ def prepare(spec: CampaignSpec, case: Case) -> Prepared:
     """Case ``case``'s plant (what the plant node builds from the same parameters), its
     disturbance profile, fault injection and command gate."""
     from ..command_gate import CommandGate
-    from ..launch.run import plant_command_topic, plant_parameters
-    from ..launch.scenario import Scenario
+    from ..scenario.derived import plant_command_topic, plant_parameters
+    from ..scenario.model import Scenario
     from ..loop_params import LoopParams
     from ..physics.disturbance import TorqueProfile
     from ..physics.plant_model import PlantModel
@@ -94,13 +95,13 @@ def batch_controller(spec: CampaignSpec, cases: list[Prepared], factories: dict)
 
 def run_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None = None,
               factories: dict | None = None) -> list[dict]:
-    """The rows of cases of one layout, stepped together (:func:`~..physics.simulate.simulate_batch`):
+    """The rows of cases of one layout, stepped together (:func:`~..marsis_sim.simulate.simulate_batch`):
     each case's row is the one it has alone."""
     from ..analysis.run_metrics import analyze, series_from_trajectory
     from ..bag import run_record
-    from ..launch.run import run_plan
-    from ..physics.simulate import simulate_batch
-    from ..sil.harness import wheel_capacity_nms
+    from ..scenario.derived import run_plan
+    from ..simulate import simulate_batch
+    from ..scenario.derived import wheel_capacity_nms
     from ..sil.requirements import evaluate, load_requirements, thresholds
     factories = {} if factories is None else factories
     p0 = cases[0]

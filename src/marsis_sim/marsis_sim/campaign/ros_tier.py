@@ -39,8 +39,9 @@ def run_ros(spec: CampaignSpec, case: Case, out_dir: Path, timeout_s: float | No
     from ..analysis.run_metrics import analyze, series_from_bag
     from ..bag.dataset import open_bag
     from ..launch.run import run_scenario
-    from ..launch.scenario import Scenario
-    from ..sil.harness import CRASHED, PASS, RUN_FAILED, STOPPED_ANSWERING, classify, sil_scenario, wheel_capacity_nms
+    from ..scenario.model import Scenario
+    from ..scenario.derived import wheel_capacity_nms
+    from ..sil.harness import CRASHED, PASS, RUN_FAILED, STOPPED_ANSWERING, classify, sil_scenario
     from ..sil.requirements import evaluate, load_requirements, thresholds
     from .inprocess import applied_values, metric_columns, prepare, verdict_columns, _json_default
     t0 = time.perf_counter()

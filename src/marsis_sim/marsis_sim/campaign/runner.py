@@ -153,7 +153,11 @@ class CaseProcess:
         self.conn, child = self.ctx.Pipe()
         self.proc = self.ctx.Process(target=_child, args=(child, *self.args), daemon=True)
         # the case process inherits Ctrl-C and SIGTERM blocked: the coordinator alone decides
-        # (it kills its case processes when stopped), and no case prints a KeyboardInterrupt
+        # (it kills its case processes when stopped), and no case prints a KeyboardInterrupt.
+        # multiprocessing's resource tracker is started first: starting it inside the blocked
+        # span would UNBLOCK both signals on its way out (resource_tracker.ensure_running)
+        from multiprocessing import resource_tracker
+        resource_tracker.ensure_running()
         held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
         try:
             with _main_script_hidden():

@@ -35,14 +35,13 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..params import ParameterError, config_dir, load_yaml
-from ..preflight import check_keys, closest, key_lines
+from ..keycheck import check_keys, closest, key_lines
 from .dists import SAMPLINGS, Dist, case_rng, unit_points
 
 #: every key of a campaign spec's ``campaign:`` mapping: (meaning, default)
@@ -71,7 +70,6 @@ SCENARIO_PATHS = ("scenario.duration_s",)
 DISPERSION_KEYS = ("path", "paths", "inertia", "value", "scale", "rotation_deg")
 TIERS = ("inprocess", "ros")
 KEEP = ("all", "failed", "none")
-_INDEX = re.compile(r"^(.*)\[(\d+)\]$")
 
 
 @dataclass(frozen=True)
@@ -118,7 +116,7 @@ class CampaignSpec:
     # ---- loading ------------------------------------------------------------------------
     @classmethod
     def load(cls, path: str | Path, cases: int | None = None) -> "CampaignSpec":
-        from ..launch.scenario import check_run_name
+        from ..scenario.model import check_run_name
         path = Path(path).resolve()
         doc = load_yaml(path, "campaign spec")
         check_keys(path, doc, ("campaign", "dispersions", "worst"))
@@ -185,7 +183,7 @@ class CampaignSpec:
         return hashlib.sha256(json.dumps(self.identity(), sort_keys=True).encode()).hexdigest()[:20]
 
     def parameter_files(self) -> list[Path]:
-        from ..launch.scenario import Scenario
+        from ..scenario.model import Scenario
         sc = Scenario.load(self.scenario_path)
         return sorted({f for spec in sc.nodes.values() for f in spec.params})
 
@@ -335,30 +333,6 @@ def _worst(path: Path, w, names: set, lines) -> dict:
                 raise ParameterError(f"{where}.zero_sum: {n!r} is in two groups")
             seen.add(n)
     return {"zero_sum": groups}
-
-
-def split_path(p: str) -> tuple[tuple[str, ...], int | None]:
-    """``("nodes", node, a, b, c)`` and the element index of ``...c[i]`` (None)."""
-    m = _INDEX.match(p)
-    base, idx = (m[1], int(m[2])) if m else (p, None)
-    return tuple(base.split(".")), idx
-
-
-def get_in(d: dict, keys: tuple, idx: int | None = None):
-    node = d
-    for k in keys:
-        node = node[k]
-    return node if idx is None else node[idx]
-
-
-def set_in(d: dict, keys: tuple, value, idx: int | None = None) -> None:
-    node = d
-    for k in keys[:-1]:
-        node = node.setdefault(k, {})
-    if idx is None:
-        node[keys[-1]] = value
-    else:
-        node[keys[-1]][idx] = value
 
 
 def deep(d: dict) -> dict:

@@ -155,7 +155,7 @@ class Evaluator:
         """The objective is a column of the rows (checked on the first one)."""
         if self.column in row:
             return
-        from ..preflight import closest
+        from ..keycheck import closest
         if metric.startswith("req:"):
             known = [c[4:-7] for c in row if c.startswith("req.") and c.endswith(".margin")]
             raise ParameterError(f"--metric {metric!r}: {closest(metric[4:], known)}requirements: {', '.join(known)}")
@@ -450,51 +450,3 @@ def _begin(out: Path, spec: CampaignSpec, metric: str, zero_sum: bool) -> None:
     (out / "spec.yaml").write_text(spec.text)
     head = store.header(spec, spec.cases)
     store.append(out, {**head, "sampling": "worst", "metric": metric, "zero_sum": zero_sum})
-
-
-def cmd(a) -> int:
-    import os
-    from .cli import check_engine_options, spec_file
-    from ..workspace import root
-    check_engine_options(a)
-    spec = CampaignSpec.load(spec_file(a.spec))
-    if a.popsize < 1 or a.maxiter < 0:
-        raise ParameterError(f"--popsize = {a.popsize}, --maxiter = {a.maxiter}: allowed >= 1 and >= 0")
-    out = Path(a.out) if a.out else root() / "campaigns" / f"{spec.name}_worst"
-    workers = a.workers or max(os.cpu_count() or 1, 1)
-    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(var, "1")
-    from .engines import EngineLost
-    try:
-        r = search(spec, a.metric, out, a.engine, workers, a.scheduler, a.popsize, a.maxiter, a.seed,
-                   not a.unconstrained, a.refine, connect_timeout_s=a.connect_timeout)
-    except EngineLost as exc:
-        import sys
-        print(f"marsis: error: {exc}: the cases evaluated so far are kept in {out} (a search is not resumed: "
-              f"run it again with another --out)", file=sys.stderr)
-        return 1
-    print(f"worst case of {a.metric}: {r.value:.6g} (case {r.case}, {r.evaluations} cases, {r.wall_s:.1f} s); "
-          f"results in {out}")
-    if r.limit:
-        L = r.limit
-        unit = "deg" if L["output"] == "pitch" else "m"
-        what = "zero net momentum" if L["zero_sum"] else "no momentum constraint"
-        per = f"one level per {L['step_s']:g} s control period" if L["step_s"] else "over the profile's levels"
-        print(f"  physical limit (linear program, {what}, {per}): {L['limit']:.6g} {unit} = 1.0000")
-        if L["step_s"]:
-            print(f"  the same program over the search's {len(r.draws)} levels: {L['limit_over_levels']:.6g} {unit} "
-                  f"= {L['levels_fraction']:.4f} of the limit")
-        if L["limit_profile_nonlinear"] is not None:
-            print(f"  the limit's profile on the nonlinear plant: {L['limit_profile_nonlinear']:.6g} {unit} = "
-                  f"{L['limit_profile_fraction']:.4f} of the limit")
-        if L["doublet"] is not None:
-            print(f"  the paper's doublet:  {L['doublet']:.6g} {unit} = {L['doublet_fraction']:.4f} of the limit")
-        print(f"  the search's worst:   {L['search']:.6g} {unit} = {L['search_fraction']:.4f} of the limit")
-    if r.limit:
-        print("  levels: " + ", ".join(f"{v:+.3f}" for v in r.draws.values()))
-    else:
-        print("  draws: " + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}"
-                                      for k, v in r.draws.items()))
-    return 0
-
-

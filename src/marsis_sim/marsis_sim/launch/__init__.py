@@ -1,6 +1,6 @@
 """``marsis launch``: run a scenario with each node as its own OS process.
 
-A scenario YAML (:mod:`.scenario`) names the nodes, their parameter files, the duration, step
+A scenario YAML (:mod:`marsis_sim.scenario`) names the nodes, their parameter files, the duration, step
 and mode, and the output directory (and optionally ``required_inputs``, the plant inputs
 lock-step waits for; by default ``command`` when an ``adcs`` or ``controller`` node runs,
 ``disturbance`` when a disturbance node does). The launcher (:mod:`.run`)
@@ -25,13 +25,15 @@ lock-step waits for; by default ``command`` when an ``adcs`` or ``controller`` n
 * if any node dies first, stops the run, names the node and its exit status, keeps the bag
   and returns non-zero.
 """
-_WHERE = {"DOMAIN_IDS": "domain", "DomainLock": "domain", "acquire_domain_id": "domain",
-          "_die_with_launcher": "processes", "ForkServer": "processes",
-          "PLANT_COMMAND": "run", "START_ORDER": "run", "TRUTH_ATTITUDE": "run", "RunResult": "run",
-          "run_scenario": "run", "unique_dir": "run",
-          "LAYOUTS": "scenario", "MODULES": "scenario", "NODE_KEYS": "scenario", "SCENARIO_KEYS": "scenario",
-          "SCENARIO_SCHEMA": "scenario", "NodeSpec": "scenario", "Scenario": "scenario",
-          "check_run_name": "scenario", "default_command": "scenario"}
+_WHERE = {"DOMAIN_IDS": ".domain", "DomainLock": ".domain", "acquire_domain_id": ".domain",
+          "_die_with_launcher": ".processes", "ForkServer": ".processes",
+          "START_ORDER": ".run", "RunResult": ".run", "run_scenario": ".run", "unique_dir": ".run",
+          # what a scenario is: the room below the launcher (marsis_sim.scenario)
+          "PLANT_COMMAND": "..scenario.derived", "TRUTH_ATTITUDE": "..scenario.derived",
+          "LAYOUTS": "..scenario.model", "MODULES": "..scenario.model", "NODE_KEYS": "..scenario.model",
+          "SCENARIO_KEYS": "..scenario.model", "SCENARIO_SCHEMA": "..scenario.model", "NodeSpec": "..scenario.model",
+          "Scenario": "..scenario.model", "check_run_name": "..scenario.model",
+          "default_command": "..scenario.model"}
 __all__ = list(_WHERE)
 
 
@@ -40,5 +42,5 @@ def __getattr__(name: str):
     (:mod:`.processes`) before it loads numpy and checks the scenario."""
     if name in _WHERE:
         import importlib
-        return getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
+        return getattr(importlib.import_module(_WHERE[name], __name__), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

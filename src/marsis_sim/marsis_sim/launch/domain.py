@@ -9,7 +9,7 @@ from pathlib import Path
 
 from ..params import ParameterError
 
-DOMAIN_IDS = (0, 101)           # the range ROS 2 recommends on Linux (Fast DDS ports)
+from ..scenario.model import DOMAIN_IDS  # noqa: F401  (the range ROS 2 recommends on Linux)
 
 
 class DomainLock:

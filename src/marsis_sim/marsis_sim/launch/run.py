@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import copy
 import json
-import os
 import signal
 import subprocess
 import time
@@ -18,14 +17,13 @@ from .domain import acquire_domain_id
 from .processes import (ForkServer, _Interrupted, _exit_words, _last_error, _raise_interrupted,
                         _set_stop_handlers, _start, _start_container, _stop, _stop_all, node_environment)
 from .progress import Progress
-from .scenario import MODULES, NodeSpec, Scenario, check_run_name, default_command
+from ..scenario.derived import (PLANT_COMMAND, PLANT_PARAMS_FILE, TRUTH_ATTITUDE, plant_parameters,  # noqa: F401
+                                run_plan, scene_parameters)
+from ..scenario.model import MODULES, NodeSpec, Scenario, check_run_name, default_command
 
 # the scene before the flight software, whose command publisher opens the loop: it then sees
 # the run from its first steps (it is never waited for)
 START_ORDER = ("recorder", "plant", "faults", "disturbance", "scene", "adcs")
-#: with faults, the plant's truth and command topics move and the fault node bridges them
-TRUTH_ATTITUDE, PLANT_COMMAND = "/marsis/truth/attitude", "/marsis/faults/wheel_cmd"
-PLANT_PARAMS_FILE = "plant.params.yaml"
 
 
 @dataclass
@@ -105,35 +103,6 @@ def _node_parameters(sc: Scenario, nodes: dict, bag_dir: Path, required: list[st
     return node_run, run_params
 
 
-def run_plan(sc: Scenario) -> dict:
-    """The run's plan, as the recorder writes it into the bag (and an in-process run makes it)."""
-    from ..physics.vehicle.bus_sets import realism
-    return run_record.plan(sc.name, sc.duration_s, sc.step_s, sc.mode,
-                           sc.epoch_utc or sc.merged.get("plant", {}).get("epoch_utc"), sc.disturbance_span_s(),
-                           TRUTH_ATTITUDE if sc.faults else "/marsis/attitude",
-                           realism(sc.merged["plant"]) if "plant" in sc.merged else None)
-
-
-def plant_parameters(sc: Scenario) -> dict:
-    """Every parameter the plant of ``sc`` gets (its files, overrides, the launcher's, a wheel
-    failure of the faults): what the plant node builds its model from."""
-    p = copy.deepcopy(sc.merged["plant"])
-    wf = (sc.faults or {}).get("wheel_failure")
-    if wf:
-        p.setdefault("plant", {})["wheel_failure"] = wf
-    return p
-
-
-def scene_parameters(sc: Scenario) -> dict:
-    """What the launcher gives the scene node: the plant's parameters (the vehicle it draws,
-    the orbit its frames follow) and the topic of the plant's state samples."""
-    p = plant_parameters(sc)
-    topics = p.pop("topics", None) or {}
-    p["use_sim_time"] = False
-    p["scene"] = {"inputs": {"sample": topics.get("sample", "/marsis/state_sample")}}
-    return p
-
-
 def write_plant_parameters(sc: Scenario, launch_dir: Path) -> Path:
     """``launch/plant.params.yaml``: every parameter the plant built its model from, beside the
     bag, so that the vehicle of a recorded run can be rebuilt (``marsis animate``)."""
@@ -141,11 +110,6 @@ def write_plant_parameters(sc: Scenario, launch_dir: Path) -> Path:
     f.write_text("# the plant's parameters of this run (its files, overrides and the launcher's)\n" +
                  yamlio.dump(plant_parameters(sc), sort_keys=False))
     return f
-
-
-def plant_command_topic(sc: Scenario) -> str:
-    """The topic the plant takes its commands from (the fault node's, with faults)."""
-    return PLANT_COMMAND if sc.faults else (sc.merged["plant"].get("topics") or {}).get("command", "/marsis/wheel_cmd")
 
 
 def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False,

@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 import numpy as np
 
+from .outputs import PlantOutputs, WheelLimitReport
+
 
 def rows_dot(M: np.ndarray, v: np.ndarray) -> np.ndarray:
     """``M @ v`` per case, summed in index order: ``M`` (B, r, c) or (r, c), ``v`` (B, c)."""
@@ -111,7 +113,7 @@ def tip_deflection(T: np.ndarray, eta: np.ndarray) -> np.ndarray:
 
 class BatchOutputs:
     """What the plant publishes for each of B cases at one step (arrays with a case axis;
-    :meth:`case` gives one case's :class:`~.plant_model.PlantOutputs`). What the flight
+    :meth:`case` gives one case's :class:`~.outputs.PlantOutputs`). What the flight
     software does not need (Euler angles, the body rate relative to LVLH, the wheels' body
     momentum, the boom tips) is computed when first read."""
 
@@ -171,8 +173,7 @@ class BatchOutputs:
         return np.array([o.lvlh_accel_rad_s2 for o in self.orbits])
 
     def case(self, b: int):
-        """Case ``b`` as a :class:`~.plant_model.PlantOutputs` (views of these arrays)."""
-        from .plant_model import PlantOutputs
+        """Case ``b`` as a :class:`~.outputs.PlantOutputs` (views of these arrays)."""
         return PlantOutputs(float(self.t_s[b]), self.orbits[b], self.q_mci_to_body[b], self.q_lvlh_to_body[b],
                             self.omega_body_mci_rad_s[b], self.omega_body_lvlh_rad_s[b],
                             tuple(self.euler_rad[b].tolist()), self.wheel_speed_rad_s[b], self.wheel_momentum_nms[b],
@@ -220,7 +221,6 @@ def advance(models, dt: float, U: np.ndarray, DW: np.ndarray | None = None, DE: 
     the bus ``DE`` (B, 3, or None) held: the wheel requests, their limits, a failed wheel's
     torques, then each plant's integrator (``batch_step``: one compiled call for all, else
     each plant's own). Sets each plant's ``x``, ``t`` and ``last_limits``."""
-    from .spacecraft import WheelLimitReport
     m0 = models[0]
     N = m0.n_wheels
     X = np.stack([m.x for m in models]) if len(models) > 1 else m0.x[None]
@@ -329,7 +329,7 @@ class PlantBatch:
                 Xn = bs(Xn, self.t + i * h, applied, TAU)
         else:                                   # each plant's own integrator, as it steps alone
             Xn = np.empty_like(X)
-            for b, m in enumerate(self.models):
+        for b, m in enumerate(self.models):
                 m.x, m.t = X[b], float(self.t[b])
                 Xn[b] = m.integrate(dt, applied[b], tuple(TAU[b].tolist()))
         self.X, self.applied, self.t_sat, self.m_sat = Xn, applied, t_sat, m_sat
@@ -363,7 +363,6 @@ class PlantBatch:
 
     def sync(self) -> None:
         """Each plant's own state, time and wheel-limit report set to the batch's."""
-        from .spacecraft import WheelLimitReport
         for b, m in enumerate(self.models):
             x = self.X[b].copy()
             x.flags.writeable = False

@@ -13,44 +13,19 @@ linear part is exact for any step; see the README's step-size convergence table)
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Mapping
 
 import numpy as np
 
 from ..params import ParameterError, require, require_vector
-from .frames import dcm, euler_zxy, from_euler_zxy, qmul
-from .orbit import KeplerOrbit, OrbitParams, OrbitSample, gravity_gradient_torque_q
+from .frames import dcm, from_euler_zxy, qmul
+from .orbit import KeplerOrbit, OrbitParams, gravity_gradient_torque_q
 from .solar import SolarPressure
-from .spacecraft import RigidSpacecraft, SpacecraftParams, WheelLimitReport
+from .outputs import PlantOutputs, WheelLimitReport  # noqa: F401  (the plant's output types, defined below it)
+from .spacecraft import RigidSpacecraft, SpacecraftParams
 from .wheel_failure import WheelFailure
 
 MODELS = ("flexible", "rigid")
-
-
-@dataclass
-class PlantOutputs:
-    """Everything the plant publishes for one step (SI units, frames in the names). The arrays
-    may be read-only views of the plant's state: copy before changing them."""
-
-    t_s: float
-    orbit: OrbitSample
-    q_mci_to_body: np.ndarray
-    q_lvlh_to_body: np.ndarray
-    omega_body_mci_rad_s: np.ndarray
-    omega_body_lvlh_rad_s: np.ndarray
-    euler_rad: tuple[float, float, float]          # (roll, pitch, yaw), Z-X-Y sequence
-    wheel_speed_rad_s: np.ndarray
-    wheel_momentum_nms: np.ndarray                 # relative spin momentum
-    wheel_applied_torque_nm: np.ndarray
-    wheel_torque_saturated: np.ndarray
-    wheel_momentum_saturated: np.ndarray
-    wheel_momentum_body_nms: np.ndarray
-    boom_names: tuple[str, ...] = ()
-    boom_tip_deflection_body_m: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    modal_coordinates: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    modal_rates: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    wheel_axes_body: np.ndarray = field(default_factory=lambda: np.zeros((3, 0)))   # 3 x N, as WheelState
 
 
 def build_dynamics(params: Mapping):

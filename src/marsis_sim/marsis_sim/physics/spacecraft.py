@@ -23,6 +23,7 @@ import numpy as np
 
 from .frames import cross3, dcm, qmul, qnormalize
 from ..params import ParameterError, require, require_vector
+from .outputs import WheelLimitReport
 
 
 @dataclass(frozen=True)
@@ -86,15 +87,6 @@ class SpacecraftParams:
     def from_dict(cls, p: Mapping) -> "SpacecraftParams":
         J = require_inertia(p, "spacecraft.inertia_kgm2")
         return cls(J, require(p, "spacecraft.mass_kg", 1.0, 1e5), WheelParams.from_dict(p))
-
-
-@dataclass
-class WheelLimitReport:
-    """What the plant's wheel limits did to one step's motor torque request."""
-
-    applied_nm: np.ndarray
-    torque_saturated: np.ndarray
-    momentum_saturated: np.ndarray
 
 
 @dataclass

@@ -14,7 +14,7 @@ A scenario's ``faults:`` mapping (all keys optional):
     wheel_failure: {wheel: pitch, from_s: 30.0, kind: stuck}   # in the plant (stuck | no_torque)
 
 The plant and the flight software are unchanged: the fault node sits on their topics. Its
-logic is :class:`FaultInjector`, which the in-process loop (:func:`marsis_sim.physics.simulate.
+logic is :class:`FaultInjector`, which the in-process loop (:func:`marsis_sim.simulate.
 simulate`) applies the same way: one implementation for both tiers.
 """
 from __future__ import annotations

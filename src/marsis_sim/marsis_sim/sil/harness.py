@@ -17,7 +17,7 @@ from pathlib import Path
 
 import yaml
 
-from ..params import ParameterError, config_dir, deep_update, load_yaml, merged_parameters
+from ..params import ParameterError, config_dir, deep_update, load_yaml
 from .requirements import Verdict, evaluate, load_requirements, thresholds
 
 PASS, FAIL, CRASHED, STOPPED_ANSWERING, RUN_FAILED = 0, 1, 3, 4, 5
@@ -104,11 +104,7 @@ def load_faults(faults) -> dict | None:
     return doc.get("faults", doc)
 
 
-def wheel_capacity_nms(sc) -> float:
-    """The wheels' momentum capacity as the scenario's plant gets it [N m s]."""
-    from ..physics.spacecraft import WheelParams
-    p = merged_parameters(sc.nodes["plant"].params, "plant", overrides=sc.nodes["plant"].overrides)
-    return WheelParams.from_dict(p).max_momentum_nms
+from ..scenario.derived import wheel_capacity_nms  # noqa: E402,F401  (what a scenario's plant gets)
 
 
 def _controller_node(sc) -> str:

@@ -63,7 +63,7 @@ def _number(path, d, key, where, lo=0.0, hi=1e9):
 
 def load_requirements(path: str | Path | None = None) -> dict:
     """The validated requirements of ``path`` (default: the paper's closed loop)."""
-    from ..preflight import check_keys as _check_keys
+    from ..keycheck import check_keys as _check_keys
     path = Path(path) if path else requirements_dir() / DEFAULT
     if not path.is_file():
         alt = requirements_dir() / str(path)

@@ -36,7 +36,7 @@ class Track:
 
     @classmethod
     def from_trajectory(cls, tr, boom_names, t0_s: float = 0.0) -> "Track":
-        """From an in-process :class:`~marsis_sim.physics.simulate.Trajectory`."""
+        """From an in-process :class:`~marsis_sim.simulate.Trajectory`."""
         from ..physics.frames import from_euler_zxy
         e = np.asarray(tr.euler_rad, dtype=float)
         q = np.array([from_euler_zxy(*row) for row in e])
@@ -54,7 +54,7 @@ def track_from_bag(bag_dir) -> tuple[Track, dict]:
     import yaml
     from ..bag.dataset import open_bag
     from ..bag.reader import BagError
-    from ..launch.run import PLANT_PARAMS_FILE
+    from ..scenario.derived import PLANT_PARAMS_FILE
     bag = open_bag(bag_dir)
     d = Path(bag.path)
     d = d if d.is_dir() else d.parent
@@ -140,8 +140,7 @@ def animate(track: Track, model, out, speed: float = 10.0, fps: float = 10.0, sc
                              f"rebuilt from its parameters {model.n_modes}: not the same vehicle")
     scale = nice_scale(track) if scale is None else float(scale)
     model.scale = scale
-    n_frames = max(2, int(np.floor(track.t_s[-1] / speed * fps)) + 1)
-    idx = np.searchsorted(track.t_s, np.linspace(0.0, track.t_s[-1], n_frames)).clip(0, track.t_s.size - 1)
+    idx = frame_indices(track.t_s, speed, fps)
     from .frames_plot import FramePlot
     fp = FramePlot(track, model, scale, speed, dpi)
     images = (fp.render(int(i)) for i in idx)
@@ -151,6 +150,13 @@ def animate(track: Track, model, out, speed: float = 10.0, fps: float = 10.0, sc
         _write_gif(images, out, fps)
     fp.close()
     return out
+
+
+def frame_indices(t_s: np.ndarray, speed: float, fps: float) -> np.ndarray:
+    """The sample each frame shows: frame k at simulation time ``k * speed / fps`` (from the
+    run's start), the first sample at or after it; the last frame the run's end."""
+    n_frames = max(2, int(np.floor(t_s[-1] / speed * fps)) + 1)
+    return np.searchsorted(t_s, np.linspace(0.0, t_s[-1], n_frames)).clip(0, t_s.size - 1)
 
 
 def _write_gif(images, out: Path, fps: float) -> None:

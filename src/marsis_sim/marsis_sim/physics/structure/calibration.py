@@ -36,6 +36,32 @@ BOUNDS = {  # physical ranges (see ros_ws/config/booms.yaml for the reasoning)
 }
 
 
+#: a 0.3 mm glass-fibre wall of the 25 mm tube alone, per metre [kg/m] (booms.yaml: [M][A])
+BARE_WALL_KG_M = 0.045
+
+
+def fit_bounds_reached(booms: dict, rtol: float = 1e-4) -> list[dict]:
+    """The calibrated booms' fitted parameters that sit on a bound of :data:`BOUNDS` (the
+    ``booms`` section of booms_calibrated.yaml): a fit that pushes against a physical limit
+    says the model wants what no such tube has. Each: boom, parameter, value, bound, which
+    (``floor`` or ``ceiling``)."""
+    tested_root = booms["dipole"]["root"]["k_about_y_nm_per_rad"]
+    out = []
+    for name, b in booms.items():
+        h = b.get("hinge", {})
+        values = {"EI_nm2": b.get("EI_nm2"), "mass_per_length": b.get("mass_per_length_kg_m"),
+                  "hinge_k_about_y": h.get("k_about_y_nm_per_rad"), "hinge_mass": h.get("mass_kg"),
+                  "root_scale": None if name == "dipole" else b["root"]["k_about_y_nm_per_rad"] / tested_root}
+        for k, v in values.items():
+            if v is None:
+                continue
+            lo, hi = BOUNDS[k]
+            for bound, which in ((lo, "floor"), (hi, "ceiling")):
+                if abs(v / bound - 1) <= rtol:
+                    out.append({"boom": name, "parameter": k, "value": float(v), "bound": bound, "which": which})
+    return out
+
+
 @dataclass
 class CalibrationResult:
     params: BoomParams

@@ -88,7 +88,7 @@ def own_inertia(shape: str, m: float, d: dict, where: str) -> np.ndarray:
 
 def load_budget(path: str | Path | None = None) -> Budget:
     """The budget of ``path`` (default: the workspace's mass_budget.yaml), every item checked."""
-    from ...preflight import check_keys, closest
+    from ...keycheck import check_keys, closest
     path = Path(path) if path else config_dir() / "mass_budget.yaml"
     doc = load_yaml(path, "mass budget")
     check_keys(path, doc, ("items",))

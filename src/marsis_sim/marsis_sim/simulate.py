@@ -13,13 +13,13 @@ that the flight software (which this package does not import) is plugged in by t
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
-from .disturbance import ProfileBatch, TorqueProfile, sample_time_s, stamp_parts
-from .plant_model import PlantModel, PlantOutputs
+from .physics.disturbance import ProfileBatch, TorqueProfile, sample_time_s, stamp_parts
+from .physics.plant_model import PlantModel, PlantOutputs
 
 Controller = Callable[[PlantOutputs], np.ndarray]
 WARN = 1                                 # marsis_msgs/Event.WARN
@@ -62,8 +62,8 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
     motor torques (B, N)`` on :class:`~.batch.BatchOutputs` (the sensed attitude where a case's
     faults make one), and per case a disturbance profile, a fault injector and a command gate
     (lists, None entries for none). Each case's trajectory is the one it has alone."""
-    from ..sil.faults import PlanBatch
-    from .batch import PlantBatch
+    from .physics.batch import PlantBatch
+    from .sil.faults import PlanBatch
     B = len(models)
     disturbances = disturbances or [None] * B
     faults = faults or [None] * B
@@ -91,7 +91,7 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
     has_gate = np.array([g is not None for g in gates])
     gate = None
     if has_gate.any():
-        from ..command_gate import CommandGate, CommandGates
+        from .command_gate import CommandGate, CommandGates
         template = next(g for g in gates if g is not None)
         gate = CommandGates.stack([g if g is not None else CommandGate(template.n_wheels, "", 0.0, 0.0, 1, "zero")
                                    for g in gates])
@@ -155,7 +155,7 @@ def _columns(rec: list) -> tuple:
     """The recorded steps as (steps, B, ...) arrays, in :class:`Trajectory`'s order; the Euler
     angles and the boom tips computed once for all steps (the same element by element as at
     each step)."""
-    from .batch import euler_zxy, tip_deflection
+    from .physics.batch import euler_zxy, tip_deflection
     st = lambda name: np.stack([getattr(o, name) for o in rec])     # noqa: E731
     q = st("q_lvlh_to_body")
     S, B = q.shape[0], q.shape[1]
@@ -177,8 +177,8 @@ def _sensed(out, k: int, plans, sensing: list[int]):
     faults make one (:func:`marsis_sim.sil.faults.sense_attitude`'s arithmetic)."""
     if not sensing:
         return out
-    from ..sil.faults import sensed_batch
-    from .batch import quat_product
+    from .sil.faults import sensed_batch
+    from .physics.batch import quat_product
     idx = np.array(sensing)
     q = out.q_lvlh_to_body[idx]
     qs, dw = sensed_batch(plans, k, q)
@@ -193,7 +193,7 @@ def _sensed(out, k: int, plans, sensing: list[int]):
         arrays[name] = a
     if len(sensing) < len(out.t_s):          # the truth's Euler angles where no sensor fault
         e = np.array(out.euler_rad)
-        from .batch import euler_zxy
+        from .physics.batch import euler_zxy
         e[idx] = euler_zxy(qs)
         arrays["euler_rad"] = e
     return out.replace(**arrays)

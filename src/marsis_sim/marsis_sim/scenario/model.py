@@ -15,8 +15,11 @@ from pathlib import Path
 
 from ..nodes import NODE_CLASSES
 from ..params import ParameterError, config_dir, load_yaml, require
-from ..preflight import check_keys, check_node, key_lines
-from .domain import DOMAIN_IDS
+from ..keycheck import check_keys, key_lines
+from .check import check_node
+
+#: the ROS_DOMAIN_IDs a scenario may name: the range ROS 2 recommends on Linux (Fast DDS ports)
+DOMAIN_IDS = (0, 101)
 
 MODULES = {**{name: module for name, (module, _cls) in NODE_CLASSES.items()},
            "adcs": "marsis_adcs.adcs_node"}

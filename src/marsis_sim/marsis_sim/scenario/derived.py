@@ -1,0 +1,56 @@
+"""What follows from a checked scenario (no ROS imports): the run's plan as its bag records it,
+the parameters the plant and the scene node get, the plant's command topic, the wheels'
+capacity. The launcher, the SIL harness and the campaigns all read a scenario through these."""
+from __future__ import annotations
+
+import copy
+
+from ..bag import run_record
+from ..params import merged_parameters
+from .model import Scenario
+
+#: with faults, the plant's truth and command topics move and the fault node bridges them
+TRUTH_ATTITUDE, PLANT_COMMAND = "/marsis/truth/attitude", "/marsis/faults/wheel_cmd"
+#: the plant's parameters of a run, beside its bag (``launch/``): its vehicle can be rebuilt
+PLANT_PARAMS_FILE = "plant.params.yaml"
+
+
+def run_plan(sc: Scenario) -> dict:
+    """The run's plan, as the recorder writes it into the bag (and an in-process run makes it)."""
+    from ..physics.vehicle.bus_sets import realism
+    return run_record.plan(sc.name, sc.duration_s, sc.step_s, sc.mode,
+                           sc.epoch_utc or sc.merged.get("plant", {}).get("epoch_utc"), sc.disturbance_span_s(),
+                           TRUTH_ATTITUDE if sc.faults else "/marsis/attitude",
+                           realism(sc.merged["plant"]) if "plant" in sc.merged else None)
+
+
+def plant_parameters(sc: Scenario) -> dict:
+    """Every parameter the plant of ``sc`` gets (its files, overrides, the launcher's, a wheel
+    failure of the faults): what the plant node builds its model from."""
+    p = copy.deepcopy(sc.merged["plant"])
+    wf = (sc.faults or {}).get("wheel_failure")
+    if wf:
+        p.setdefault("plant", {})["wheel_failure"] = wf
+    return p
+
+
+def scene_parameters(sc: Scenario) -> dict:
+    """What the launcher gives the scene node: the plant's parameters (the vehicle it draws,
+    the orbit its frames follow) and the topic of the plant's state samples."""
+    p = plant_parameters(sc)
+    topics = p.pop("topics", None) or {}
+    p["use_sim_time"] = False
+    p["scene"] = {"inputs": {"sample": topics.get("sample", "/marsis/state_sample")}}
+    return p
+
+
+def plant_command_topic(sc: Scenario) -> str:
+    """The topic the plant takes its commands from (the fault node's, with faults)."""
+    return PLANT_COMMAND if sc.faults else (sc.merged["plant"].get("topics") or {}).get("command", "/marsis/wheel_cmd")
+
+
+def wheel_capacity_nms(sc) -> float:
+    """The wheels' momentum capacity as the scenario's plant gets it [N m s]."""
+    from ..physics.spacecraft import WheelParams
+    p = merged_parameters(sc.nodes["plant"].params, "plant", overrides=sc.nodes["plant"].overrides)
+    return WheelParams.from_dict(p).max_momentum_nms
