@@ -40,6 +40,41 @@ def in_process(root: Path, model: str, closed: bool, dt: float = 0.1, repeats: i
     return 100.0 / best, t1 - t0
 
 
+def step_profile(root: Path, dt: float = 0.1, steps: int = 2000, top: int = 12) -> dict:
+    """Where one case's closed-loop step goes (the C flexible step, the flight software's law, the
+    outputs): the 100 s doublet run under cProfile, the functions by their own time, with the
+    step's cost without the profiler beside it [us per step]."""
+    import cProfile
+    import os
+    import pstats
+    os.environ["MARSIS_KERNEL"] = "c"
+    sys.path.insert(0, str(root / "tests" / "helpers"))
+    from inprocess import adcs_controller
+    from marsis_sim.analysis.audit import doublet
+    from marsis_sim.params import plant_parameters
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.simulate import simulate
+    p = plant_parameters("predictive")
+    ctrl = adcs_controller(root / "ros_ws" / "config", dt)
+    m = PlantModel(p)
+    m.prepare(dt)
+    t = time.perf_counter()
+    simulate(m, dt, steps, ctrl, doublet())
+    plain_us = 1e6 * (time.perf_counter() - t) / steps
+    m = PlantModel(p)
+    m.prepare(dt)
+    prof = cProfile.Profile()
+    prof.enable()
+    simulate(m, dt, steps, ctrl, doublet())
+    prof.disable()
+    st = pstats.Stats(prof)
+    total = sum(v[2] for v in st.stats.values())
+    rows = sorted(((v[2], v[0], f"{Path(k[0]).name}:{k[1]}({k[2]})") for k, v in st.stats.items()), reverse=True)[:top]
+    return {"steps": steps, "us_per_step": plain_us, "profiled_us_per_step": 1e6 * total / steps,
+            "top": [{"where": w, "calls_per_step": n / steps, "us_per_step": 1e6 * tt / steps, "share": tt / total}
+                    for tt, n, w in rows]}
+
+
 def eigen_solution_s() -> float:
     from marsis_sim.physics.vehicle.model import load_vehicle
     from marsis_sim.physics.vehicle.modes import vehicle_modes
@@ -65,4 +100,9 @@ def main(root: Path) -> dict:
                 verdict = "met" if rate >= 1000 else "NOT met"
         print(f"  100 s scenario in process, 10 Hz, {'closed' if closed else 'open  '} loop: "
               + " | ".join(cells) + f"  [x real time; goal 1000x flexible: {verdict}]")
+    prof = res["step_profile"] = step_profile(root)
+    print(f"  one case's closed-loop step (C step, flight software, outputs): {prof['us_per_step']:.0f} us; under "
+          f"cProfile {prof['profiled_us_per_step']:.0f} us, by own time:")
+    for r in prof["top"]:
+        print(f"    {r['us_per_step']:7.1f} us  {100 * r['share']:4.1f} %  {r['calls_per_step']:5.1f}/step  {r['where']}")
     return res
