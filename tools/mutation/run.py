@@ -34,9 +34,11 @@ ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 COPY = ("src", "tests", "examples", "VERSION", "pytest.ini", "ros_ws/config", "ros_ws/scenarios", "ros_ws/requirements",
         "ros_ws/campaigns", "README.md", "CHANGELOG.md", "docs", "tools", "mkdocs.yml", "Makefile", ".ci", "benchmarks")
-#: the check that each curated mutation applies fails on every mutated copy by construction (its
-#: text changed): it is no test of the physics, so it never counts as the kill
-NOT_A_KILL = ["--ignore=tests/test_mutation_list.py"]
+#: tests that fail on every mutated copy whatever the mutation, so that their failure says nothing
+#: of the physics: the check that each curated mutation applies (its text changed), and the
+#: fork-against-exec comparison (a forked node imports the installed packages, an exec'd one
+#: the copy's: any change to the copy makes them differ)
+NOT_A_KILL = ["--ignore=tests/test_mutation_list.py", "--ignore=tests/test_forkserver.py"]
 FAST = ["-m", "not integration", *NOT_A_KILL]
 
 
