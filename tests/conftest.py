@@ -56,14 +56,15 @@ def adcs_p():
     return adcs_params()
 
 
-def marsis_cli(*args, timeout=120):
-    """``python -m marsis_sim.cli ARGS`` on the package the tests import (src/, or a mutated copy)."""
+def marsis_cli(*args, timeout=120, cwd=None):
+    """``python -m marsis_sim.cli ARGS`` on the package the tests import (src/, or a mutated copy),
+    from the repository (or ``cwd``)."""
     import subprocess
     import marsis_sim
     pkg = str(Path(marsis_sim.__file__).resolve().parents[1])
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([pkg, os.environ.get("PYTHONPATH", "")]))
     return subprocess.run([sys.executable, "-m", "marsis_sim.cli", *args], capture_output=True,
-                          text=True, timeout=timeout, cwd=ROOT, env=env)
+                          text=True, timeout=timeout, cwd=cwd or ROOT, env=env)
 
 
 @pytest.fixture

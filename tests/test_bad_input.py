@@ -4,7 +4,7 @@ import pytest
 from marsis_sim.params import ParameterError, load_yaml, node_parameters
 from marsis_sim.physics.plant_model import PlantModel
 
-from conftest import CONFIG, plant_params
+from conftest import CONFIG, marsis_cli, plant_params
 
 
 def test_malformed_yaml_names_the_file(tmp_path):
@@ -158,3 +158,20 @@ def test_info_of_a_bag_with_no_message_shows_no_date_and_export_writes_exact_tim
     f = export_csv(open_bag(tmp_path / "clk"), tmp_path / "csv")[0]
     times = [ln.split(",")[1] for ln in f.read_text().splitlines()[1:]]
     assert times[:4] == ["0.0", "0.1", "0.2", "0.3"] and times[37] == "3.7"
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["launch", "paper_closd_loop_flex_2pct"], "did you mean 'paper_closed_loop_flex_2pct'?"),
+    (["check", "predictiv_open_loop_flex_2pct"], "did you mean 'predictive_open_loop_flex_2pct'?"),
+    (["campaign", "run", "paper_closed_lop", "--cases", "4"], "did you mean 'paper_closed_loop'?"),
+    (["campaign", "worst", "worst_disturbanc", "--metric", "axes.pitch.peak_error_deg"],
+     "did you mean 'worst_disturbance'?"),
+])
+def test_a_misspelled_shipped_name_is_one_line_with_the_closest(tmp_path, argv, words):
+    """A scenario or spec named as the shipped ones are, with a typo: one line naming the closest
+    shipped one and listing them, exit 2, from any directory, nothing written."""
+    r = marsis_cli(*argv, cwd=tmp_path)
+    assert r.returncode == 2, r.stdout + r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0] and "shipped:" in lines[0], r.stderr
+    assert list(tmp_path.iterdir()) == []

@@ -17,9 +17,15 @@ def spec_file(s: str) -> Path:
     p = Path(s)
     if p.is_file():
         return p
-    for cand in (root() / "ros_ws" / "campaigns" / s, root() / "ros_ws" / "campaigns" / f"{s}.yaml"):
+    shipped = root() / "ros_ws" / "campaigns"
+    for cand in (shipped / s, shipped / f"{s}.yaml"):
         if "/" not in s and cand.is_file():
             return cand
+    if "/" not in s and not s.endswith((".yaml", ".yml")):
+        from ..keycheck import closest
+        names = sorted(f.stem for f in shipped.glob("*.yaml"))
+        raise ParameterError(f"campaign spec {s!r}: no such file, and no shipped spec of that name: "
+                             f"{closest(s, names)}shipped: {', '.join(names)}")
     return p
 
 

@@ -37,6 +37,12 @@ def scenario_file(s: str):
     for cand in (shipped / s, shipped / f"{s}.yaml"):
         if "/" not in s and cand.is_file():
             return cand
+    if "/" not in s and not s.endswith((".yaml", ".yml")):
+        from ..errors import ParameterError
+        from ..keycheck import closest
+        names = sorted(f.stem for f in shipped.glob("*.yaml"))
+        raise ParameterError(f"scenario {s!r}: no such file, and no shipped scenario of that name: "
+                             f"{closest(s, names)}shipped: {', '.join(names)}")
     return p            # (Scenario.load says it cannot be read)
 
 
