@@ -145,3 +145,21 @@ def test_allocation_rejects_a_malformed_request_and_reports_boolean_flags(adcs_p
         allocate(cfg, np.zeros(3), np.array([0.0, np.inf, 0.0]), 0.1)
     a = allocate(cfg, np.array([0.01, 0.0, 0.0]), np.zeros(3), 0.1)
     assert a.torque_limited.dtype == bool and a.momentum_limited.dtype == bool
+
+
+def test_the_batch_eigenaxis_error_takes_the_short_way_as_one_spacecraft_does():
+    """A campaign's batch (arrays of cases) gives each case's error as the one-spacecraft path:
+    the same rotation vector, the angle in [0, pi], also for quaternions with a negative scalar
+    part (the same attitude, the long way round if not flipped)."""
+    import numpy as np
+    from marsis_adcs.attitude import eigenaxis_error
+    rng = np.random.default_rng(4)
+    q_est = rng.normal(size=(64, 4))
+    q_est /= np.linalg.norm(q_est, axis=1)[:, None]
+    q_cmd = np.tile([0.0, 0.0, 0.0, 1.0], (64, 1))
+    assert (q_est[:, 3] < 0).sum() > 10 and (q_est[:, 3] > 0).sum() > 10
+    vec, ang = eigenaxis_error(tuple(q_est.T), tuple(q_cmd.T))
+    for b in range(64):
+        v1, a1 = eigenaxis_error(tuple(q_est[b].tolist()), (0.0, 0.0, 0.0, 1.0))
+        assert float(ang[b]) == a1 and 0.0 <= a1 <= np.pi
+        assert [float(vec[i][b]) for i in range(3)] == list(v1)
