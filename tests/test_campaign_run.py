@@ -171,9 +171,12 @@ def test_a_killed_dask_worker_loses_no_case_and_counts_none_twice(spec, referenc
     killed = None
     t0 = time.monotonic()
     while killed is None and time.monotonic() - t0 < 120 and p.poll() is None:
-        for child in me.children():            # the workers: the coordinator's children with a case process
+        # a worker that runs a case: a child of the coordinator with a case process of its own
+        # (multiprocessing's spawn_main); a worker's other children (its resource tracker) come
+        # with its start, and one killed then is a cluster that fails to start, not this test
+        for child in me.children():
             try:
-                if child.children():
+                if any("spawn_main" in " ".join(c.cmdline()) for c in child.children()):
                     child.kill()
                     killed = child.pid
                     break

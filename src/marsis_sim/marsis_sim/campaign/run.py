@@ -70,6 +70,11 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
     total = spec.total_cases
     store.check_out(out, resume)
     workers = workers or max(os.cpu_count() or 1, 1)
+    # one BLAS thread in every case process, as in every node (the plant's matrices are small,
+    # and a case's numbers then do not depend on how a library split its sums): set before the
+    # engine starts its workers, which inherit it
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
     eng = engine(engine_name, workers, scheduler, connect_timeout_s)
     try:
         done = store.begin(out, spec, total, resume)
@@ -77,10 +82,6 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
         eng.close()
         raise
     todo = [c for c in range(total) if c not in done]
-    # one BLAS thread in every case process, as in every node (the plant's matrices are small,
-    # and a case's numbers then do not depend on how a library split its sums)
-    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(var, "1")
     first = 1 + max((int(f.stem.split("_")[1]) for f in (out / store.RESULTS).glob("batch_*.parquet")), default=-1)
     batches = plan_batches(todo, spec.batch_cases, first)
     spec_ref = (str(spec.path), spec.cases, spec.digest(), str(out))
