@@ -13,12 +13,16 @@ ignores a repeat, so nothing is counted twice.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import signal
 import uuid
 from dataclasses import dataclass
 
 from .runner import failed_row, run_batch
 
 ENGINES = ("local", "dask")
+#: how often the coordinator's wait for a batch wakes [s]: a Ctrl-C that a library's thread caught
+#: (pyarrow's, Dask's) is handled by the main thread only when it runs, so it never sleeps longer
+TICK_S = 0.2
 
 
 @dataclass
@@ -34,13 +38,18 @@ class LocalEngine:
 
     def __init__(self, workers: int):
         self.workers = workers
-        self.pool = cf.ThreadPoolExecutor(max_workers=workers, thread_name_prefix="marsis-case")
+        self.pool = cf.ThreadPoolExecutor(max_workers=workers, thread_name_prefix="marsis-case",
+                                          initializer=hold_stop_signals)
 
     def submit(self, spec_ref, batch: Batch, timeout_s: float):
         return self.pool.submit(run_batch, spec_ref, batch.cases, timeout_s, batch.draws)
 
-    def as_completed(self, futures):
-        return cf.as_completed(futures)
+    def as_completed(self, futures, tick_s: float = TICK_S):
+        """Each future as it finishes, the waiting woken every ``tick_s`` (see :data:`TICK_S`)."""
+        pending = set(futures)
+        while pending:
+            done, pending = cf.wait(pending, timeout=tick_s, return_when=cf.FIRST_COMPLETED)
+            yield from done
 
     def result(self, fut, batch: Batch) -> list[dict]:
         return fut.result()
@@ -101,8 +110,16 @@ class DaskEngine:
         return self.client.submit(run_batch, spec_ref, batch.cases, timeout_s, batch.draws, pure=False,
                                   key=f"marsis-batch-{batch.index}-{uuid.uuid4().hex[:8]}")
 
-    def as_completed(self, futures):
-        return self.distributed.as_completed(futures, loop=self.client.loop)
+    def as_completed(self, futures, tick_s: float = TICK_S):
+        """Each future as it finishes, polled every ``tick_s`` (see :data:`TICK_S`)."""
+        import time
+        ac = self.distributed.as_completed(futures, loop=self.client.loop)
+        while not ac.is_empty():
+            ready = ac.next_batch(block=False)
+            if ready:
+                yield from ready
+            else:
+                time.sleep(tick_s)
 
     def result(self, fut, batch: Batch) -> list[dict]:
         try:
@@ -135,7 +152,24 @@ class DaskEngine:
         self.close(cancel=exc[0] is not None)
 
 
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+def hold_stop_signals() -> None:
+    """Block Ctrl-C and SIGTERM in the calling thread (an engine's): a signal sent to the
+    process then reaches the main thread, whose wait it interrupts at once (a thread that
+    caught it instead left the main thread asleep until the next batch finished, or past the
+    last: a Ctrl-C after the first batch was seen a batch late, or not at all)."""
+    signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+
+
 def engine(name: str, workers: int, scheduler: str | None = None, connect_timeout_s: float = CONNECT_TIMEOUT_S):
-    if name == "dask":
-        return DaskEngine(workers, scheduler, connect_timeout_s)
-    return LocalEngine(workers)
+    """The engine ``name``; every thread it starts now (Dask's event loop, say) inherits the
+    stop signals blocked (:func:`hold_stop_signals`), the calling thread keeps its mask."""
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+    try:
+        if name == "dask":
+            return DaskEngine(workers, scheduler, connect_timeout_s)
+        return LocalEngine(workers)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
