@@ -165,26 +165,21 @@ def disturbance_bound(sc, output: str, zero_sum: bool = True, per_step: bool = T
         doublet = _doublet(G, a)
         b = Bound(f"{output}:{'xyz'[i]}", per[i][0], box, per[i][1], per[i][2], np.sign(G[kb]), doublet,
                   float(np.sqrt(sum(p[0] ** 2 for p in per))))
-        outputs = [f"{output}:{i}"]
+        row = f"{output}:{i}"
     else:
         G, a, _ = response_matrix(sc, output)
         bz, k, L = bound_of(G, a, zero_sum)
         box, kb, _ = bound_of(G, a, False)
         b = Bound(output, bz, box, k, L, np.sign(G[kb]), _doublet(G, a))
-        outputs = [output]
-    prof = profile_of(sc)
-    if per_step and at_control_period(prof, sc.step_s) is not None:
-        Gs, a, _ = response_matrix(sc, outputs[0], per_step=True)
+        row = output
+    from ..physics.disturbance import TorqueProfile
+    if per_step and at_control_period(TorqueProfile.from_dict(sc.merged["disturbance"]), sc.step_s) is not None:
+        Gs, a, _ = response_matrix(sc, row, per_step=True)
         b.step_s = sc.step_s
         b.bound_step, _, b.levels_step = bound_of(Gs, a, zero_sum)
         b.bound_box_step, kb, _ = bound_of(Gs, a, False)
         b.levels_box_step = np.sign(Gs[kb])
     return b
-
-
-def profile_of(sc):
-    from ..physics.disturbance import TorqueProfile
-    return TorqueProfile.from_dict(sc.merged["disturbance"])
 
 
 def _doublet(G: np.ndarray, a: float) -> float:

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..params import ParameterError
 from . import store
+from .engines import CONNECT_TIMEOUT_S
 from .spec import CampaignSpec
 
 TAIL = 0.00135                          # the bounds of an unbounded distribution: 3 sigma
@@ -129,7 +130,7 @@ class Evaluator:
     """Points as cases, through the campaign's engine, each a row of the results directory."""
 
     def __init__(self, spec: CampaignSpec, out: Path, engine_name: str, workers: int, scheduler, metric: str,
-                 space: Space, connect_timeout_s: float = 10.0):
+                 space: Space, connect_timeout_s: float = CONNECT_TIMEOUT_S):
         from .engines import engine
         self.spec, self.out, self.space = spec, out, space
         self.column, self.sign = objective_of(metric)
@@ -330,7 +331,7 @@ class WorstResult:
 
 def search(spec: CampaignSpec, metric: str, out: Path, engine_name: str = "local", workers: int = 2,
            scheduler=None, popsize: int = 10, maxiter: int = 30, seed: int | None = None, zero_sum: bool = True,
-           refine_iter: int = 20, quiet: bool = False, connect_timeout_s: float = 10.0) -> WorstResult:
+           refine_iter: int = 20, quiet: bool = False, connect_timeout_s: float = CONNECT_TIMEOUT_S) -> WorstResult:
     """The worst case of ``metric`` over the spec's dispersions (see the module doc)."""
     from scipy.optimize import differential_evolution
     t0 = time.monotonic()
@@ -423,12 +424,10 @@ def _limit(spec: CampaignSpec, ev: Evaluator, output: str, found: float, zero_su
 def _run_profile(spec: CampaignSpec, sc, column: str, levels) -> float:
     """The metric ``column`` of the base scenario with its disturbance one level per control
     period (``levels``), on the nonlinear plant in process (a case outside the search's rows)."""
-    import copy
     from .case import Case, _absolute
     from .inprocess import run_case
     prof = dict(sc.merged["disturbance"]["profile"])
-    d = _absolute(spec, spec.scenario)
-    d = copy.deepcopy(d)
+    d = _absolute(spec, spec.scenario)                  # (a deep copy of the spec's scenario)
     dist = d["nodes"]["disturbance"].setdefault("overrides", {})
     dist["profile"] = {**(dist.get("profile") or {}), "kind": "piecewise", "pulse_s": sc.step_s,
                        "start_s": prof["start_s"], "levels": [float(x) for x in levels]}
@@ -444,7 +443,7 @@ def _check_out(out: Path) -> None:
 
 
 def _begin(out: Path, spec: CampaignSpec, metric: str, zero_sum: bool) -> None:
-    _check_out(out)
+    """The search's results directory (checked by :func:`_check_out` before the engine starts)."""
     out.mkdir(parents=True, exist_ok=True)
     (out / store.RESULTS).mkdir()
     (out / "spec.yaml").write_text(spec.text)
