@@ -93,13 +93,13 @@ def test_a_batch_of_one_plant_steps_each_case_as_alone_compiled(installed_kernel
         pytest.skip("no ros_ws/install: nothing compiled")
     from marsis_sim.physics import batch
     seen = []
-    orig = batch.PlantBatch._batch_step
+    orig = batch.PlantBatch._compiled
 
     def spy(self, dt):
-        bs = orig(self, dt)
-        seen.append(None if bs is None else bs.shared)
-        return bs
-    monkeypatch.setattr(batch.PlantBatch, "_batch_step", spy)
+        cp = orig(self, dt)
+        seen.append(None if cp is None else cp.shared)
+        return cp
+    monkeypatch.setattr(batch.PlantBatch, "_compiled", spy)
     trs = check([{}] * len(CASES))
     assert seen and seen[0] is True                       # one set of matrices for the six
     events = {e["code"] for tr in trs for e in tr.events}

@@ -81,11 +81,11 @@ def test_an_interrupted_campaign_resumes_to_the_uninterrupted_rows(spec, referen
     """Ctrl-C after the first batch, as a terminal sends it (to the whole process group, the
     case processes too): exit 130, no traceback, the finished batches kept; the printed resume
     command runs the rest only (the manifest says which), and the rows are the uninterrupted
-    campaign's."""
+    campaign's. (120 cases, 30 batches: the signal lands with most of them still to run.)"""
     import re
     out = tmp_path / "cut"
     p = subprocess.Popen([sys.executable, "-m", "marsis_sim.cli", "campaign", "run", str(spec), "--out", str(out),
-                          "--quiet", "--workers", "1"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          "--quiet", "--workers", "1", "--cases", "120"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, start_new_session=True)
     t0 = time.monotonic()
     while not list((out / "results").glob("batch_*.parquet")) and time.monotonic() - t0 < 120:
@@ -96,17 +96,20 @@ def test_an_interrupted_campaign_resumes_to_the_uninterrupted_rows(spec, referen
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
     m = re.search(r"`marsis (campaign run .* --resume)`", stdout)
     assert m, stdout
+    assert "--cases 120" in m[1], m[1]
     first = rows(out)
-    assert 0 < len(first) < 12
+    assert 0 < len(first) < 120
     r = subprocess.run([sys.executable, "-m", "marsis_sim.cli", *m[1].split(), "--quiet"], cwd=ROOT,
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
-    same_rows(reference, rows(out))
+    done = rows(out)
+    assert list(done["case"]) == list(range(120))
+    same_rows(reference, done.iloc[:12].reset_index(drop=True))        # a case's row whatever the total
     import json
     batches = [json.loads(line) for line in (out / "manifest.jsonl").read_text().splitlines()
                if '"event": "batch"' in line]
     ran = [c for b in batches for c in b["cases"]]
-    assert sorted(ran) == list(range(12))                     # each case once
+    assert sorted(ran) == list(range(120))                    # each case once
 
 
 def test_a_resume_is_refused_when_the_spec_changed(spec, reference, tmp_path):

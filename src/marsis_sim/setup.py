@@ -8,7 +8,7 @@ VERSION = (Path(__file__).resolve().parents[2] / "VERSION").read_text().strip()
 # The compiled ETDRK4 step of the flexible vehicle (marsis_sim/physics/vehicle/kernel.py).
 # optional: without a C compiler the build goes on and the plant uses the Python step.
 ETDRK4 = Extension("marsis_sim.physics.vehicle._etdrk4", ["marsis_sim/physics/vehicle/_etdrk4.c"],
-                   extra_compile_args=["-O3", "-ffp-contract=off"], optional=True)
+                   depends=["marsis_sim/physics/vehicle/plant_step.h"], extra_compile_args=["-O3", "-ffp-contract=off"], optional=True)
 
 package_name = "marsis_sim"
 setup(

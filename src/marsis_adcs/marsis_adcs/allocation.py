@@ -34,6 +34,11 @@ class WheelConfig:
         """Minimum-norm pseudo-inverse of ``axes_body`` (N x 3), computed once."""
         return np.linalg.pinv(self.axes_body)
 
+    @cached_property
+    def rows(self) -> tuple[list, list]:
+        """``(pinv, axes_body)`` as nested lists of floats, made once (the per-step arithmetic)."""
+        return self.pinv.tolist(), self.axes_body.tolist()
+
     @classmethod
     def from_dict(cls, p: Mapping) -> "WheelConfig":
         flat = vector(p, "wheels.axes_body")
@@ -76,10 +81,11 @@ def allocate(cfg: WheelConfig, tau_body_nm: np.ndarray, wheel_momentum_nms: np.n
     hw = h.tolist()
     lo = [max(-t_max, min((-h_max - x) / dt_s, 0.0)) for x in hw]
     hi = [min(t_max, max((h_max - x) / dt_s, 0.0)) for x in hw]
-    u = np.array(minimum_norm(cfg.pinv.tolist(), tau.tolist()))
-    if all(a <= ui <= b for a, ui, b in zip(lo, u.tolist(), hi)):
+    P, A_rows = cfg.rows
+    ul = minimum_norm(P, tau.tolist())
+    if all(a <= ui <= b for a, ui, b in zip(lo, ul, hi)):
         none = np.zeros(n, dtype=bool)          # the usual case: no limit is touched
-        return Allocation(u, np.array(bus_torque(A.tolist(), u.tolist())), none, none.copy())
+        return Allocation(np.array(ul), np.array(bus_torque(A_rows, ul)), none, none.copy())
     return _redistribute(cfg, tau, np.array(lo), np.array(hi))
 
 

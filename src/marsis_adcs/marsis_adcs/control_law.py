@@ -11,6 +11,7 @@ roll (X), yaw (Y), pitch (Z), from Table 3 of the paper.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Mapping
 
 import math
@@ -45,7 +46,7 @@ class ControlOutput:
     rate_error_rad_s: np.ndarray
 
 
-@dataclass
+@dataclass(frozen=True)
 class NadirHoldLaw:
     """Eq. 28 for holding the nominal LVLH attitude (body axes = LVLH axes)."""
 
@@ -76,10 +77,15 @@ class NadirHoldLaw:
         norm = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
         if abs(norm - 1.0) > 1e-6:
             raise ValueError(f"q_lvlh_to_body has norm {norm}, expected 1 within 1e-6")
-        tau, e_vec, e_ang, rate_err = nadir_hold(q, w, n, ndot, self.gains.kp_nm_per_rad.tolist(),
-                                                 self.gains.kd_nms_per_rad.tolist(), self.inertia_kgm2.tolist(),
-                                                 self.q_lvlh_to_body_cmd.tolist(), self.feedforward)
+        kp, kd, J, cmd = self._constants
+        tau, e_vec, e_ang, rate_err = nadir_hold(q, w, n, ndot, kp, kd, J, cmd, self.feedforward)
         return ControlOutput(np.array(tau), np.array(e_vec), e_ang, np.array(rate_err))
+
+    @cached_property
+    def _constants(self) -> tuple:
+        """The gains, the inertia and the commanded attitude as lists of floats, made once."""
+        return (self.gains.kp_nm_per_rad.tolist(), self.gains.kd_nms_per_rad.tolist(), self.inertia_kgm2.tolist(),
+                self.q_lvlh_to_body_cmd.tolist())
 
 
 def nadir_hold(q, w, n, ndot, kp, kd, J, q_cmd, feedforward: bool):

@@ -100,48 +100,48 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
     live = np.ones(B, dtype=bool)
     zero = np.zeros((B, models[0].n_wheels))
     rec = [plant.outputs()]
-    dist = np.zeros((n_steps, B, 3))
     wheels_route = np.array([p is not None and p.route == "wheels" for p in disturbances])
-    any_disturbance = any(p is not None for p in disturbances)
-    profiles = ProfileBatch(disturbances)
+    dist = _disturbances(ProfileBatch(disturbances), plant.t, dt, n_steps) \
+        if any(p is not None for p in disturbances) else np.zeros((n_steps, B, 3))
+    # each step's torques through the wheels and on the bus (None: no case has any)
+    DWs = np.where(wheels_route[None, :, None], dist, 0.0) if wheels_route.any() else None
+    DEs = np.where(wheels_route[None, :, None], 0.0, dist) if (~wheels_route).any() else None
     plans = PlanBatch([faults[b].plan for b in sensing]) if sensing else None
     steps_done = [n_steps] * B
+    failures = plant.failures
     for k in range(n_steps):
         if step_check is not None:
             step_check(k)
-        DW, DE = np.zeros((B, 3)), np.zeros((B, 3))
-        if any_disturbance:               # (the node answers the state of step k, whatever follows)
-            ts = plant.t.tolist()
-            times = {t: sample_time_s(*stamp_parts(t), dt) for t in set(ts)}
-            dist[k] = profiles.torques([times[t] for t in ts])
-        DW[wheels_route], DE[~wheels_route] = dist[k][wheels_route], dist[k][~wheels_route]
         U = zero
         out = rec[-1]
         if k == 0:                        # (the fault node tells its command delay at step 0)
             for b in commanding:
                 faults[b].tell(k)
         if controller is not None:
-            U = np.array(controller(_sensed(out, k, plans, sensing)), dtype=float)
-            present = np.ones(B, dtype=bool)
-            for b in faulty_commands:                  # delays, drops, corruptions
-                if live[b]:
-                    cmd = faults[b].command(k, U[b].tolist())
-                    present[b] = cmd is not None
-                    if cmd is not None:
-                        U[b] = cmd
+            U = np.array(controller(_sensed(out, k, plans, sensing) if sensing else out), dtype=float)
+            if faulty_commands:
+                present = np.ones(B, dtype=bool)
+                for b in faulty_commands:                  # delays, drops, corruptions
+                    if live[b]:
+                        cmd = faults[b].command(k, U[b].tolist())
+                        present[b] = cmd is not None
+                        if cmd is not None:
+                            U[b] = cmd
             if gate is not None:
-                U, halted = gate.torques(k, U, present, cases=np.nonzero(live & has_gate)[0])
+                U, halted = gate.torques(k, U, present if faulty_commands else np.ones(B, dtype=bool),
+                                         cases=np.nonzero(live & has_gate)[0])
                 for b, why in halted.items():
                     stopped[b] = f"rejected input, stopping the run: {why}"
                     live[b], steps_done[b], n_dist[b] = False, k, k + 1
-            U[~present & ~has_gate] = 0.0
-        for b, wf in plant.failures:
+            if faulty_commands:
+                U[~present & ~has_gate] = 0.0
+        for b, wf in failures:
             if live[b] and not told[b] and wf.active(float(plant.t[b])):
                 told[b] = True
                 emit(b, "plant")(k, WARN, "wheel_failure", f"wheel {wf.name} failed ({wf.kind}) at t = {wf.from_s:g} s")
-        if not live.any():
+        if gate is not None and not live.any():
             break
-        plant.step(dt, U, DW if wheels_route.any() else None, DE if (~wheels_route).any() else None)
+        plant.step(dt, U, None if DWs is None else DWs[k], None if DEs is None else DEs[k])
         rec.append(plant.outputs())
     plant.sync()
     cols = _columns(rec)
@@ -151,23 +151,39 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
             for b in range(B)]
 
 
+def _disturbances(profiles: ProfileBatch, t0: np.ndarray, dt: float, n_steps: int) -> np.ndarray:
+    """(n_steps, B, 3): each step's disturbance, sampled as the node answers the state of step k
+    (at ``t_k`` in whole nanoseconds plus ``dt / 2``; ``t_k`` accumulated as the plant does)."""
+    ts = np.empty((n_steps, t0.size))
+    t = t0
+    for k in range(n_steps):
+        ts[k] = t
+        t = t + dt
+    flat = ts.ravel().tolist()
+    times = {x: sample_time_s(*stamp_parts(x), dt) for x in set(flat)}
+    return profiles.torques(np.array([times[x] for x in flat]).reshape(ts.shape))
+
+
 def _columns(rec: list) -> tuple:
     """The recorded steps as (steps, B, ...) arrays, in :class:`Trajectory`'s order; the Euler
     angles and the boom tips computed once for all steps (the same element by element as at
     each step)."""
     from .physics.batch import euler_zxy, tip_deflection
     st = lambda name: np.stack([getattr(o, name) for o in rec])     # noqa: E731
-    q = st("q_lvlh_to_body")
-    S, B = q.shape[0], q.shape[1]
-    euler = euler_zxy(q.reshape(S * B, 4)).reshape(S, B, 3)
     eta = st("modal_coordinates")
     tips = rec[0]._tips
-    if tips is None:
-        tip = np.zeros((S, B, 0, 3))
-    elif all(T is tips[0] for T in tips):          # one vehicle: all cases at once
-        tip = tip_deflection(tips[0], eta).reshape(S, B, -1, 3)
+    if "euler_rad" in rec[0]._lazy:               # the compiled step's outputs: all there
+        euler, tip = st("euler_rad"), st("boom_tip_deflection_body_m")
     else:
-        tip = np.stack([tip_deflection(T, eta[:, b]) for b, T in enumerate(tips)], axis=1).reshape(S, B, -1, 3)
+        q = st("q_lvlh_to_body")
+        S, B = q.shape[0], q.shape[1]
+        euler = euler_zxy(q.reshape(S * B, 4)).reshape(S, B, 3)
+        if tips is None:
+            tip = np.zeros((S, B, 0, 3))
+        elif all(T is tips[0] for T in tips):      # one vehicle: all cases at once
+            tip = tip_deflection(tips[0], eta).reshape(S, B, -1, 3)
+        else:
+            tip = np.stack([tip_deflection(T, eta[:, b]) for b, T in enumerate(tips)], axis=1).reshape(S, B, -1, 3)
     return (st("t_s"), euler, st("omega_body_mci_rad_s"), st("wheel_speed_rad_s"), st("wheel_momentum_nms"), tip,
             eta, st("wheel_torque_saturated"), st("wheel_momentum_saturated"))
 

@@ -13,7 +13,10 @@ from __future__ import annotations
 import math
 import numpy as np
 
+from .orbit import OrbitSample
 from .outputs import PlantOutputs, WheelLimitReport
+
+SAMPLE = 16                   # the orbit sample's columns in a compiled output row (vehicle/plant_step.h)
 
 
 def rows_dot(M: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -120,7 +123,7 @@ class BatchOutputs:
     def __init__(self, t_s, orbits, q_mci_to_body, q_lvlh_to_body, omega_body_mci_rad_s, wheel_speed_rad_s,
                  wheel_momentum_nms, applied, t_sat, m_sat, wheel_axes_body, boom_names, tip_matrices,
                  modal_coordinates, modal_rates, lvlh_rate):
-        self.t_s, self.orbits = t_s, orbits
+        self.t_s = t_s
         self.q_mci_to_body, self.q_lvlh_to_body, self.omega_body_mci_rad_s = q_mci_to_body, q_lvlh_to_body, \
             omega_body_mci_rad_s
         self.wheel_speed_rad_s, self.wheel_momentum_nms = wheel_speed_rad_s, wheel_momentum_nms
@@ -128,7 +131,42 @@ class BatchOutputs:
         self.wheel_axes_body, self.boom_names, self._tips = wheel_axes_body, boom_names, tip_matrices
         self.modal_coordinates, self.modal_rates = modal_coordinates, modal_rates
         self.lvlh_rate_rad_s = lvlh_rate
+        self._orbits = orbits
         self._lazy: dict = {}
+
+    @classmethod
+    def compiled(cls, t_s, X, applied, F, Y, A, boom_names, eta, eta_dot) -> "BatchOutputs":
+        """The outputs of the compiled plant step (:class:`.vehicle.kernel.CompiledPlant`): views
+        of its state ``X`` and its output rows ``Y`` (columns: ``vehicle/plant_step.h``), the
+        derived arrays already there."""
+        N = applied.shape[1]
+        so = Y.shape[1] - SAMPLE                           # the orbit sample's columns
+        o = cls.__new__(cls)
+        o.__dict__ = {"t_s": t_s, "_orbits": None, "_samples": Y[:, so:], "q_mci_to_body": X[:, 0:4],
+                      "q_lvlh_to_body": Y[:, 0:4], "omega_body_mci_rad_s": X[:, 4:7],
+                      "wheel_speed_rad_s": Y[:, 10:10 + N], "wheel_momentum_nms": Y[:, 10 + N:10 + 2 * N],
+                      "wheel_applied_torque_nm": applied, "wheel_torque_saturated": F[:, 0],
+                      "wheel_momentum_saturated": F[:, 1], "wheel_axes_body": A, "boom_names": boom_names,
+                      "_tips": None, "modal_coordinates": X[:, eta], "modal_rates": X[:, eta_dot],
+                      "lvlh_rate_rad_s": Y[:, so + 8],
+                      "_lazy": {"euler_rad": Y[:, 4:7], "omega_body_lvlh_rad_s": Y[:, 7:10],
+                                "h_body": Y[:, 10 + 2 * N:13 + 2 * N],
+                                "tips": Y[:, 13 + 2 * N:so].reshape(Y.shape[0], -1, 3)}}
+        return o
+
+    @property
+    def orbits(self) -> list:
+        """Each case's :class:`~.orbit.OrbitSample` (made from the compiled step's rows when first read)."""
+        if self._orbits is None:
+            self._orbits = [self.orbit(b) for b in range(len(self.t_s))]
+        return self._orbits
+
+    def orbit(self, b: int):
+        """Case ``b``'s :class:`~.orbit.OrbitSample`."""
+        if self._orbits is not None:
+            return self._orbits[b]
+        s = self._samples[b]
+        return OrbitSample(s[0:3], s[3:6], float(s[6]), float(s[7]), float(s[8]), float(s[9]), s[12:16])
 
     def _get(self, name, make):
         v = self._lazy.get(name)
@@ -170,11 +208,13 @@ class BatchOutputs:
 
     @property
     def lvlh_accel_rad_s2(self) -> np.ndarray:
+        if self._orbits is None:
+            return self._samples[:, 9]
         return np.array([o.lvlh_accel_rad_s2 for o in self.orbits])
 
     def case(self, b: int):
         """Case ``b`` as a :class:`~.outputs.PlantOutputs` (views of these arrays)."""
-        return PlantOutputs(float(self.t_s[b]), self.orbits[b], self.q_mci_to_body[b], self.q_lvlh_to_body[b],
+        return PlantOutputs(float(self.t_s[b]), self.orbit(b), self.q_mci_to_body[b], self.q_lvlh_to_body[b],
                             self.omega_body_mci_rad_s[b], self.omega_body_lvlh_rad_s[b],
                             tuple(self.euler_rad[b].tolist()), self.wheel_speed_rad_s[b], self.wheel_momentum_nms[b],
                             self.wheel_applied_torque_nm[b], self.wheel_torque_saturated[b],
@@ -293,7 +333,12 @@ class PlantBatch:
             self.eta, self.eta_dot = sc.eta_slice, sc.eta_dot_slice
             self.tips = [m.sc.vehicle.tip_matrix for m in ms]
             self.names = sc.vehicle.boom_names
+        else:
+            self.names = ()
         self._steps: dict = {}
+        self._plants: dict = {}
+        self._Y = None
+        self.reference = False       # True: the Python arithmetic (the compiled plant step's reference)
 
     def _batch_step(self, dt: float):
         h = dt / self.models[0].substeps
@@ -303,16 +348,42 @@ class PlantBatch:
                 self._steps[h] = None
                 return None
             from .vehicle.kernel import BatchStep
-            shared = len({id(m.sc) for m in self.models}) == 1      # one model: one set of matrices
-            bs = self._steps[h] = BatchStep([m.compiled_step(h) for m in self.models], shared)
+            bs = self._steps[h] = BatchStep([m.compiled_step(h) for m in self.models], self._shared())
         return bs
+
+    def _shared(self) -> bool:
+        return len({id(m.sc) for m in self.models}) == 1      # one model: one set of matrices
+
+    def _compiled(self, dt: float):
+        """The compiled plant step for ``dt`` (:class:`.vehicle.kernel.CompiledPlant`), where
+        every plant has the compiled step; else None."""
+        cp = self._plants.get(dt)
+        if cp is None and dt not in self._plants:
+            # pragma: no mutate start (the compiled path: tests/test_plant_step.py holds it to the reference)
+            if not all(m._kernel is not None for m in self.models):
+                self._plants[dt] = None
+                return None
+            from .vehicle.kernel import CompiledPlant
+            cp = self._plants[dt] = CompiledPlant(self.models, dt, self._shared())
+            # pragma: no mutate end
+        return cp
 
     def prepare(self, dt: float) -> None:
         for m in self.models:
             m.prepare(dt)
+        if not self.reference:
+            self._compiled(dt)
 
     def step(self, dt: float, U, DW=None, DE=None) -> None:
-        """:func:`advance` on the batch's arrays."""
+        """:func:`advance` on the batch's arrays (in one compiled call where every plant has the
+        compiled step: :class:`.vehicle.kernel.CompiledPlant`, the same numbers)."""
+        cp = None if self.reference else self._compiled(dt)
+        if cp is not None:                      # pragma: no mutate (tests/test_plant_step.py)
+            self.X, self.t, self.applied, F, self._Y = cp.step(self.X, self.t, U, DW, DE)
+            self.t_sat, self.m_sat = F[:, 0], F[:, 1]
+            self._F = F
+            return
+        self._Y = None
         N, X = self.N, self.X
         ureq = motor_request(U, DW, self.A_pinv)
         h_rel = self.Js * wheel_speed(X[:, 7:7 + N], X[:, 4:7], self.A, self.Js)
@@ -329,7 +400,7 @@ class PlantBatch:
                 Xn = bs(Xn, self.t + i * h, applied, TAU)
         else:                                   # each plant's own integrator, as it steps alone
             Xn = np.empty_like(X)
-        for b, m in enumerate(self.models):
+            for b, m in enumerate(self.models):
                 m.x, m.t = X[b], float(self.t[b])
                 Xn[b] = m.integrate(dt, applied[b], tuple(TAU[b].tolist()))
         self.X, self.applied, self.t_sat, self.m_sat = Xn, applied, t_sat, m_sat
@@ -341,6 +412,14 @@ class PlantBatch:
     def outputs(self) -> BatchOutputs:
         """:func:`outputs` on the batch's arrays."""
         ms, X = self.models, self.X
+        if self._Y is None and not self.reference and ms[0].flexible and self._plants:
+            cp = next(iter(self._plants.values()))
+            if cp is not None:                  # pragma: no mutate (tests/test_plant_step.py)
+                self._Y = cp.outputs(X, self.t)
+                self._F = np.stack([self.t_sat, self.m_sat], axis=1)
+        if self._Y is not None:                 # pragma: no mutate (tests/test_plant_step.py)
+            return BatchOutputs.compiled(self.t.copy(), X, self.applied, self._F, self._Y, self.A, self.names,
+                                         self.eta, self.eta_dot)
         if self.one_orbit:
             o = ms[0].orbit.sample(float(self.t[0]))
             orbits = [o] * self.B

@@ -114,14 +114,18 @@ class ProfileBatch:
         self.axis = np.array([p.axis_body for p in ps]).reshape(-1, 3)
 
     def torques(self, t_s) -> np.ndarray:
-        out = np.zeros((self.B, 3))
+        """(B, 3) at the times ``t_s`` (B,), or (K, B, 3) at K steps' times (K, B)."""
+        t = np.asarray(t_s, dtype=float)
+        out = np.zeros(t.shape + (3,))
         for b in self.others:
-            out[b] = self.profiles[b].torque_body_nm(float(t_s[b]))
+            tb = t[..., b]
+            out[..., b, :] = np.array([self.profiles[b].torque_body_nm(x) for x in np.ravel(tb).tolist()]
+                                      ).reshape(tb.shape + (3,))
         if self.step_like.size:
-            s = np.asarray(t_s, dtype=float)[self.step_like] - self.start
+            s = t[..., self.step_like] - self.start
             mag = np.where(s < self.pulse, self.amp, np.where(self.doublet & (s < 2 * self.pulse), -self.amp, 0.0))
             mag = np.where(self.none | (s < 0), 0.0, mag)
-            out[self.step_like] = mag[:, None] * self.axis
+            out[..., self.step_like, :] = mag[..., None] * self.axis
         return out
 
 

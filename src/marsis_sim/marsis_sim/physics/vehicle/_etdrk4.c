@@ -9,8 +9,9 @@
  * step(ST, EPT, RQ, RE2Q, A, x, u, out, t, h, orb, tau) -> None, all arrays float64 C-contiguous:
  *   ST (m, 18) = S transposed, EPT (m + 9, m) = EP transposed, RQ and RE2Q (6, 3), A (3, N) wheel axes,
  *   x and out (7 + N + m - 3,) states, u (N,) motor torques [N m], t and h [s],
- *   orb (21,) = [gravity gradient on (1/0), mu, J (9, row-major), a, e, n, t_periapsis,
- *   C (6: rows of the MCI-from-perifocal matrix, first two columns), b = a sqrt(1 - e^2)],
+ *   orb (26,) = [gravity gradient on (1/0), mu, J (9, row-major), a, e, n, t_periapsis,
+ *   C (6: rows of the MCI-from-perifocal matrix, first two columns), h (the specific angular
+ *   momentum), q_pqw (4: q_mci_to_pqw * q_z(pi / 2))],
  *   tau (3,) the held external disturbance [N m, body].
  */
 #define PY_SSIZE_T_CLEAN
@@ -18,10 +19,10 @@
 #include <math.h>
 #include <string.h>
 
-#define NORB 21
+#define NORB 26
 
 typedef struct {
-    double mu, J[9], a, e, n, tp, C[6], b;
+    double mu, J[9], a, e, n, tp, C[6], b, hang, qp[4];
     int gg;
     double tau[3];
 } Ext;
@@ -39,8 +40,9 @@ static double py_mod(double x, double w)
     return m;
 }
 
-/* KeplerOrbit._solve_kepler and _position: Halley from Smith's starter, position in MCI */
-static void position_mci(const Ext *o, double t, double r[3])
+/* KeplerOrbit._solve_kepler and _position: Halley from Smith's starter, position in MCI;
+   returns the eccentric anomaly */
+static double position_mci(const Ext *o, double t, double r[3])
 {
     const double e = o->e, pi = 3.14159265358979311600;
     double M = py_mod(o->n * (t - o->tp) + pi, 2.0 * pi) - pi;
@@ -64,6 +66,7 @@ static void position_mci(const Ext *o, double t, double r[3])
     r[0] = o->C[0] * x + o->C[1] * y;
     r[1] = o->C[2] * x + o->C[3] * y;
     r[2] = o->C[4] * x + o->C[5] * y;
+    return E;
 }
 
 /* PlantModel.external_torque: the held disturbance plus gravity_gradient_torque_q */
@@ -146,6 +149,8 @@ static void orbit_of(const double *ob, const double *tau, Ext *o)
     o->a = ob[11]; o->e = ob[12]; o->n = ob[13]; o->tp = ob[14];
     for (int i = 0; i < 6; i++) o->C[i] = ob[15 + i];
     o->b = o->a * sqrt(1.0 - o->e * o->e);
+    o->hang = ob[21];
+    for (int i = 0; i < 4; i++) o->qp[i] = ob[22 + i];
     o->tau[0] = tau[0]; o->tau[1] = tau[1]; o->tau[2] = tau[2];
 }
 
@@ -264,6 +269,40 @@ static void step_one(const double *ST, const double *EPT, const double *RQ, cons
     finish(x, u, out, h, m, N, zf + m + 9, dq);
 }
 
+/* The ETDRK4 step of B cases: step_one's arithmetic for each. shared: one set of matrices for
+   every case, the cases in blocks of BLOCK, each block's EP product reading the matrix once.
+   -1 (MemoryError set) if the scratch cannot be had. */
+static int batch_core(Py_ssize_t B, Py_ssize_t m, Py_ssize_t N, int shared, const double *S, const double *EPT,
+                      const double *RQ, const double *RE2Q, const double *A, const double *x, const double *u,
+                      double *out, const double *tt, double h, const double *ob, const double *tau)
+{
+    enum { BLOCK = 4 };
+    Py_ssize_t nx = 7 + N + m - 3, ld = 2 * m + 9;
+    double *zf = PyMem_Malloc(sizeof(double) * ld * BLOCK);
+    if (zf == NULL) { PyErr_NoMemory(); return -1; }
+    const Py_ssize_t k = shared ? 0 : 1;
+    const int nblock = shared ? BLOCK : 1;
+    double pos[9], dq[16 * BLOCK];
+    for (Py_ssize_t b0 = 0; b0 < B; b0 += nblock) {
+        int nb = (int)(B - b0 < nblock ? B - b0 : nblock);
+        for (int c = 0; c < nb; c++) {
+            Py_ssize_t b = b0 + c;
+            /* cases on one orbit at one time share its three Kepler solutions */
+            if (b == 0 || tt[b] != tt[b - 1] || memcmp(ob + b * NORB, ob + (b - 1) * NORB, NORB * sizeof(double)))
+                positions(ob + b * NORB, tt[b], h, pos);
+            stages(S + k * b * 18 * m, RQ + k * b * 18, RE2Q + k * b * 18, A + k * b * 3 * N, x + b * nx,
+                   u + b * N, h, ob + b * NORB, tau + b * 3, m, N, zf + c * ld, dq + 16 * c, pos);
+        }
+        product(EPT + k * b0 * (m + 9) * m, zf, zf + m + 9, nb, m, ld);
+        for (int c = 0; c < nb; c++) {
+            Py_ssize_t b = b0 + c;
+            finish(x + b * nx, u + b * N, out + b * nx, h, m, N, zf + c * ld + m + 9, dq + 16 * c);
+        }
+    }
+    PyMem_Free(zf);
+    return 0;
+}
+
 static PyObject *step(PyObject *self, PyObject *args)
 {
     PyObject *oS, *oEPT, *oRQ, *oRE2Q, *oA, *ox, *ou, *oout, *oorb, *otau;
@@ -337,39 +376,10 @@ static PyObject *step_batch(PyObject *self, PyObject *args)
     if (get(ot, &bt, B, 0, "t") < 0) goto f7;
     if (get(oorb, &borb, B * NORB, 0, "orb") < 0) goto f8;
     if (get(otau, &btau, B * 3, 0, "tau") < 0) goto f9;
-    {
-        /* shared matrices: cases in blocks of BLOCK, each block's EP product reading the matrix
-           once; each case's arithmetic stays step_one's */
-        enum { BLOCK = 4 };
-        Py_ssize_t ld = 2 * m + 9;
-        double *zf = PyMem_Malloc(sizeof(double) * ld * BLOCK);
-        if (zf == NULL) { PyErr_NoMemory(); goto f10; }
-        const double *S = bS.buf, *EPT = bEPT.buf, *RQ = bRQ.buf, *RE2Q = bRE2Q.buf, *A = bA.buf;
-        const double *x = bx.buf, *u = bu.buf, *tt = bt.buf, *ob = borb.buf, *tau = btau.buf;
-        double *out = bout.buf;
-        const Py_ssize_t k = shared ? 0 : 1;
-        const int nblock = shared ? BLOCK : 1;
-        double pos[9], dq[16 * BLOCK];
-        for (Py_ssize_t b0 = 0; b0 < B; b0 += nblock) {
-            int nb = (int)(B - b0 < nblock ? B - b0 : nblock);
-            for (int c = 0; c < nb; c++) {
-                Py_ssize_t b = b0 + c;
-                /* cases on one orbit at one time share its three Kepler solutions */
-                if (b == 0 || tt[b] != tt[b - 1] || memcmp(ob + b * NORB, ob + (b - 1) * NORB, NORB * sizeof(double)))
-                    positions(ob + b * NORB, tt[b], h, pos);
-                stages(S + k * b * 18 * m, RQ + k * b * 18, RE2Q + k * b * 18, A + k * b * 3 * N, x + b * nx,
-                       u + b * N, h, ob + b * NORB, tau + b * 3, m, N, zf + c * ld, dq + 16 * c, pos);
-            }
-            product(EPT + k * b0 * (m + 9) * m, zf, zf + m + 9, nb, m, ld);
-            for (int c = 0; c < nb; c++) {
-                Py_ssize_t b = b0 + c;
-                finish(x + b * nx, u + b * N, out + b * nx, h, m, N, zf + c * ld + m + 9, dq + 16 * c);
-            }
-        }
-        PyMem_Free(zf);
+    if (batch_core(B, m, N, shared, bS.buf, bEPT.buf, bRQ.buf, bRE2Q.buf, bA.buf, bx.buf, bu.buf, bout.buf,
+                   bt.buf, h, borb.buf, btau.buf) == 0)
         ok = 1;
-    }
-f10: PyBuffer_Release(&btau);
+    PyBuffer_Release(&btau);
 f9: PyBuffer_Release(&borb);
 f8: PyBuffer_Release(&bt);
 f7: PyBuffer_Release(&bout);
@@ -384,6 +394,23 @@ f0: PyBuffer_Release(&bS);
     Py_RETURN_NONE;
 }
 
+/* physics.batch.euler_zxy for one quaternion: (roll, pitch, yaw), with libm's asin and atan2
+   (those math.asin and math.atan2 call) on the same operands in the same order */
+static void euler_one(const double *q, double *out)
+{
+    double x = q[0], y = q[1], z = q[2], w = q[3];
+    double s = 2.0 * (y * z + x * w);
+    if (s == s) {                         /* np.maximum then np.minimum (NaN stays NaN) */
+        s = s > -1.0 ? s : -1.0;
+        s = s < 1.0 ? s : 1.0;
+    }
+    out[0] = asin(s);
+    out[1] = atan2(-2.0 * (x * y - z * w), 1.0 - 2.0 * (x * x + z * z));
+    out[2] = atan2(-2.0 * (x * z - y * w), 1.0 - 2.0 * (x * x + y * y));
+}
+
+#include "plant_step.h"
+
 /* physics.batch.euler_zxy: (roll, pitch, yaw) of n scalar-last quaternions, with libm's asin
    and atan2 (those math.asin and math.atan2 call) on the same operands in the same order. */
 static PyObject *euler_zxy(PyObject *self, PyObject *args)
@@ -397,17 +424,8 @@ static PyObject *euler_zxy(PyObject *self, PyObject *args)
     if (get(oout, &bout, 3 * n, 1, "out") < 0) { PyBuffer_Release(&bq); return NULL; }
     const double *q = bq.buf;
     double *out = bout.buf;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double x = q[4 * i], y = q[4 * i + 1], z = q[4 * i + 2], w = q[4 * i + 3];
-        double s = 2.0 * (y * z + x * w);
-        if (s == s) {                         /* np.maximum then np.minimum (NaN stays NaN) */
-            s = s > -1.0 ? s : -1.0;
-            s = s < 1.0 ? s : 1.0;
-        }
-        out[3 * i] = asin(s);
-        out[3 * i + 1] = atan2(-2.0 * (x * y - z * w), 1.0 - 2.0 * (x * x + z * z));
-        out[3 * i + 2] = atan2(-2.0 * (x * z - y * w), 1.0 - 2.0 * (x * x + y * y));
-    }
+    for (Py_ssize_t i = 0; i < n; i++)
+        euler_one(q + 4 * i, out + 3 * i);
     PyBuffer_Release(&bout);
     PyBuffer_Release(&bq);
     Py_RETURN_NONE;
@@ -417,6 +435,8 @@ static PyMethodDef methods[] = {
     {"euler_zxy", euler_zxy, METH_VARARGS, "Z-X-Y Euler angles of n quaternions (physics.batch.euler_zxy)."},
     {"step", step, METH_VARARGS, "One ETDRK4 step of the flexible vehicle (see the module source)."},
     {"step_batch", step_batch, METH_VARARGS, "The ETDRK4 step of B cases, each with its own matrices."},
+    {"plant_step", plant_step, METH_VARARGS, "The plant step of B cases with its outputs (plant_step.h)."},
+    {"plant_outputs", plant_outputs, METH_VARARGS, "The plant outputs of B cases (plant_step.h)."},
     {NULL, NULL, 0, NULL},
 };
 

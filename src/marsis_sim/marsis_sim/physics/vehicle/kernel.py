@@ -36,13 +36,15 @@ def name() -> str:
 
 def orbit_constants(orbit, J_rows, gravity_gradient: bool) -> np.ndarray:
     """The ``orb`` vector of ``_etdrk4.step``: gravity gradient on, mu, the vehicle inertia
-    [kg m^2, body, row-major], and the Kepler orbit's a, e, n, t_periapsis and the first two
-    columns of its MCI-from-perifocal matrix."""
+    [kg m^2, body, row-major], and the Kepler orbit's a, e, n, t_periapsis, the first two
+    columns of its MCI-from-perifocal matrix, its specific angular momentum and the quaternion
+    its LVLH frame starts from (``KeplerOrbit._q_pqw``)."""
     C = orbit._C_rows
     return np.array([1.0 if gravity_gradient else 0.0, orbit.p.mu_m3_s2,
                      *[float(v) for row in J_rows for v in row],
                      float(orbit.a), float(orbit.e), float(orbit.n), float(orbit.p.t_periapsis_s),
-                     C[0][0], C[0][1], C[1][0], C[1][1], C[2][0], C[2][1]], dtype=float)
+                     C[0][0], C[0][1], C[1][0], C[1][1], C[2][0], C[2][1], float(orbit.h), *orbit._q_pqw],
+                    dtype=float)
 
 
 _layouts: dict = {}          # id of a live model -> {h: its layout}
@@ -104,3 +106,64 @@ class BatchStep:
                            np.ascontiguousarray(t, dtype=float), self.h, self.orb,
                            np.ascontiguousarray(TAU, dtype=float))
         return out
+
+
+SAMPLE = 16                  # the orbit sample in a plant output row (plant_step.h)
+
+
+def wheel_constants(model) -> np.ndarray:
+    """The ``wc`` row of ``_etdrk4.plant_step`` for a plant: its wheel axes (3 x N) and their
+    pseudo-inverse (N x 3), row-major, the spin inertia, the torque and momentum limits, and its
+    failed wheel (index or -1, kind 1 stuck / 0 no torque, from [s])."""
+    w, f = model.wheels, model.wheel_failure
+    fail = (-1.0, 0.0, 0.0) if f is None else (float(f.wheel), 1.0 if f.kind == "stuck" else 0.0, float(f.from_s))
+    return np.concatenate([np.ravel(w.axes_body), np.ravel(model.A_pinv),
+                           [w.spin_inertia_kgm2, w.max_torque_nm, w.max_momentum_nms, *fail]]).astype(float)
+
+
+class CompiledPlant:
+    """The plant step of B flexible plants with its outputs in one compiled call
+    (``_etdrk4.plant_step``, the arithmetic of :mod:`..batch` in its order): ``step`` returns
+    the new states, times, applied torques, saturation flags (B, 2, N) and output rows
+    (B, 29 + 2 N + tip rows; :func:`..batch.compiled_outputs` reads them)."""
+
+    def __init__(self, models, dt: float, shared: bool):
+        m0 = models[0]
+        self.dt, self.substeps = float(dt), m0.substeps
+        h = self.dt / self.substeps
+        self.batch = BatchStep([m.compiled_step(h) for m in models], shared)
+        self.B, self.m, self.N = self.batch.B, self.batch.m, self.batch.N
+        self.n = (self.m - 3) // 2
+        self.shared = self.batch.shared
+        self.wc = np.ascontiguousarray(np.stack([wheel_constants(m) for m in models]))
+        T = [np.ascontiguousarray(m.sc.vehicle.tip_matrix, dtype=float) for m in (models[:1] if shared else models)]
+        self.T = np.ascontiguousarray(np.stack(T))
+        self.nt = self.T.shape[1]
+        self.nx = 7 + self.N + 2 * self.n
+        self.ny = 13 + SAMPLE + 2 * self.N + self.nt
+        self.zero3 = np.zeros((self.B, 3))
+
+    def _block(self):
+        B, nx, N = self.B, self.nx, self.N
+        a = np.empty(B * (nx + 1 + N + self.ny))
+        i1, i2, i3 = B * nx, B * (nx + 1), B * (nx + 1 + N)
+        return a[:i1].reshape(B, nx), a[i1:i2], a[i2:i3].reshape(B, N), a[i3:].reshape(B, self.ny)
+
+    def step(self, X, t, U, DW=None, DE=None):
+        Xn, tn, applied, Y = self._block()
+        F = np.empty((self.B, 2, self.N), dtype=bool)
+        bs = self.batch
+        _etdrk4.plant_step(self.B, self.m, self.N, self.nt, self.substeps, self.shared, self.dt, DW is not None,
+                           DE is not None, bs.S, bs.EPT, bs.RQ, bs.RE2Q, bs.A, bs.orb, self.wc, self.T,
+                           X, t, np.ascontiguousarray(U, dtype=float),
+                           self.zero3 if DW is None else np.ascontiguousarray(DW, dtype=float),
+                           self.zero3 if DE is None else np.ascontiguousarray(DE, dtype=float),
+                           Xn, tn, applied, F, Y)
+        return Xn, tn, applied, F, Y
+
+    def outputs(self, X, t) -> np.ndarray:
+        """The output rows (B, ny) of the plants in the states ``X`` at the times ``t``."""
+        Y = np.empty((self.B, self.ny))
+        _etdrk4.plant_outputs(self.B, self.n, self.N, self.nt, self.shared, self.batch.orb, self.wc, self.T,
+                              np.ascontiguousarray(X, dtype=float), np.ascontiguousarray(t, dtype=float), Y)
+        return Y
