@@ -55,11 +55,79 @@ def variant(tmp: Path, name: str, keep: tuple[str, ...] | None = None, drop: tup
     return f
 
 
+PARTS = ("prep_s", "step_s", "analysis_s")
+
+
 def costs(out: Path) -> dict:
+    """Per case the median CPU [ms] of each part, and each part's sum over the cases [s]."""
     from marsis_sim.campaign import load
     df = load(out)
-    return {k: 1e3 * float(statistics.median(df[f"time.{k}"])) for k in ("prep_s", "step_s", "analysis_s")} | {
+    return {k: 1e3 * float(statistics.median(df[f"time.{k}"])) for k in PARTS} | {
+        "sum_s": {k: float(df[f"time.{k}"].sum()) for k in PARTS}, "steps": float(df["m.steps"].median()),
         "cases": len(df), "simulated_s": float(df["m.duration_s"].sum())}
+
+
+def attribution(n: int = 64) -> dict:
+    """Where a case of the paper campaign goes [ms per case]: ``n`` cases prepared and run as
+    one batch in this process (as a worker does), the timed parts being the boom
+    eigen-solutions (two per case: each case draws its own root springs, so none is shared),
+    the exponential integrator's stage matrices, the scenario's check and the oscillation
+    fits of the analysis; with the compiled step's cost, what today's numerics cannot go below."""
+    import functools
+    os.environ.setdefault("MARSIS_CACHE", "memory")
+    from marsis_sim.analysis import run_metrics
+    from marsis_sim.campaign import inprocess
+    from marsis_sim.campaign.case import base_scenario, build
+    from marsis_sim.campaign.spec import CampaignSpec
+    from marsis_sim.physics.vehicle import dynamics, model
+    from marsis_sim.scenario.model import Scenario
+    acc: dict = {}
+
+    def timed(owner, name, label, method=False):
+        f = getattr(owner, name)
+        if method == "class":
+            f = f.__func__
+
+        @functools.wraps(f)
+        def g(*a, **k):
+            t = time.perf_counter()
+            try:
+                return f(*a, **k)
+            finally:
+                acc[label] = acc.get(label, 0.0) + time.perf_counter() - t
+        setattr(owner, name, classmethod(g) if method == "class" else g)
+        return f
+    saved = [(model, "solve_boom_modes", timed(model, "solve_boom_modes", "boom eigen-solutions")),
+             (run_metrics, "fit_damped_sine", timed(run_metrics, "fit_damped_sine", "oscillation fits")),
+             (dynamics.FlexibleSpacecraft, "etd", timed(dynamics.FlexibleSpacecraft, "etd", "stage matrices"))]
+    from_dict = timed(Scenario, "from_dict", "scenario check", method="class")
+    try:
+        spec = CampaignSpec.load(SPEC, None)
+        base = base_scenario(spec)
+        preps = [inprocess.prepare(spec, build(spec, c, base)) for c in range(n)]
+        rows = inprocess.run_batch(spec, preps)
+    finally:
+        for owner, name, f in saved:
+            setattr(owner, name, f)
+        Scenario.from_dict = classmethod(from_dict)
+    out = {k: 1e3 * v / n for k, v in acc.items()}
+    out["preparation"] = 1e3 * statistics.mean(p.prep_s for p in preps)
+    out["stepping"] = 1e3 * statistics.mean(r["time.step_s"] for r in rows)
+    out["analysis"] = 1e3 * statistics.mean(r["time.analysis_s"] for r in rows)
+    return out
+
+
+def limit(c: dict, cores: int) -> dict:
+    """The campaign's floor on this machine: the compiled plant step's cost (a batch of 64
+    dispersed vehicles, per case and step) times every case's steps, on all cores; and each
+    part's wall share (its CPU over the cores) beside it."""
+    from benchmarks.vehicle import plant_step_us
+    us = plant_step_us(64, steps=300, shared=False)
+    floor = us * 1e-6 * c["steps"] * c["cases"] / cores
+    a = attribution()
+    fixed = a["boom eigen-solutions"] + a["oscillation fits"] + a["stage matrices"] + 1e3 * us * 1e-6 * c["steps"]
+    return {"step_us": us, "limit_s": floor, "parts_wall_s": {k: v / cores for k, v in c["sum_s"].items()},
+            "per_case_ms": a, "numerics_floor_s": fixed * 1e-3 * c["cases"] / cores}
 
 
 def findings(out: Path) -> dict:
@@ -82,7 +150,8 @@ def paper_campaign(tmp: Path) -> dict:
     wall = run(SPEC, tmp / "paper")
     c = costs(tmp / "paper")
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
-    return {"wall_s": wall, "cases": c["cases"], **c, "findings": findings(tmp / "paper"), "findings_commit": commit}
+    return {"wall_s": wall, "cases": c["cases"], **c, "limit": limit(c, os.cpu_count() or 1),
+            "findings": findings(tmp / "paper"), "findings_commit": commit}
 
 
 def worst_searches(tmp: Path) -> dict:
@@ -120,9 +189,23 @@ def main() -> dict:
         tmp = Path(tmp)
         res["paper_1109"] = p = paper_campaign(tmp)
         wall, c = p["wall_s"], p
+        lim = c["limit"]
+        pw = lim["parts_wall_s"]
+        rest = wall - sum(pw.values())
         print(f"  paper closed loop, {c['cases']} cases of 130 s, local engine ({cores} workers): {wall:.1f} s "
-              f"(goal 120 s: {'met' if wall <= 120 else 'NOT met'}); per case median prep {c['prep_s']:.0f} ms, "
+              f"(goal 30 s: {'met' if wall <= 30 else 'NOT met'}); per case median prep {c['prep_s']:.0f} ms, "
               f"stepping {c['step_s']:.0f} ms, analysis {c['analysis_s']:.0f} ms")
+        print(f"    the limit: the compiled plant step ({lim['step_us']:.1f} us per case and step, 64 dispersed "
+              f"vehicles) x {c['steps']:.0f} steps x {c['cases']} cases / {cores} cores = {lim['limit_s']:.1f} s; "
+              f"the wall's parts (CPU / {cores} cores): preparation {pw['prep_s']:.1f} s, stepping {pw['step_s']:.1f} s "
+              f"({pw['step_s'] / lim['limit_s']:.1f} x the limit), analysis {pw['analysis_s']:.1f} s, the rest "
+              f"(workers' start, storage, idle cores) {rest:.1f} s")
+        a = lim["per_case_ms"]
+        print(f"    per case (one batch of 64 in process): preparation {a['preparation']:.1f} ms, of it the two boom "
+              f"eigen-solutions {a['boom eigen-solutions']:.1f} ms, the stage matrices {a['stage matrices']:.1f} ms, the "
+              f"scenario's check {a['scenario check']:.1f} ms; stepping {a['stepping']:.1f} ms; analysis "
+              f"{a['analysis']:.1f} ms, of it the oscillation fits {a['oscillation fits']:.1f} ms. Those three and the "
+              f"compiled step alone, over the cases and cores: {lim['numerics_floor_s']:.1f} s")
         kinds = {"flight software, sensors, disturbance (plant shared)":
                  ("pitch_kp", "pitch_kd", "roll_gains", "yaw_gains", "attitude_noise", "rate_noise",
                   "pitch_attitude_bias", "pitch_rate_bias", "doublet_start", "doublet_amplitude"),

@@ -40,6 +40,61 @@ def in_process(root: Path, model: str, closed: bool, dt: float = 0.1, repeats: i
     return 100.0 / best, t1 - t0
 
 
+def batch_rate(root: Path, B: int = 64, dt: float = 0.1, repeats: int = 2) -> float:
+    """The 100 s doublet, closed loop, for ``B`` cases of one vehicle stepped together (the
+    campaigns' arrays, the flight software's batch law): simulated seconds per wall second
+    per case (the best of ``repeats``)."""
+    import os
+    os.environ["MARSIS_KERNEL"] = "c"
+    from marsis_adcs.config import load_params_files
+    from marsis_adcs.inprocess import controller
+    from marsis_sim.analysis.audit import doublet
+    from marsis_sim.params import plant_parameters
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.simulate import simulate_batch
+    cfg = root / "ros_ws" / "config"
+    a = load_params_files([cfg / "spacecraft.yaml", cfg / "adcs_inertia_predictive.yaml", cfg / "adcs.yaml"])
+    p = plant_parameters("predictive")
+    best = float("inf")
+    for _ in range(repeats):
+        models = [PlantModel(p) for _ in range(B)]
+        for m in models:
+            m.prepare(dt)
+        step = controller.batch([a] * B, dt)
+        t = time.perf_counter()
+        simulate_batch(models, dt, int(round(100.0 / dt)), step, [doublet()] * B)
+        best = min(best, time.perf_counter() - t)
+    return B * 100.0 / best
+
+
+def plant_step_us(B: int, dt: float = 0.1, steps: int = 1000, repeats: int = 3, shared: bool = True) -> float:
+    """The plant's step with its outputs (``PlantBatch.step`` then ``outputs``: what the loop
+    asks of the plant per control period) [us per case and step], the compiled path; ``shared``:
+    one vehicle for the ``B`` cases, else each its own (a campaign's dispersed vehicles)."""
+    import os
+    import numpy as np
+    os.environ["MARSIS_KERNEL"] = "c"
+    from marsis_sim.params import plant_parameters
+    from marsis_sim.physics.batch import PlantBatch
+    from marsis_sim.physics.plant_model import PlantModel
+    params = [plant_parameters("predictive", vehicle={"damping_ratio": 0.02 if shared else 0.01 + 0.0001 * b})
+              for b in range(B)]
+    rng = np.random.default_rng(3)
+    U = rng.normal(0.0, 0.05, (steps, B, 3))
+    best = float("inf")
+    for _ in range(repeats):
+        pb = PlantBatch([PlantModel(p) for p in params])
+        pb.prepare(dt)
+        if pb._compiled(dt) is None:
+            raise SystemExit("benchmark: the compiled plant step is not available (see ros_ws/colcon_build.log)")
+        t = time.perf_counter()
+        for k in range(steps):
+            pb.step(dt, U[k])
+            pb.outputs()
+        best = min(best, time.perf_counter() - t)
+    return 1e6 * best / (steps * B)
+
+
 def step_profile(root: Path, dt: float = 0.1, steps: int = 2000, top: int = 12) -> dict:
     """Where one case's closed-loop step goes (the C flexible step, the flight software's law, the
     outputs): the 100 s doublet run under cProfile, the functions by their own time, with the
@@ -96,10 +151,17 @@ def main(root: Path) -> dict:
                 if model == "flexible" else "rigid"
             cells.append(f"{label} {rate:7.1f}x (set-up {setup:.2f} s)")
             res["in_process_x_real_time"][f"{'closed' if closed else 'open'} {label}"] = rate
-            if kernel == "c" and model == "flexible":
-                verdict = "met" if rate >= 1000 else "NOT met"
-        print(f"  100 s scenario in process, 10 Hz, {'closed' if closed else 'open  '} loop: "
-              + " | ".join(cells) + f"  [x real time; goal 1000x flexible: {verdict}]")
+        print(f"  100 s scenario in process, 10 Hz, {'closed' if closed else 'open  '} loop, one case: "
+              + " | ".join(cells))
+    one = res["in_process_x_real_time"]["closed flexible (C step)"]
+    per = res["batch64_x_real_time_per_case"] = batch_rate(root)
+    print(f"  the same closed loop, 64 cases of one vehicle stepped together: {per:7.1f}x real time per case; one "
+          f"case alone {one:.1f}x (goal 2000x: {'met' if one >= 2000 else 'NOT met'})")
+    us = res["plant_step_us"] = {"one case": plant_step_us(1), "64 cases, one vehicle": plant_step_us(64),
+                                 "64 cases, 64 vehicles": plant_step_us(64, steps=300, shared=False)}
+    print("  the plant's step with its outputs (C), per case and step: "
+          + ", ".join(f"{k} {v:.1f} us" for k, v in us.items())
+          + f" (goal 30 us for one case: {'met' if us['one case'] <= 30 else 'NOT met'})")
     prof = res["step_profile"] = step_profile(root)
     print(f"  one case's closed-loop step (C step, flight software, outputs): {prof['us_per_step']:.0f} us; under "
           f"cProfile {prof['profiled_us_per_step']:.0f} us, by own time:")

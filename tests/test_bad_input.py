@@ -22,6 +22,19 @@ def test_malformed_yaml_names_the_file(tmp_path):
         node_parameters(f, "plant")
 
 
+def test_a_parsed_file_is_each_reader_own_copy(tmp_path):
+    """Files are parsed once; each read gets its own copy (a reader that changes it changes
+    nothing another reader sees), equal to a deep copy, dates and nested lists included."""
+    import copy
+    f = tmp_path / "p.yaml"
+    f.write_text("a: {b: [1, 2.5, {c: x}], d: 2026-12-19, e: null, f: true}\n")
+    first = load_yaml(f)
+    assert first == copy.deepcopy(first) and first["a"]["d"].year == 2026
+    first["a"]["b"][2]["c"] = "changed"
+    first["a"]["b"].append(3)
+    assert load_yaml(f) == {"a": {"b": [1, 2.5, {"c": "x"}], "d": first["a"]["d"], "e": None, "f": True}}
+
+
 def test_missing_and_out_of_range_plant_parameters():
     p = plant_params()
     del p["orbit"]["mu_m3_s2"]

@@ -229,6 +229,12 @@ def benchmarks() -> None:
               f"min {fc[0]:.2f} s, median {fc[2]:.2f} s, max {fc[-1]:.2f} s (goal: 1.5 s in every run).", "",
           "## In process (no ROS)", "", "| run | x real time |", "|---|---|"]
     L += [f"| 100 s, 10 Hz, {k} | {v:.0f} |" for k, v in b["vehicle"]["in_process_x_real_time"].items()]
+    if "batch64_x_real_time_per_case" in b["vehicle"]:
+        L += [f"| 100 s, 10 Hz, closed flexible (C step), 64 cases of one vehicle together, per case | "
+              f"{b['vehicle']['batch64_x_real_time_per_case']:.0f} |", "",
+              "The goal for one case, closed loop, C step: 2000 times real time. The plant's step with its outputs "
+              "(what the loop asks of the plant per control period), per case and step (goal 30 us for one case): "
+              + ", ".join(f"{k} {v:.1f} us" for k, v in b["vehicle"]["plant_step_us"].items()) + "."]
     L += ["", f"One vehicle eigen-solution (boom modes, hybrid model, every mode labelled): "
               f"{b['vehicle']['eigen_solution_s']:.3f} s. Library costs: " +
           ", ".join(f"{k} {v:.1f}" for k, v in b["library_us"].items()) + ".", "",
@@ -281,8 +287,28 @@ def benchmarks() -> None:
     p = cp["paper_1109"]
     L += ["## Campaigns", "",
           f"- The paper's closed loop, {p['cases']} dispersed cases of 130 s, default engine: **{p['wall_s']:.1f} s** "
-          f"(goal 120 s); per case (median) preparation {p['prep_s']:.0f} ms, stepping {p['step_s']:.0f} ms, "
-          f"analysis {p['analysis_s']:.0f} ms.", "", "What each kind of dispersion costs a case (median, CPU):", "",
+          f"(goal 30 s); per case (median) preparation {p['prep_s']:.0f} ms, stepping {p['step_s']:.0f} ms, "
+          f"analysis {p['analysis_s']:.0f} ms."]
+    if "limit" in p:
+        lim, pw = p["limit"], p["limit"]["parts_wall_s"]
+        L += [f"- Its limit on this machine, the compiled plant step's cost ({lim['step_us']:.1f} us per case and step, "
+              f"a batch of 64 dispersed vehicles) times {p['steps']:.0f} steps times {p['cases']} cases over "
+              f"{m['cores']} cores: **{lim['limit_s']:.1f} s**. The wall's parts (each part's CPU over the cores): "
+              f"preparation {pw['prep_s']:.1f} s, stepping {pw['step_s']:.1f} s ({pw['step_s'] / lim['limit_s']:.1f} "
+              f"times the limit: the flight software's law and the sensor faults beside the plant), analysis "
+              f"{pw['analysis_s']:.1f} s, the rest (the workers' start, storage, an idle core at the end) "
+              f"{p['wall_s'] - sum(pw.values()):.1f} s."]
+        a = lim.get("per_case_ms")
+        if a:
+            L += [f"- Per case (a batch of 64 in one process, as a worker runs it): preparation {a['preparation']:.1f} ms, "
+                  f"of which the two boom eigen-solutions {a['boom eigen-solutions']:.1f} ms (each case draws its own "
+                  f"root springs: none can be shared), the integrator's stage matrices {a['stage matrices']:.1f} ms and "
+                  f"the scenario's check {a['scenario check']:.1f} ms; stepping {a['stepping']:.1f} ms; analysis "
+                  f"{a['analysis']:.1f} ms, of which the oscillation fits {a['oscillation fits']:.1f} ms. The "
+                  f"eigen-solutions, the stage matrices, the fits and the compiled step alone come to "
+                  f"**{lim['numerics_floor_s']:.1f} s** over the cases and cores: the floor of these numerics, before "
+                  f"any other cost."]
+    L += ["", "What each kind of dispersion costs a case (median, CPU):", "",
           "| dispersions of | preparation [ms] | stepping [ms] | analysis [ms] |", "|---|---|---|---|"]
     L += [f"| {k} | {v['prep_s']:.1f} | {v['step_s']:.1f} | {v['analysis_s']:.1f} |" for k, v in cp["kinds"].items()]
     sh, e = cp["shared"], cp["engines"]

@@ -29,7 +29,17 @@ def load_yaml(path: str | Path, what: str = "parameter file") -> dict:
         text = path.read_text()
     except OSError as exc:
         raise ParameterError(f"cannot read {what} {path}: {exc.strerror}") from exc
-    return copy.deepcopy(_parse(str(path), text, what))
+    return _copy(_parse(str(path), text, what))
+
+
+def _copy(v):
+    """A copy of parsed YAML (mappings, lists, scalars), as ``copy.deepcopy`` makes it, at a
+    fifth of its cost (a scenario's check reads a file many times)."""
+    if isinstance(v, dict):
+        return {k: _copy(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_copy(x) for x in v]
+    return copy.deepcopy(v) if not isinstance(v, (str, int, float, bool, type(None))) else v
 
 
 @functools.lru_cache(maxsize=256)
@@ -213,6 +223,12 @@ def config_dir() -> Path:
     root = os.environ.get("MARSIS_ROOT")
     if root:
         return Path(root) / "ros_ws" / "config"
+    return _tree_config_dir()
+
+
+@functools.lru_cache(maxsize=1)
+def _tree_config_dir() -> Path:
+    """``ros_ws/config`` of the workspace this module lies in (looked for once)."""
     here = Path(__file__).resolve()
     for up in here.parents:
         if (up / "ros_ws" / "config").is_dir():

@@ -70,8 +70,12 @@ def quat_product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Hamilton product ``p * q`` of scalar-last quaternions, per case (B, 4)."""
     px, py, pz, pw = p[:, 0], p[:, 1], p[:, 2], p[:, 3]
     qx, qy, qz, qw = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    return np.stack([pw * qx + px * qw + py * qz - pz * qy, pw * qy - px * qz + py * qw + pz * qx,
-                     pw * qz + px * qy - py * qx + pz * qw, pw * qw - px * qx - py * qy - pz * qz], axis=1)
+    out = np.empty((p.shape[0], 4))
+    out[:, 0] = pw * qx + px * qw + py * qz - pz * qy
+    out[:, 1] = pw * qy - px * qz + py * qw + pz * qx
+    out[:, 2] = pw * qz + px * qy - py * qx + pz * qw
+    out[:, 3] = pw * qw - px * qx - py * qy - pz * qz
+    return out
 
 
 def euler_zxy(q: np.ndarray) -> np.ndarray:
