@@ -114,3 +114,31 @@ def test_bad_boom_parameters_name_the_field():
     p["booms"]["dipole"]["EI_nm2"] = 300.0
     with pytest.raises(ParameterError, match="booms.dipole.hinge.z_over_y_ratio"):
         BoomParams.from_dict(p, "dipole")
+
+
+@pytest.mark.parametrize("booms_file", ["booms_calibrated.yaml", "booms_paper_replica.yaml"])
+@pytest.mark.parametrize("root", ["spring", "clamped"])
+def test_plane_by_plane_modes_are_the_whole_models(booms_file, root):
+    """The modes solved plane by plane (axial, torsion and the two bending planes, which a
+    straight boom's matrices never couple: each reduced by the SVD null space of its own
+    constraints) against one eigen-solution of the whole reduced model: the same frequencies
+    (measured to 8e-10 relative), shapes, participation and kinds; and the planes' reduced
+    matrices are the whole one's, up to the null-space basis (the same traces)."""
+    from marsis_sim.physics.structure.boom import plane_models
+    from marsis_sim.physics.structure.modal import whole_boom_modes
+    p = node_parameters(CONFIG / booms_file, "plant")
+    for name in ("dipole", "monopole"):
+        b = BoomParams.from_dict(p, name)
+        planes = plane_models(b, root)
+        cm = constrained_model(b, root)
+        assert sorted(np.concatenate([pl.dofs for pl in planes]).tolist()) == list(range(cm.M_t.shape[0]))
+        assert sum(pl.M_r.shape[0] for pl in planes) == cm.M_r.shape[0]
+        np.testing.assert_allclose(sum(np.trace(pl.M_r) for pl in planes), np.trace(cm.M_r), rtol=1e-12)
+        np.testing.assert_allclose(sum(np.trace(pl.K_r0) for pl in planes), np.trace(cm.K_r), rtol=1e-12)
+        a, w = boom_modes(b, 20, root), whole_boom_modes(b, 20, root)
+        np.testing.assert_allclose(a.frequencies_hz, w.frequencies_hz, rtol=5e-9)
+        np.testing.assert_allclose(a.shapes, w.shapes, rtol=0, atol=1e-8 * np.abs(w.shapes).max())
+        np.testing.assert_allclose(a.participation, w.participation, rtol=0,
+                                   atol=1e-8 * np.abs(w.participation).max())
+        assert a.kind == w.kind
+        assert {"bending_y", "bending_z"} <= set(a.kind)

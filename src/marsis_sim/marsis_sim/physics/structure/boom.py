@@ -194,6 +194,72 @@ def _chain(p: BoomParams, root: str):
     return out
 
 
+#: The motions a straight boom's element, joint, spring and mass matrices never couple (by each
+#: node's dof: u_x, u_y, u_z, theta_x, theta_y, theta_z): axial, torsion, bending in the x-y plane
+#: (u_y, theta_z) and in the x-z plane (u_z, theta_y).
+PLANES = {"axial": (0,), "torsion": (3,), "bending_xy": (1, 5), "bending_xz": (2, 4)}
+
+
+@dataclass(frozen=True)
+class Plane:
+    """One uncoupled motion of the chain, reduced by the SVD null space of its own joint
+    constraints: its dofs in the segment coordinates, ``P2`` (its null space), ``M_r`` and the
+    chain's ``K_r`` without the root springs, and ``R`` (the rows of ``P2`` of the root's
+    rotations in this plane) with the root axes they turn about."""
+
+    name: str
+    dofs: np.ndarray
+    P2: np.ndarray
+    M_r: np.ndarray
+    K_r0: np.ndarray
+    R: np.ndarray
+    root_axes: tuple
+
+
+def plane_models(p: BoomParams, root: str = "spring") -> list[Plane]:
+    """:func:`constrained_model`, plane by plane: the same reduced model (the paper's SVD
+    null-space projection, eqs. 13-15, of each plane's constraints), in four blocks that an
+    eigen-solution can take one at a time (a fifteenth of the dense solve's cost). The root
+    springs enter each plane's stiffness as in :func:`constrained_model`."""
+    import dataclasses
+    if root not in ("spring", "clamped", "free"):
+        raise ValueError(f"root must be 'spring', 'clamped' or 'free', got {root!r}")
+    planes = _planes(dataclasses.replace(p, root=Springs(0.0, 0.0, 0.0)), root)
+    if root != "spring":
+        return planes
+    k = p.root.array()
+    return [dataclasses.replace(pl, K_r0=pl.K_r0 + pl.R.T @ (k[list(pl.root_axes), None] * pl.R)) if pl.root_axes
+            else pl for pl in planes]
+
+
+@lru_cache(maxsize=16)
+def _planes(p: BoomParams, root: str) -> list[Plane]:
+    M_t, K_t, Phi = _chain(p, root)[:3]
+    n_t = M_t.shape[0]
+    out = []
+    for name, local in PLANES.items():
+        dofs = np.array([n * NDOF + d for n in range(n_t // NDOF) for d in local])
+        rest = np.setdiff1d(np.arange(n_t), dofs)
+        rows = Phi[:, dofs]
+        if Phi.shape[0]:
+            rows = rows[np.abs(Phi[:, rest]).max(axis=1) == 0] if rest.size else rows
+            rows = rows[np.abs(rows).max(axis=1) > 0]
+        if rows.shape[0]:
+            _, sv, Vt = np.linalg.svd(rows)
+            rank = int(np.sum(sv > sv.max() * 1e-12))
+            P2 = np.ascontiguousarray(Vt[rank:].T)
+        else:
+            P2 = np.eye(dofs.size)
+        Mg, Kg = M_t[np.ix_(dofs, dofs)], K_t[np.ix_(dofs, dofs)]
+        axes = tuple(d - 3 for d in local if d >= 3)          # the root rotations in this plane
+        R = P2[[int(np.nonzero(dofs == 3 + a)[0][0]) for a in axes], :]
+        pl = Plane(name, dofs, P2, P2.T @ Mg @ P2, P2.T @ Kg @ P2, R, axes)
+        for a in (pl.dofs, pl.P2, pl.M_r, pl.K_r0, pl.R):
+            a.flags.writeable = False
+        out.append(pl)
+    return out
+
+
 def direct_model(p: BoomParams, root: str = "spring") -> tuple:   # (K, M), scipy.sparse CSR
     """Independent sparse assembly: joint nodes share their translations, each side keeps
     its own rotations; fixed root translations (and rotations if clamped) are removed."""
