@@ -168,22 +168,26 @@ def _columns(rec: list) -> tuple:
     """The recorded steps as (steps, B, ...) arrays, in :class:`Trajectory`'s order; the Euler
     angles and the boom tips computed once for all steps (the same element by element as at
     each step)."""
-    from .physics.batch import euler_zxy, tip_deflection
+    from .physics.batch import SAMPLE, euler_zxy, tip_deflection
     st = lambda name: np.stack([getattr(o, name) for o in rec])     # noqa: E731
+    if "_Y" in rec[0].__dict__:                   # the compiled step's outputs: its rows, all there
+        X, Y, F = st("_X"), st("_Y"), st("_F")
+        N, so = F.shape[3], Y.shape[2] - SAMPLE
+        S, B = X.shape[0], X.shape[1]
+        d = rec[0].__dict__
+        return (st("t_s"), Y[:, :, 4:7], X[:, :, 4:7], Y[:, :, 10:10 + N], Y[:, :, 10 + N:10 + 2 * N],
+                Y[:, :, 13 + 2 * N:so].reshape(S, B, -1, 3), X[:, :, d["_eta"]], F[:, :, 0], F[:, :, 1])
     eta = st("modal_coordinates")
     tips = rec[0]._tips
-    if "euler_rad" in rec[0]._lazy:               # the compiled step's outputs: all there
-        euler, tip = st("euler_rad"), st("boom_tip_deflection_body_m")
+    q = st("q_lvlh_to_body")
+    S, B = q.shape[0], q.shape[1]
+    euler = euler_zxy(q.reshape(S * B, 4)).reshape(S, B, 3)
+    if tips is None:
+        tip = np.zeros((S, B, 0, 3))
+    elif all(T is tips[0] for T in tips):          # one vehicle: all cases at once
+        tip = tip_deflection(tips[0], eta).reshape(S, B, -1, 3)
     else:
-        q = st("q_lvlh_to_body")
-        S, B = q.shape[0], q.shape[1]
-        euler = euler_zxy(q.reshape(S * B, 4)).reshape(S, B, 3)
-        if tips is None:
-            tip = np.zeros((S, B, 0, 3))
-        elif all(T is tips[0] for T in tips):      # one vehicle: all cases at once
-            tip = tip_deflection(tips[0], eta).reshape(S, B, -1, 3)
-        else:
-            tip = np.stack([tip_deflection(T, eta[:, b]) for b, T in enumerate(tips)], axis=1).reshape(S, B, -1, 3)
+        tip = np.stack([tip_deflection(T, eta[:, b]) for b, T in enumerate(tips)], axis=1).reshape(S, B, -1, 3)
     return (st("t_s"), euler, st("omega_body_mci_rad_s"), st("wheel_speed_rad_s"), st("wheel_momentum_nms"), tip,
             eta, st("wheel_torque_saturated"), st("wheel_momentum_saturated"))
 

@@ -18,6 +18,22 @@ from .outputs import PlantOutputs, WheelLimitReport
 
 SAMPLE = 16                   # the orbit sample's columns in a compiled output row (vehicle/plant_step.h)
 
+#: The arrays of :meth:`BatchOutputs.compiled` as views of the compiled step's state X, flags F
+#: and output rows Y (N wheels; columns: vehicle/plant_step.h)
+_VIEWS = {
+    "q_mci_to_body": lambda X, Y, F, N, d: X[:, 0:4],
+    "q_lvlh_to_body": lambda X, Y, F, N, d: Y[:, 0:4],
+    "omega_body_mci_rad_s": lambda X, Y, F, N, d: X[:, 4:7],
+    "wheel_speed_rad_s": lambda X, Y, F, N, d: Y[:, 10:10 + N],
+    "wheel_momentum_nms": lambda X, Y, F, N, d: Y[:, 10 + N:10 + 2 * N],
+    "wheel_torque_saturated": lambda X, Y, F, N, d: F[:, 0],
+    "wheel_momentum_saturated": lambda X, Y, F, N, d: F[:, 1],
+    "modal_coordinates": lambda X, Y, F, N, d: X[:, d["_eta"]],
+    "modal_rates": lambda X, Y, F, N, d: X[:, d["_eta_dot"]],
+    "lvlh_rate_rad_s": lambda X, Y, F, N, d: Y[:, Y.shape[1] - SAMPLE + 8],
+    "_samples": lambda X, Y, F, N, d: Y[:, Y.shape[1] - SAMPLE:],
+}
+
 
 def rows_dot(M: np.ndarray, v: np.ndarray) -> np.ndarray:
     """``M @ v`` per case, summed in index order: ``M`` (B, r, c) or (r, c), ``v`` (B, c)."""
@@ -140,23 +156,23 @@ class BatchOutputs:
 
     @classmethod
     def compiled(cls, t_s, X, applied, F, Y, A, boom_names, eta, eta_dot) -> "BatchOutputs":
-        """The outputs of the compiled plant step (:class:`.vehicle.kernel.CompiledPlant`): views
-        of its state ``X`` and its output rows ``Y`` (columns: ``vehicle/plant_step.h``), the
-        derived arrays already there."""
-        N = applied.shape[1]
-        so = Y.shape[1] - SAMPLE                           # the orbit sample's columns
+        """The outputs of the compiled plant step (:class:`.vehicle.kernel.CompiledPlant`): its
+        state ``X``, applied torques, flags ``F`` and output rows ``Y`` (columns:
+        ``vehicle/plant_step.h``), each array a view of them made when first read."""
         o = cls.__new__(cls)
-        o.__dict__ = {"t_s": t_s, "_orbits": None, "_samples": Y[:, so:], "q_mci_to_body": X[:, 0:4],
-                      "q_lvlh_to_body": Y[:, 0:4], "omega_body_mci_rad_s": X[:, 4:7],
-                      "wheel_speed_rad_s": Y[:, 10:10 + N], "wheel_momentum_nms": Y[:, 10 + N:10 + 2 * N],
-                      "wheel_applied_torque_nm": applied, "wheel_torque_saturated": F[:, 0],
-                      "wheel_momentum_saturated": F[:, 1], "wheel_axes_body": A, "boom_names": boom_names,
-                      "_tips": None, "modal_coordinates": X[:, eta], "modal_rates": X[:, eta_dot],
-                      "lvlh_rate_rad_s": Y[:, so + 8],
-                      "_lazy": {"euler_rad": Y[:, 4:7], "omega_body_lvlh_rad_s": Y[:, 7:10],
-                                "h_body": Y[:, 10 + 2 * N:13 + 2 * N],
-                                "tips": Y[:, 13 + 2 * N:so].reshape(Y.shape[0], -1, 3)}}
+        o.__dict__ = {"t_s": t_s, "_X": X, "_Y": Y, "_F": F, "wheel_applied_torque_nm": applied,
+                      "wheel_axes_body": A, "boom_names": boom_names, "_eta": eta, "_eta_dot": eta_dot,
+                      "_orbits": None, "_tips": None, "_lazy": {}, "_replaced": False}
         return o
+
+    def __getattr__(self, name):
+        """An array of the compiled step's outputs, as a view of its rows (made once)."""
+        d = self.__dict__
+        view = _VIEWS.get(name)
+        if view is None or "_Y" not in d:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        v = d[name] = view(d["_X"], d["_Y"], d["_F"], d["wheel_applied_torque_nm"].shape[1], d)
+        return v
 
     @property
     def orbits(self) -> list:
@@ -185,25 +201,39 @@ class BatchOutputs:
         o.__dict__.update(self.__dict__)
         o._lazy = {k: arrays.pop(k) for k in list(arrays) if k in ("euler_rad", "omega_body_lvlh_rad_s")}
         o.__dict__.update(arrays)
+        o.__dict__["_replaced"] = True
         return o
 
     @property
     def euler_rad(self) -> np.ndarray:
-        return self._get("euler_rad", lambda: euler_zxy(self.q_lvlh_to_body))
+        return self._get("euler_rad", lambda: self._row(4, 7) if self._rows else euler_zxy(self.q_lvlh_to_body))
 
     @property
     def omega_body_lvlh_rad_s(self) -> np.ndarray:
-        return self._get("omega_body_lvlh_rad_s",
-                         lambda: body_rate_lvlh(self.omega_body_mci_rad_s, self.q_lvlh_to_body, self.lvlh_rate_rad_s))
+        return self._get("omega_body_lvlh_rad_s", lambda: self._row(7, 10) if self._rows else
+                         body_rate_lvlh(self.omega_body_mci_rad_s, self.q_lvlh_to_body, self.lvlh_rate_rad_s))
 
     @property
     def wheel_momentum_body_nms(self) -> np.ndarray:
-        return self._get("h_body", lambda: rows_dot(self.wheel_axes_body, self.wheel_momentum_nms))
+        N = self.wheel_speed_rad_s.shape[1]
+        return self._get("h_body", lambda: self._row(10 + 2 * N, 13 + 2 * N) if self._rows else
+                         rows_dot(self.wheel_axes_body, self.wheel_momentum_nms))
+
+    @property
+    def _rows(self) -> bool:
+        """The compiled step's rows hold the derived arrays (not replaced by a sensed attitude)."""
+        return "_Y" in self.__dict__ and not self.__dict__["_replaced"]
+
+    def _row(self, a: int, b: int) -> np.ndarray:
+        return self._Y[:, a:b]
 
     @property
     def boom_tip_deflection_body_m(self) -> np.ndarray:
         def tips():
             B = self.modal_coordinates.shape[0]
+            if "_Y" in self.__dict__:
+                N = self.wheel_speed_rad_s.shape[1]
+                return self._Y[:, 13 + 2 * N:self._Y.shape[1] - SAMPLE].reshape(B, -1, 3)
             if self._tips is None:
                 return np.zeros((B, 0, 3))
             return np.stack([tip_deflection(T, self.modal_coordinates[b]) for b, T in enumerate(self._tips)]
@@ -218,6 +248,16 @@ class BatchOutputs:
 
     def case(self, b: int):
         """Case ``b`` as a :class:`~.outputs.PlantOutputs` (views of these arrays)."""
+        if self._rows:                            # straight from the compiled step's rows
+            x, y, f, N = self._X[b], self._Y[b], self._F[b], self.wheel_applied_torque_nm.shape[1]
+            so = y.size - SAMPLE
+            s = y[so:]
+            return PlantOutputs(float(self.t_s[b]), OrbitSample(s[0:3], s[3:6], float(s[6]), float(s[7]), float(s[8]),
+                                                                float(s[9]), s[12:16]),
+                                x[0:4], y[0:4], x[4:7], y[7:10], tuple(y[4:7].tolist()), y[10:10 + N],
+                                y[10 + N:10 + 2 * N], self.wheel_applied_torque_nm[b], f[0], f[1],
+                                y[10 + 2 * N:13 + 2 * N], self.boom_names, y[13 + 2 * N:so].reshape(-1, 3),
+                                x[self._eta], x[self._eta_dot], self.wheel_axes_body[b])
         return PlantOutputs(float(self.t_s[b]), self.orbit(b), self.q_mci_to_body[b], self.q_lvlh_to_body[b],
                             self.omega_body_mci_rad_s[b], self.omega_body_lvlh_rad_s[b],
                             tuple(self.euler_rad[b].tolist()), self.wheel_speed_rad_s[b], self.wheel_momentum_nms[b],
