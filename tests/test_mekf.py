@@ -59,7 +59,7 @@ def run(index: int, seconds: float, latency_steps: int = 2, outage=(None, None))
     pending, nees, sig = [], [], []
     n = int(round(seconds / DT))
     for k in range(n):
-        t0, t1 = k * DT, (k + 1) * DT
+        t1 = (k + 1) * DT
         f.gyro(gyro.sample(W_TRUE, W_TRUE))
         if k % STR_EVERY == STR_EVERY - 1 and not (outage[0] is not None and outage[0] <= t1 < outage[1]):
             for st in trackers:                         # taken now, delivered latency_steps later
