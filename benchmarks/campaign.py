@@ -147,10 +147,13 @@ def findings(out: Path) -> dict:
 
 def paper_campaign(tmp: Path) -> dict:
     """The shipped 1109-case campaign: its wall time, its per-case costs, what it finds."""
+    from benchmarks.runs import reference_s
+    before = reference_s()
     wall = run(SPEC, tmp / "paper")
+    ref = [before, reference_s()]
     c = costs(tmp / "paper")
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
-    return {"wall_s": wall, "cases": c["cases"], **c, "limit": limit(c, os.cpu_count() or 1),
+    return {"wall_s": wall, "cases": c["cases"], **c, "reference_s": ref, "limit": limit(c, os.cpu_count() or 1),
             "findings": findings(tmp / "paper"), "findings_commit": commit}
 
 
@@ -194,7 +197,8 @@ def main() -> dict:
         rest = wall - sum(pw.values())
         print(f"  paper closed loop, {c['cases']} cases of 130 s, local engine ({cores} workers): {wall:.1f} s "
               f"(goal 30 s: {'met' if wall <= 30 else 'NOT met'}); per case median prep {c['prep_s']:.0f} ms, "
-              f"stepping {c['step_s']:.0f} ms, analysis {c['analysis_s']:.0f} ms")
+              f"stepping {c['step_s']:.0f} ms, analysis {c['analysis_s']:.0f} ms; the machine's reference loop "
+              f"{c['reference_s'][0]:.3f} s before it, {c['reference_s'][1]:.3f} s after")
         print(f"    the limit: the compiled plant step ({lim['step_us']:.1f} us per case and step, 64 dispersed "
               f"vehicles) x {c['steps']:.0f} steps x {c['cases']} cases / {cores} cores = {lim['limit_s']:.1f} s; "
               f"the wall's parts (CPU / {cores} cores): preparation {pw['prep_s']:.1f} s, stepping {pw['step_s']:.1f} s "

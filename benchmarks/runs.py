@@ -55,3 +55,18 @@ def machine() -> dict:
             "commit": commit, "dirty": dirty, "cores": os.cpu_count(), "python": platform.python_version(),
             "machine": platform.machine()}
 
+
+
+def reference_s() -> float:
+    """The machine's speed at this moment: the best of three runs of a fixed pure-Python loop
+    [s] (lower is faster). A shared machine's speed swings by half or more within minutes; a
+    goal's line prints this beside it so that a reader sees the moment it was measured in."""
+    import time
+    best = float("inf")
+    for _ in range(3):
+        t = time.perf_counter()
+        s = 0
+        for i in range(1_000_000):
+            s += i * i
+        best = min(best, time.perf_counter() - t)
+    return best

@@ -153,10 +153,13 @@ def main(root: Path) -> dict:
             res["in_process_x_real_time"][f"{'closed' if closed else 'open'} {label}"] = rate
         print(f"  100 s scenario in process, 10 Hz, {'closed' if closed else 'open  '} loop, one case: "
               + " | ".join(cells))
+    from benchmarks.runs import reference_s
     one = res["in_process_x_real_time"]["closed flexible (C step)"]
     per = res["batch64_x_real_time_per_case"] = batch_rate(root)
+    ref = res["reference_s"] = reference_s()
     print(f"  the same closed loop, 64 cases of one vehicle stepped together: {per:7.1f}x real time per case; one "
-          f"case alone {one:.1f}x (goal 2000x: {'met' if one >= 2000 else 'NOT met'})")
+          f"case alone {one:.1f}x (goal 2000x: {'met' if one >= 2000 else 'NOT met'}; the machine's reference loop "
+          f"{ref:.3f} s then)")
     us = res["plant_step_us"] = {"one case": plant_step_us(1), "64 cases, one vehicle": plant_step_us(64),
                                  "64 cases, 64 vehicles": plant_step_us(64, steps=300, shared=False)}
     print("  the plant's step with its outputs (C), per case and step: "

@@ -232,7 +232,10 @@ def benchmarks() -> None:
     if "batch64_x_real_time_per_case" in b["vehicle"]:
         L += [f"| 100 s, 10 Hz, closed flexible (C step), 64 cases of one vehicle together, per case | "
               f"{b['vehicle']['batch64_x_real_time_per_case']:.0f} |", "",
-              "The goal for one case, closed loop, C step: 2000 times real time. The plant's step with its outputs "
+              "The goal for one case, closed loop, C step: 2000 times real time"
+              + (f" (the machine's reference loop, a fixed pure-Python loop, took {b['vehicle']['reference_s']:.3f} s "
+                 f"then: a shared machine's speed swings by half within minutes)" if "reference_s" in b["vehicle"] else "")
+              + ". The plant's step with its outputs "
               "(what the loop asks of the plant per control period), per case and step (goal 30 us for one case): "
               + ", ".join(f"{k} {v:.1f} us" for k, v in b["vehicle"]["plant_step_us"].items()) + "."]
     L += ["", f"One vehicle eigen-solution (boom modes, hybrid model, every mode labelled): "
@@ -288,7 +291,9 @@ def benchmarks() -> None:
     L += ["## Campaigns", "",
           f"- The paper's closed loop, {p['cases']} dispersed cases of 130 s, default engine: **{p['wall_s']:.1f} s** "
           f"(goal 30 s); per case (median) preparation {p['prep_s']:.0f} ms, stepping {p['step_s']:.0f} ms, "
-          f"analysis {p['analysis_s']:.0f} ms."]
+          f"analysis {p['analysis_s']:.0f} ms"
+          + (f" (the machine's reference loop {p['reference_s'][0]:.3f} s before it, {p['reference_s'][1]:.3f} s after)"
+             if "reference_s" in p else "") + "."]
     if "limit" in p:
         lim, pw = p["limit"], p["limit"]["parts_wall_s"]
         L += [f"- Its limit on this machine, the compiled plant step's cost ({lim['step_us']:.1f} us per case and step, "
