@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .attitude import quat_product
+
 
 def _dq(v) -> np.ndarray:
     """The unit quaternion of the rotation vector ``v`` [rad]."""
@@ -36,11 +38,8 @@ def _dq(v) -> np.ndarray:
 
 
 def _mul(p, q) -> np.ndarray:
-    """Hamilton product ``p * q`` (scalar last)."""
-    a, b, c, d = p
-    e, f, g, h = q
-    return np.array([d * e + h * a + (b * g - c * f), d * f + h * b + (c * e - a * g),
-                     d * g + h * c + (a * f - b * e), d * h - (a * e + b * f + c * g)])
+    """Hamilton product ``p * q`` (scalar last), as an array."""
+    return np.array(quat_product(p, q))
 
 
 def _conj(q) -> np.ndarray:
@@ -53,10 +52,6 @@ def _dcm(q) -> np.ndarray:
     return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
                      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-
-
-def _skew(v) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 @dataclass(frozen=True)
