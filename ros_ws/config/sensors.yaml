@@ -52,3 +52,16 @@ sensors:
         mars_exclusion_margin_deg: 5.0
         half_field_of_view_deg: 8.2
         seed: 12
+    sun_sensors:                                  # [A] two coarse heads (the safe mode's Sun acquisition)
+      css_plus_x:
+        boresight_body: [1.0, 0.0, 0.0]           # [A] along +X, the dipoles' axis
+        half_field_of_view_deg: 70.0              # [A]
+        noise_rad: 0.01                           # [A] about 0.6 deg, 1 sigma per axis
+        update_rate_hz: 2.0                       # [A]
+        seed: 21
+      css_minus_x:
+        boresight_body: [-1.0, 0.0, 0.0]          # [A] its back-to-back twin
+        half_field_of_view_deg: 70.0
+        noise_rad: 0.01
+        update_rate_hz: 2.0
+        seed: 22
