@@ -15,7 +15,7 @@ import numpy as np
 from ..params import ParameterError
 from .gyro import GyroParams, GyroTriad
 from .star_tracker import Measurement, StarTracker, StarTrackerParams
-from .sun_sensor import SunMeasurement, SunSensor, SunSensorParams
+from .sun_sensor import SunSensor, SunSensorParams
 
 
 @dataclass
