@@ -94,7 +94,7 @@ def test_quantisation_carries_its_remainder():
 
 
 def test_scale_factor_and_misalignment_turn_a_known_rate():
-    from marsis_sim.sensors.gyro import normals
+    from marsis_sim.sensors.common import normals
     m = 2e-3
     p = only(scale_factor_error=np.array([1e-3, 0.0, 0.0]), misalignment_rad=np.array([[0.0, 0.0], [0.0, m],
                                                                                         [0.0, 0.0]]))

@@ -24,6 +24,7 @@ from typing import Mapping
 import numpy as np
 
 from ..params import ParameterError, require, require_vector
+from .common import Draws, normals
 
 BLOCK = 1024                 # samples of draws made at once
 
@@ -71,15 +72,6 @@ class GyroParams:
         return np.array(rows)
 
 
-def normals(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit vectors normal to ``a`` and to each other (a fixed choice: the misalignment's
-    directions)."""
-    ref = np.eye(3)[int(np.argmin(np.abs(a)))]
-    u = np.cross(a, ref)
-    u /= np.linalg.norm(u)
-    return u, np.cross(a, u)
-
-
 class GyroTriad:
     """The gyros' state (their biases and pulse counters) between samples."""
 
@@ -89,28 +81,19 @@ class GyroTriad:
         self.S = p.sensing_matrix().tolist()
         self.phi = math.exp(-self.dt / p.bias_correlation_s)
         self.k = 0                                   # samples taken
-        z = self._draws(0)[0]
+        # ARW, RRW, bias instability per gyro; row 0 of block 0 is the stationary start
+        self.draws = Draws((p.seed,), 7, 9, BLOCK)
+        z = self.draws.row(0)
         self.walk = [0.0, 0.0, 0.0]
         self.markov = [p.bias_instability_rad_s * float(x) for x in z[6:9]]   # stationary start
         self.angle = [0.0, 0.0, 0.0]                 # the continuous angle, pulses counted off it
         self.pulses = [0, 0, 0]
-        self._block = (-1, None)
-
-    def _draws(self, block: int) -> np.ndarray:
-        """(BLOCK, 9) standard normal draws of one block: ARW, RRW, bias instability per gyro."""
-        return np.random.default_rng([self.p.seed, block, 7]).standard_normal((BLOCK, 9))
-
-    def _row(self, k: int) -> list:
-        b, i = divmod(k + 1, BLOCK)                  # (draws row 0 of block 0: the stationary start)
-        if self._block[0] != b:
-            self._block = (b, self._draws(b))
-        return self._block[1][i].tolist()
 
     def sample(self, omega_start_body, omega_end_body) -> tuple[float, float, float]:
         """The delta angles [rad] of the next sample interval, the body rate [rad/s, body]
         going linearly from ``omega_start_body`` to ``omega_end_body`` over it."""
         p, dt, S = self.p, self.dt, self.S
-        w = self._row(self.k)
+        w = self.draws.row(self.k + 1).tolist()
         self.k += 1
         half = 0.5 * dt
         th = [half * (float(a) + float(b)) for a, b in zip(omega_start_body, omega_end_body)]

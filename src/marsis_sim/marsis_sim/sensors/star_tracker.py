@@ -21,11 +21,9 @@ from typing import Mapping
 
 import numpy as np
 
-from ..params import ParameterError, require, require_vector
+from ..params import require, require_vector
 from ..physics.frames import axis_angle, dcm, from_dcm, qmul
-from .gyro import normals
-
-BLOCK = 256
+from .common import Draws, normals, unit_vector
 
 
 @dataclass(frozen=True)
@@ -48,9 +46,7 @@ class StarTrackerParams:
     @classmethod
     def from_dict(cls, p: Mapping, name: str, prefix: str = "star_trackers") -> "StarTrackerParams":
         f = f"{prefix}.{name}"
-        b = require_vector(p, f"{f}.boresight_body", 3, -1.0, 1.0)
-        if abs(np.linalg.norm(b) - 1.0) > 1e-9:
-            raise ParameterError(f"parameter '{f}.boresight_body' must be a unit vector, got {b.tolist()}")
+        b = unit_vector(p, f"{f}.boresight_body")
         deg = math.pi / 180.0
         return cls(name, b, deg * require(p, f"{f}.roll_deg", -180.0, 180.0),
                    require(p, f"{f}.noise_cross_boresight_rad", 0.0, 1e-2),
@@ -87,13 +83,7 @@ class StarTracker:
         self.p, self.index = p, index
         self.q_bs = p.q_body_to_st()
         self.period_s = 1.0 / p.update_rate_hz
-        self._block = (-1, None)
-
-    def _noise(self, k: int) -> np.ndarray:
-        b, i = divmod(k, BLOCK)
-        if self._block[0] != b:
-            self._block = (b, np.random.default_rng([self.p.seed, self.index, b, 11]).standard_normal((BLOCK, 3)))
-        return self._block[1][i]
+        self.draws = Draws((p.seed, index), 11, 3)
 
     def error_rad(self, k: int, t_s: float) -> np.ndarray:
         """The rotation vector of sample ``k`` taken at ``t_s`` (tracker axes): bias, low-frequency
@@ -101,7 +91,7 @@ class StarTracker:
         p = self.p
         sig = np.array([p.noise_cross_boresight_rad, p.noise_cross_boresight_rad, p.noise_about_boresight_rad])
         lf = p.low_frequency_rad * math.sin(2 * math.pi * t_s / p.low_frequency_period_s)
-        return p.bias_rad + lf + sig * self._noise(k)
+        return p.bias_rad + lf + sig * self.draws.row(k)
 
     def excluded(self, q_mci_to_body, r_mci_m, sun_mci, mars_radius_m: float) -> str:
         """``"sun"``, ``"mars"`` or "" (nothing in the way) for the tracker at this attitude and

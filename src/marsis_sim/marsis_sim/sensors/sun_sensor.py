@@ -10,11 +10,9 @@ from typing import Mapping
 
 import numpy as np
 
-from ..params import ParameterError, require, require_vector
+from ..params import require
 from ..physics.frames import dcm
-from .gyro import normals
-
-BLOCK = 256
+from .common import Draws, normals, unit_vector
 
 
 @dataclass(frozen=True)
@@ -29,9 +27,7 @@ class SunSensorParams:
     @classmethod
     def from_dict(cls, p: Mapping, name: str, prefix: str = "sun_sensors") -> "SunSensorParams":
         f = f"{prefix}.{name}"
-        b = require_vector(p, f"{f}.boresight_body", 3, -1.0, 1.0)
-        if abs(np.linalg.norm(b) - 1.0) > 1e-9:
-            raise ParameterError(f"parameter '{f}.boresight_body' must be a unit vector, got {b.tolist()}")
+        b = unit_vector(p, f"{f}.boresight_body")
         return cls(name, b, math.radians(require(p, f"{f}.half_field_of_view_deg", 1.0, 90.0)),
                    require(p, f"{f}.noise_rad", 0.0, 0.2), require(p, f"{f}.update_rate_hz", 0.01, 100.0),
                    require(p, f"{f}.seed", 0, 2**31 - 1, kind=int))
@@ -47,13 +43,7 @@ class SunMeasurement:
 class SunSensor:
     def __init__(self, p: SunSensorParams, index: int = 0):
         self.p, self.index = p, index
-        self._block = (-1, None)
-
-    def _noise(self, k: int) -> np.ndarray:
-        b, i = divmod(k, BLOCK)
-        if self._block[0] != b:
-            self._block = (b, np.random.default_rng([self.p.seed, self.index, b, 13]).standard_normal((BLOCK, 2)))
-        return self._block[1][i]
+        self.draws = Draws((p.seed, index), 13, 2)
 
     def measure(self, k: int, q_mci_to_body, r_mci_m, sun_mci, mars_radius_m: float) -> SunMeasurement:
         """Sample ``k``: the body's attitude and position, the unit vector to the Sun (MCI)."""
@@ -66,6 +56,6 @@ class SunSensor:
         if float(s @ self.p.boresight_body) < math.cos(self.p.half_field_of_view_rad):
             return SunMeasurement(None, False, "field_of_view")
         u, v = normals(s)
-        e = self.p.noise_rad * self._noise(k)
+        e = self.p.noise_rad * self.draws.row(k)
         m = s + e[0] * u + e[1] * v
         return SunMeasurement(m / np.linalg.norm(m), True, "")
