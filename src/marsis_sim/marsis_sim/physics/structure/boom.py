@@ -232,6 +232,13 @@ def plane_models(p: BoomParams, root: str = "spring") -> list[Plane]:
             else pl for pl in planes]
 
 
+def chain_mass(p: BoomParams, root: str = "spring") -> tuple[np.ndarray, np.ndarray]:
+    """``(M_t, node_x_m)`` of the chain (what the root springs do not change), shared read-only."""
+    import dataclasses
+    c = _chain(dataclasses.replace(p, root=Springs(0.0, 0.0, 0.0)), root)
+    return c[0], c[7]
+
+
 @lru_cache(maxsize=16)
 def _planes(p: BoomParams, root: str) -> list[Plane]:
     M_t, K_t, Phi = _chain(p, root)[:3]

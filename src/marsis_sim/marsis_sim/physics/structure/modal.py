@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .beam import NDOF
-from .boom import BoomParams, constrained_model, low_modes, plane_models
+from .boom import BoomParams, chain_mass, constrained_model, low_modes, plane_models
 
 DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")
 KINDS = ("axial", "bending_y", "bending_z", "torsion")
@@ -74,8 +74,8 @@ def boom_modes(p: BoomParams, n_modes: int = 20, root: str = "spring") -> Modes:
     lowest of each uncoupled plane's (:func:`.boom.plane_models`), merged by frequency (the
     same modes as one eigen-solution of the whole :func:`.boom.constrained_model`, which the
     tests hold it to)."""
-    cm = constrained_model(p, root)
-    n_t = cm.M_t.shape[0]
+    M_t, x = chain_mass(p, root)            # (the whole reduced model is not needed here)
+    n_t = M_t.shape[0]
     lams, cols = [], []
     for pl in plane_models(p, root):
         lam, vr = low_modes(pl.K_r0, pl.M_r, min(n_modes, pl.M_r.shape[0]))
@@ -85,24 +85,24 @@ def boom_modes(p: BoomParams, n_modes: int = 20, root: str = "spring") -> Modes:
         cols.append(phi)
     lam_all, phi_all = np.concatenate(lams), np.hstack(cols)
     order = np.argsort(lam_all, kind="stable")[:min(n_modes, lam_all.size)]
-    return _modes(cm, lam_all[order], sign_convention(phi_all[:, order]))
+    return _modes(M_t, x, lam_all[order], sign_convention(phi_all[:, order]))
 
 
 def whole_boom_modes(p: BoomParams, n_modes: int = 20, root: str = "spring") -> Modes:
     """:func:`boom_modes` by one eigen-solution of the whole reduced model (the reference)."""
     cm = constrained_model(p, root)
     lam, vr = low_modes(cm.K_r, cm.M_r, min(n_modes, cm.K_r.shape[0]))
-    return _modes(cm, lam, sign_convention(cm.P2 @ vr))
+    return _modes(cm.M_t, cm.node_x_m, lam, sign_convention(cm.P2 @ vr))
 
 
-def _modes(cm, lam: np.ndarray, phi: np.ndarray) -> Modes:
-    D = rigid_body_field(cm.node_x_m)
-    MD = cm.M_t @ D
+def _modes(M_t: np.ndarray, node_x_m: np.ndarray, lam: np.ndarray, phi: np.ndarray) -> Modes:
+    D = rigid_body_field(node_x_m)
+    MD = M_t @ D
     L = phi.T @ MD
     f = np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi)
-    Mphi = cm.M_t @ phi
+    Mphi = M_t @ phi
     return Modes(f, phi, L, L**2, D.T @ MD, [classify(phi[:, i], None, Mphi[:, i]) for i in range(lam.size)],
-                 np.asarray(cm.node_x_m, dtype=float))
+                 np.asarray(node_x_m, dtype=float))
 
 
 def fe_mode_coefficients(n_elements: int, root: str = "clamped", n: int = 4,
