@@ -168,15 +168,15 @@ def _columns(rec: list) -> tuple:
     """The recorded steps as (steps, B, ...) arrays, in :class:`Trajectory`'s order; the Euler
     angles and the boom tips computed once for all steps (the same element by element as at
     each step)."""
-    from .physics.batch import SAMPLE, euler_zxy, tip_deflection
+    from .physics.batch import euler_zxy, row_columns, tip_deflection
     st = lambda name: np.stack([getattr(o, name) for o in rec])     # noqa: E731
     if "_Y" in rec[0].__dict__:                   # the compiled step's outputs: its rows, all there
         X, Y, F = st("_X"), st("_Y"), st("_F")
-        N, so = F.shape[3], Y.shape[2] - SAMPLE
+        c = row_columns(F.shape[3], Y.shape[2])
         S, B = X.shape[0], X.shape[1]
         d = rec[0].__dict__
-        return (st("t_s"), Y[:, :, 4:7], X[:, :, 4:7], Y[:, :, 10:10 + N], Y[:, :, 10 + N:10 + 2 * N],
-                Y[:, :, 13 + 2 * N:so].reshape(S, B, -1, 3), X[:, :, d["_eta"]], F[:, :, 0], F[:, :, 1])
+        return (st("t_s"), Y[:, :, c["euler"]], X[:, :, 4:7], Y[:, :, c["speed"]], Y[:, :, c["momentum"]],
+                Y[:, :, c["tips"]].reshape(S, B, -1, 3), X[:, :, d["_eta"]], F[:, :, 0], F[:, :, 1])
     eta = st("modal_coordinates")
     tips = rec[0]._tips
     q = st("q_lvlh_to_body")

@@ -10,7 +10,9 @@ batch of 32 and the same case in the plant node give the same numbers, bit for b
 """
 from __future__ import annotations
 
+import functools
 import math
+
 import numpy as np
 
 from .orbit import OrbitSample
@@ -18,20 +20,36 @@ from .outputs import PlantOutputs, WheelLimitReport
 
 SAMPLE = 16                   # the orbit sample's columns in a compiled output row (vehicle/plant_step.h)
 
+
+
+@functools.lru_cache(maxsize=8)
+def row_columns(N: int, ny: int) -> dict:
+    """The columns of a compiled output row of ``ny`` values for ``N`` wheels (the one Python
+    statement of ``vehicle/plant_step.h``'s layout)."""
+    so = ny - SAMPLE
+    return {"q_lvlh": slice(0, 4), "euler": slice(4, 7), "omega_lvlh": slice(7, 10), "speed": slice(10, 10 + N),
+            "momentum": slice(10 + N, 10 + 2 * N), "h_body": slice(10 + 2 * N, 13 + 2 * N),
+            "tips": slice(13 + 2 * N, so), "sample": slice(so, ny), "lvlh_rate": so + 8}
+
+
+def _y(name):
+    return lambda X, Y, F, N, d: Y[..., row_columns(N, Y.shape[-1])[name]]
+
+
 #: The arrays of :meth:`BatchOutputs.compiled` as views of the compiled step's state X, flags F
-#: and output rows Y (N wheels; columns: vehicle/plant_step.h)
+#: and output rows Y (N wheels)
 _VIEWS = {
     "q_mci_to_body": lambda X, Y, F, N, d: X[:, 0:4],
-    "q_lvlh_to_body": lambda X, Y, F, N, d: Y[:, 0:4],
+    "q_lvlh_to_body": _y("q_lvlh"),
     "omega_body_mci_rad_s": lambda X, Y, F, N, d: X[:, 4:7],
-    "wheel_speed_rad_s": lambda X, Y, F, N, d: Y[:, 10:10 + N],
-    "wheel_momentum_nms": lambda X, Y, F, N, d: Y[:, 10 + N:10 + 2 * N],
+    "wheel_speed_rad_s": _y("speed"),
+    "wheel_momentum_nms": _y("momentum"),
     "wheel_torque_saturated": lambda X, Y, F, N, d: F[:, 0],
     "wheel_momentum_saturated": lambda X, Y, F, N, d: F[:, 1],
     "modal_coordinates": lambda X, Y, F, N, d: X[:, d["_eta"]],
     "modal_rates": lambda X, Y, F, N, d: X[:, d["_eta_dot"]],
-    "lvlh_rate_rad_s": lambda X, Y, F, N, d: Y[:, Y.shape[1] - SAMPLE + 8],
-    "_samples": lambda X, Y, F, N, d: Y[:, Y.shape[1] - SAMPLE:],
+    "lvlh_rate_rad_s": _y("lvlh_rate"),
+    "_samples": _y("sample"),
 }
 
 
@@ -206,17 +224,16 @@ class BatchOutputs:
 
     @property
     def euler_rad(self) -> np.ndarray:
-        return self._get("euler_rad", lambda: self._row(4, 7) if self._rows else euler_zxy(self.q_lvlh_to_body))
+        return self._get("euler_rad", lambda: self._row("euler") if self._rows else euler_zxy(self.q_lvlh_to_body))
 
     @property
     def omega_body_lvlh_rad_s(self) -> np.ndarray:
-        return self._get("omega_body_lvlh_rad_s", lambda: self._row(7, 10) if self._rows else
+        return self._get("omega_body_lvlh_rad_s", lambda: self._row("omega_lvlh") if self._rows else
                          body_rate_lvlh(self.omega_body_mci_rad_s, self.q_lvlh_to_body, self.lvlh_rate_rad_s))
 
     @property
     def wheel_momentum_body_nms(self) -> np.ndarray:
-        N = self.wheel_speed_rad_s.shape[1]
-        return self._get("h_body", lambda: self._row(10 + 2 * N, 13 + 2 * N) if self._rows else
+        return self._get("h_body", lambda: self._row("h_body") if self._rows else
                          rows_dot(self.wheel_axes_body, self.wheel_momentum_nms))
 
     @property
@@ -224,16 +241,15 @@ class BatchOutputs:
         """The compiled step's rows hold the derived arrays (not replaced by a sensed attitude)."""
         return "_Y" in self.__dict__ and not self.__dict__["_replaced"]
 
-    def _row(self, a: int, b: int) -> np.ndarray:
-        return self._Y[:, a:b]
+    def _row(self, name: str) -> np.ndarray:
+        return self._Y[:, row_columns(self.wheel_applied_torque_nm.shape[1], self._Y.shape[1])[name]]
 
     @property
     def boom_tip_deflection_body_m(self) -> np.ndarray:
         def tips():
             B = self.modal_coordinates.shape[0]
             if "_Y" in self.__dict__:
-                N = self.wheel_speed_rad_s.shape[1]
-                return self._Y[:, 13 + 2 * N:self._Y.shape[1] - SAMPLE].reshape(B, -1, 3)
+                return self._row("tips").reshape(B, -1, 3)
             if self._tips is None:
                 return np.zeros((B, 0, 3))
             return np.stack([tip_deflection(T, self.modal_coordinates[b]) for b, T in enumerate(self._tips)]
@@ -249,14 +265,14 @@ class BatchOutputs:
     def case(self, b: int):
         """Case ``b`` as a :class:`~.outputs.PlantOutputs` (views of these arrays)."""
         if self._rows:                            # straight from the compiled step's rows
-            x, y, f, N = self._X[b], self._Y[b], self._F[b], self.wheel_applied_torque_nm.shape[1]
-            so = y.size - SAMPLE
-            s = y[so:]
+            x, y, f = self._X[b], self._Y[b], self._F[b]
+            c = row_columns(self.wheel_applied_torque_nm.shape[1], y.size)
+            s = y[c["sample"]]
             return PlantOutputs(float(self.t_s[b]), OrbitSample(s[0:3], s[3:6], float(s[6]), float(s[7]), float(s[8]),
                                                                 float(s[9]), s[12:16]),
-                                x[0:4], y[0:4], x[4:7], y[7:10], tuple(y[4:7].tolist()), y[10:10 + N],
-                                y[10 + N:10 + 2 * N], self.wheel_applied_torque_nm[b], f[0], f[1],
-                                y[10 + 2 * N:13 + 2 * N], self.boom_names, y[13 + 2 * N:so].reshape(-1, 3),
+                                x[0:4], y[c["q_lvlh"]], x[4:7], y[c["omega_lvlh"]], tuple(y[c["euler"]].tolist()),
+                                y[c["speed"]], y[c["momentum"]], self.wheel_applied_torque_nm[b], f[0], f[1],
+                                y[c["h_body"]], self.boom_names, y[c["tips"]].reshape(-1, 3),
                                 x[self._eta], x[self._eta_dot], self.wheel_axes_body[b])
         return PlantOutputs(float(self.t_s[b]), self.orbit(b), self.q_mci_to_body[b], self.q_lvlh_to_body[b],
                             self.omega_body_mci_rad_s[b], self.omega_body_lvlh_rad_s[b],
