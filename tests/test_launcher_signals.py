@@ -199,3 +199,60 @@ def test_the_recorder_drains_until_the_other_processes_writers_have_left(tmp_pat
     assert "sent 999" in out_w, out_w
     data = [int(x) for x in open_bag(tmp_path / "bag")["/drain_test"]["data"]]
     assert len(data) > 2 and data[-1] == 999, data[-5:]
+
+
+def test_a_signal_swallowed_by_a_fork_hook_still_stops_the_run(tmp_path):
+    """A Ctrl-C that lands while ``subprocess`` forks a node runs the launcher's handler inside
+    os.fork's at-fork hooks, which print its exception as 'Exception ignored' and go on: the
+    launcher still sees it at its next safe point, stops every node and exits 130 (it lost it,
+    and ran to the end with exit 0). Here a hook sends the SIGINT at the second fork."""
+    sc = yaml.safe_load((ROOT / "ros_ws/scenarios/paper_closed_loop_flex_2pct.yaml").read_text())
+    sc.update(name="fork_sig", duration_s=600.0, params_dir=str(CONFIG), node_start="exec")
+    f = tmp_path / "fork_sig.yaml"
+    f.write_text(yaml.safe_dump(sc))
+    script = tmp_path / "go.py"
+    script.write_text(f"""
+import os, signal, sys
+from marsis_sim.launch import Scenario, run_scenario
+forks = []
+def hook():
+    forks.append(1)
+    if len(forks) == 2:
+        os.kill(os.getpid(), signal.SIGINT)
+os.register_at_fork(after_in_parent=hook)
+r = run_scenario(Scenario.load({str(f)!r}, {str(tmp_path / 'bags')!r}), quiet=True)
+print("code", r.code, r.message)
+sys.exit(0)
+""")
+    t0 = time.monotonic()
+    p = subprocess.run([str(ROOT / ".venv/bin/python"), str(script)], capture_output=True, text=True, timeout=120)
+    assert "Exception ignored" in p.stderr                    # the handler's exception was swallowed ...
+    assert "code 130 interrupted by SIGINT" in p.stdout, p.stdout + p.stderr    # ... and the signal seen
+    assert time.monotonic() - t0 < 60                         # not the 600 s run
+    assert (tmp_path / "bags" / "fork_sig" / "metadata.yaml").is_file()
+
+
+def test_a_handled_keyboard_interrupt_in_string_code_keeps_the_exit_status(tmp_path):
+    """CPython run with ``-m`` kills itself with SIGINT at exit when a KeyboardInterrupt ever
+    ended code run from a string (every dataclass is made so), even one caught: an interrupted
+    ``marsis report`` said so and exited -2, not 130. :func:`marsis_sim.cli.exit_with` exits
+    with the command's status; a plain ``sys.exit`` (the control) shows the behaviour."""
+    import sys
+    pkg = tmp_path / "kimod"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "__main__.py").write_text("""
+import sys
+from marsis_sim.cli import exit_with
+try:
+    exec("raise KeyboardInterrupt")
+except KeyboardInterrupt:
+    pass
+if sys.argv[1:] == ["plain"]:
+    sys.exit(130)
+exit_with(130)
+""")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")]))
+    run = lambda *a: subprocess.run([sys.executable, "-m", "kimod", *a], env=env, capture_output=True).returncode  # noqa: E731
+    assert run("plain") == -signal.SIGINT
+    assert run() == 130

@@ -157,6 +157,22 @@ def subcommands(parser: argparse.ArgumentParser | None = None, prefix: tuple = (
                     yield words, p
 
 
+def exit_with(code: int) -> None:
+    """End the process with ``code``, the status of a command that has finished.
+
+    A Ctrl-C that lands while the interpreter shuts down (its threads joined, its files
+    closed) changes nothing any more: the stop signals are ignored first. And CPython run with
+    ``-m`` kills itself with SIGINT at exit (status -2, not ``code``) when a KeyboardInterrupt
+    ever ended code run from a string (``exec``/``eval``: every dataclass and namedtuple is
+    made so), even one caught and handled: a Ctrl-C during an import did that to an
+    interrupted ``marsis report``, which said so and exited -2 instead of 130. That flag is
+    reset at the start of every string evaluation, so one harmless evaluation clears it."""
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, signal.SIG_IGN)
+    eval("None")              # clears CPython's 'unhandled KeyboardInterrupt' flag (run_eval_code_obj)
+    sys.exit(code)
+
+
 def main(argv=None) -> int:
     a = build_parser().parse_args(argv)
 

@@ -23,8 +23,23 @@ class _Interrupted(Exception):
         self.signum = signum
 
 
+_caught: list[int] = []           # the stop signals this run's handler has seen
+
+
 def _raise_interrupted(signum, _frame):
+    """The launcher's stop handler: raises :class:`_Interrupted` and remembers the signal, so
+    that one whose exception a callback swallowed is still seen at the next safe point
+    (:func:`_check_interrupted`): a signal that lands while ``subprocess`` forks a node runs
+    this inside os.fork's at-fork hooks, which print an exception as 'Exception ignored' and
+    go on (a fresh-clone run lost a Ctrl-C there and ran to the end with exit 0)."""
+    _caught.append(signum)
     raise _Interrupted(signum)
+
+
+def _check_interrupted() -> None:
+    """Raise :class:`_Interrupted` for a stop signal seen since the handler was installed."""
+    if _caught:
+        raise _Interrupted(_caught[0])
 
 
 def _set_stop_handlers(handler) -> dict:
@@ -34,6 +49,8 @@ def _set_stop_handlers(handler) -> dict:
     import threading
     if threading.current_thread() is not threading.main_thread():
         return {}
+    if handler is _raise_interrupted:
+        _caught.clear()
     return {s: signal.signal(s, handler) for s in STOP_SIGNALS}
 
 

@@ -14,8 +14,8 @@ from ..bag import run_record
 from ..nodes import NODE_CLASSES
 from ..params import ParameterError, deep_update
 from .domain import acquire_domain_id
-from .processes import (ForkServer, _Interrupted, _exit_words, _last_error, _raise_interrupted,
-                        _set_stop_handlers, _start, _start_container, _stop, _stop_all, node_environment)
+from .processes import (ForkServer, _Interrupted, _check_interrupted, _exit_words, _last_error,
+                        _raise_interrupted, _set_stop_handlers, _start, _start_container, _stop, _stop_all, node_environment)
 from .progress import Progress
 from ..scenario.derived import (PLANT_COMMAND, PLANT_PARAMS_FILE, TRUTH_ATTITUDE, plant_parameters,  # noqa: F401
                                 run_plan, scene_parameters)
@@ -171,12 +171,14 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
                 procs[name] = server.start(cmd, launch_dir / f"{name}.log", ours, env) if name in forked else \
                     _start(cmd, name, launch_dir, logs, env, ours)
                 say(f"started {name} (pid {procs[name].pid})")
+                _check_interrupted()             # (a signal during the fork may have been swallowed)
                 continue
             container.append({"name": name, "ros_args": _ros_args(spec, pf)})
             if len(container) == len(composed):          # at its last node's turn in the order
                 p = _start_container(container, launch_dir, logs, env)
                 procs.update({n: p for n in composed})
                 say(f"started {', '.join(composed)} in one process (pid {p.pid})")
+                _check_interrupted()
         say(f"ROS_DOMAIN_ID={dom}, {sc.mode}, {sc.duration_s:g} s at {sc.step_s:g} s steps, bag {bag_dir}")
         progress = Progress(launch_dir / "plant.log", quiet or not show_progress, sc.wall_timeout_s, t0)
         code, message, end = _supervise(sc, procs, launch_dir, progress, who, composed, t0, server)
@@ -225,6 +227,7 @@ def _supervise(sc: Scenario, procs: dict, launch_dir: Path, progress: Progress, 
         return None
     while True:
         time.sleep(0.02)             # the plant's exit is seen within 20 ms
+        _check_interrupted()
         progress.poll()
         if died := server_died():
             return died
