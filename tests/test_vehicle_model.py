@@ -33,7 +33,8 @@ def test_hybrid_model_equals_the_full_assembly_for_the_modes_kept(veh):
 
 def test_full_assembly_is_independent_of_the_reference_point():
     """Moving the bus and every root by the same offset changes nothing physical (measured
-    1.1e-8: the sparse shift-invert solution's own accuracy)."""
+    2e-10 with the Rayleigh quotients, on the Zen and SkylakeX BLAS kernels alike; the
+    shift-invert eigenvalues alone differed by 1.0e-7 on SkylakeX, past this test's old 1e-7)."""
     from dataclasses import replace
     v = vehicle()
     p = v.params
@@ -41,7 +42,7 @@ def test_full_assembly_is_independent_of_the_reference_point():
     moved = replace(p, bus_com_bus_m=p.bus_com_bus_m + shift,
                     mounts=tuple(replace(m, root_bus_m=m.root_bus_m + shift) for m in p.mounts))
     np.testing.assert_allclose(full_assembly_frequencies_hz(moved, 20)[9:],
-                               full_assembly_frequencies_hz(p, 20)[9:], rtol=1e-7)
+                               full_assembly_frequencies_hz(p, 20)[9:], rtol=5e-9)
 
 
 def test_nine_zero_modes_then_labelled_flexible_modes(veh):

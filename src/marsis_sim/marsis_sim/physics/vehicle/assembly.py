@@ -79,8 +79,13 @@ def full_assembly(p: VehicleParams):
 
 
 def full_assembly_frequencies_hz(p: VehicleParams, n: int) -> np.ndarray:
-    """The ``n`` lowest free-free frequencies [Hz] of :func:`full_assembly`, zeros included."""
+    """The ``n`` lowest free-free frequencies [Hz] of :func:`full_assembly`, zeros included.
+
+    Each eigenvalue is the Rayleigh quotient ``x'Kx / x'Mx`` of its shift-invert eigenvector:
+    the sparse factorisation of a stiffness spanning eight decades leaves the eigenvalues
+    themselves good to ~1e-7 only (8e-8 to 1e-7 between two reference points, by BLAS kernel),
+    the quotient's error is the square of the vector's (2e-10, both kernels)."""
     K, M = full_assembly(p)
-    lam = eigsh(K, k=n, M=M, sigma=-SHIFT, which="LM", return_eigenvectors=False,
-                v0=np.ones(K.shape[0]), tol=1e-14)
+    _, X = eigsh(K, k=n, M=M, sigma=-SHIFT, which="LM", v0=np.ones(K.shape[0]), tol=1e-14)
+    lam = np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)
     return np.sqrt(np.clip(np.sort(lam), 0.0, None)) / (2 * np.pi)
