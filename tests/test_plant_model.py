@@ -1,5 +1,7 @@
 """The plant model's parameters reach the physics: initial wheel speeds, sub-steps, the
 published modal state, the recorded trajectory, wheel and disturbance settings."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -98,6 +100,29 @@ def test_a_cached_vehicle_steps_bit_for_bit_as_a_fresh_one(tmp_path, monkeypatch
     other = plant_params(vehicle={"damping_ratio": 0.05})
     from marsis_sim.physics.vehicle.model import VehicleParams
     assert cache.key(VehicleParams.from_dict(other)) != cache.key(VehicleParams.from_dict(p))
+
+
+@pytest.mark.skipif(__import__("platform").machine() != "x86_64", reason="OpenBLAS's x86-64 kernel names")
+def test_a_cache_is_never_shared_between_blas_kernels():
+    """A model solved with one BLAS kernel differs from one solved with another in its last
+    bits, so the cache's key holds the kernel: a cache written on another kind of processor
+    (here: the Haswell and Sandybridge kernels, which every x86-64 machine with AVX2 runs)
+    is never read, and the same kernel gives the same key in two processes."""
+    import os
+    import subprocess
+    import sys
+    code = ("from conftest import plant_params; from marsis_sim.physics.vehicle import cache; "
+            "from marsis_sim.physics.vehicle.model import VehicleParams; "
+            "print(cache.numerics().split('|')[3], cache.key(VehicleParams.from_dict(plant_params())))")
+
+    def key(core):
+        env = dict(os.environ, OPENBLAS_CORETYPE=core)
+        r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                           cwd=str(Path(__file__).parent), check=True)
+        return r.stdout.split()
+    (ha, k1), (_, k2), (sb, k3) = key("Haswell"), key("Haswell"), key("Sandybridge")
+    assert (ha, sb) == ("Haswell", "Sandybridge")
+    assert k1 == k2 and k1 != k3
 
 
 def test_the_scene_draws_the_cached_plants_vehicle_and_builds_its_own_on_a_miss(tmp_path, monkeypatch):

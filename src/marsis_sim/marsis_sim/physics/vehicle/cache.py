@@ -3,8 +3,9 @@ the exponential integrator's stage matrices), so that a run's start does not red
 eigen-solutions and matrix exponentials it did before (issue #7, the fixed cost of a run).
 
 The key is the SHA-256 of the pickled ``VehicleParams`` (every number the model is built
-from) and of the source of every module of ``marsis_sim.physics``: a change of parameters or
-of the physics code is a new key. Files live in ``<system temp>/marsis_cache_<uid>/``, are
+from), of the source of every module of ``marsis_sim.physics`` and of the numerical libraries
+and processor kernels that solve it (:func:`numerics`): a change of parameters, of the physics
+code or of the kind of machine is a new key. Files live in ``<system temp>/marsis_cache_<uid>/``, are
 written atomically, and hold a pickle (plain numpy arrays and dataclasses: a cached model is
 bit-identical to a fresh one, tested); the last few models also stay in this process's
 memory (a campaign builds many plants of one vehicle). ``MARSIS_CACHE=0`` turns both off,
@@ -48,9 +49,50 @@ def _source_hash() -> str:
     return h.hexdigest()
 
 
+@lru_cache(maxsize=1)
+def numerics() -> str:
+    """What a model's last bits depend on besides its parameters and code: the machine, the
+    numpy and scipy releases, the SIMD features numpy dispatches to and the BLAS kernel
+    OpenBLAS chose for this processor (``OPENBLAS_CORETYPE`` included). A model solved with
+    the Haswell kernels differs from one solved with SkylakeX's in the last bits, so a cache
+    shared with, or carried to, another kind of processor must never hand one to the other: a
+    run would then differ from an in-process case that solved its own (a CI machine saw
+    that)."""
+    import ctypes
+    import platform
+    from importlib.metadata import version
+    import numpy as np
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as features
+    except ImportError:                                      # (numpy < 2)
+        from numpy.core._multiarray_umath import __cpu_features__ as features
+    cores = []
+    try:
+        with open("/proc/self/maps") as fh:
+            libs = sorted({ln.split()[-1] for ln in fh if "openblas" in ln.lower() and ln.rstrip().endswith(".so")})
+    except OSError:
+        libs = []
+    for lib in libs:
+        try:
+            so = ctypes.CDLL(lib)
+        except OSError:
+            continue
+        for name in ("scipy_openblas_get_corename64_", "scipy_openblas_get_corename", "openblas_get_corename64_",
+                     "openblas_get_corename"):
+            f = getattr(so, name, None)
+            if f is not None:
+                f.restype = ctypes.c_char_p
+                cores.append(f().decode())
+                break
+    on = sorted(k for k, v in features.items() if v)
+    return "|".join([platform.machine(), np.__version__, version("scipy"), ",".join(cores) or platform.processor(),
+                     ",".join(on)])
+
+
 def key(vehicle_params) -> str:
     h = hashlib.sha256(pickle.dumps(vehicle_params, protocol=4))
     h.update(_source_hash().encode())
+    h.update(numerics().encode())
     return h.hexdigest()[:32]
 
 
