@@ -73,6 +73,26 @@ def test_the_bias_instability_is_a_gauss_markov_process_of_the_given_spread_and_
         assert abs(r - np.exp(-1.0)) < 4 / np.sqrt(n_eff), r
 
 
+def test_the_allan_deviation_recovers_the_bias_instability():
+    """The Gauss-Markov bias's Allan variance (IEEE Std 952's closed form) through its rise
+    (a rate random walk of 2 sigma^2 / T below T), its peak near 1.9 T and its fall (a white
+    rate of 2 sigma^2 T above it): each point within the 99.9 % chi-square bounds, with the
+    degrees of freedom of whichever of those two noises gives fewer (the conservative side)."""
+    sigma, tau = 2.4e-8, 30.0
+    p = only(bias_instability_rad_s=sigma, bias_correlation_s=tau)
+    d = at_rest(p, 200000)
+    m = np.array([30, 100, 300, 570, 1000, 3000])
+    expected = allan_variance_gyro(p, m * 0.1)
+    for axis in range(3):
+        avar = overlapping_avar(d[:, axis], 0.1, m)
+        for a, mi, e in zip(avar, m, expected):
+            dof = min(edf(d.shape[0], int(mi), "white_fm"), edf(d.shape[0], int(mi), "random_walk_fm"))
+            lo, hi = chi2_bounds(a, dof, 0.999)
+            assert lo <= e <= hi, (axis, mi * 0.1, a, e, lo, hi)
+    peak = m[np.argmax(expected)] * 0.1
+    assert 1.5 * tau < peak < 2.5 * tau                     # the curve's peak where the form puts it
+
+
 def test_the_shipped_triads_curve_follows_its_terms():
     p = shipped()
     d = at_rest(dataclasses.replace(p, initial_bias_rad_s=np.zeros(3)), 100000)

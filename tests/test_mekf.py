@@ -50,9 +50,9 @@ def q_true(t):
     return _mul(Q0, _dq(W_TRUE * t))
 
 
-def run(index: int, seconds: float, latency_steps: int = 2, outage=(None, None)):
-    """One run: the NEES after each tracker update (and each step in an outage), the NIS, the
-    final estimate."""
+def run(index: int, seconds: float, latency_steps: int = 2, outage=(None, None), every: int = 1):
+    """One run: the NEES every ``every`` steps, the NIS, the final estimate, and per step the
+    attitude error and its filter sigma."""
     gyro, trackers, err0 = sensors(index)
     f = GyroStellarMEKF(estimator(trackers), 0.0, _mul(q_true(0.0), _dq(-err0)))
     far, sun = np.array([0.0, 0.0, 1e12]), np.array([0.0, 0.0, 1.0])
@@ -71,29 +71,49 @@ def run(index: int, seconds: float, latency_steps: int = 2, outage=(None, None))
         d = _mul(_conj(f.q_mci_to_body), q_true(t1))
         d = d if d[3] >= 0 else -d
         e = np.concatenate([2 * d[:3], gyro.p.initial_bias_rad_s + np.array(gyro.walk) - f.bias_rad_s])
-        nees.append(float(e @ np.linalg.solve(f.covariance, e)))
+        if k % every == every - 1:
+            nees.append(float(e @ np.linalg.solve(f.covariance, e)))
         sig.append((np.abs(e[:3]), np.sqrt(np.diag(f.covariance)[:3])))
+    f.bias_error_rad_s = e[3:]
     return np.array(nees), np.array(f.nis), f, sig
 
 
-def test_nees_and_nis_are_within_their_chi_square_bounds():
-    M, seconds = 24, 240.0
-    nees, nis = [], []
+def test_nees_and_nis_are_within_their_chi_square_bounds_and_the_bias_converges():
+    """100 runs of 100 s: the ensemble mean NEES at each tracker update (after the first 10 s)
+    inside its two-sided 95 % chi-square interval (6 M degrees of freedom, / M) at >= 90 % of
+    the updates, and its grand mean within 6 +/- 3 sigma of its own sampling spread; the same
+    for the NIS (3 per update); the gyro bias, drawn with a 2.4e-7 rad/s spread, known at the
+    end within 15 % of its Cramer-Rao bound, its ensemble error consistent with its sigma."""
+    M, seconds = 100, 100.0
+    nees, nis, bias_err, bias_sig = [], [], [], []
     for r in range(M):
-        a, b, _, _ = run(r, seconds)
+        a, b, f, _ = run(r, seconds, every=STR_EVERY)
         nees.append(a)
         nis.append(b)
+        bias_err.append(f.bias_error_rad_s)
+        bias_sig.append(np.sqrt(np.diag(f.covariance)[3:]))
     nees, nis = np.array(nees), np.array(nis)
-    steps = nees[:, 50:]                                     # after the first tracker updates
-    mean_k = steps.mean(axis=0)                              # the ensemble mean at each step
+    steps = nees[:, 20:]                                     # after the first 10 s of updates
+    mean_k = steps.mean(axis=0)                              # the ensemble mean at each update
     lo, hi = chi2.ppf([0.025, 0.975], 6 * M) / M
     inside = np.mean((mean_k >= lo) & (mean_k <= hi))
     assert inside >= 0.9, (inside, mean_k.min(), mean_k.max(), lo, hi)
-    assert 5.5 < steps.mean() < 6.5, steps.mean()
+    # the grand mean: M x updates NEES values, correlated in time; its spread is bounded by
+    # that of one update's ensemble mean (sqrt(12 / M)), so 6 +/- 3 of those
+    assert abs(steps.mean() - 6.0) < 3 * np.sqrt(12.0 / M), steps.mean()
     nis_k = nis.mean(axis=0)
     lo3, hi3 = chi2.ppf([0.025, 0.975], 3 * M) / M
     assert np.mean((nis_k >= lo3) & (nis_k <= hi3)) >= 0.9
-    assert abs(nis.mean() - 3.0) < 0.15, nis.mean()
+    assert abs(nis.mean() - 3.0) < 3 * np.sqrt(6.0 / M) / np.sqrt(nis.shape[1] / 10), nis.mean()
+    bias_err, bias_sig = np.array(bias_err), np.array(bias_sig)
+    # the bias converges as information allows: with the attitude known perfectly at all
+    # times, the angle random walk alone bounds it (1/sigma^2 = 1/B0^2 + T/ARW^2, the
+    # Cramer-Rao bound: 1.24e-7 rad/s at 100 s); the trackers' noise leaves it a little above
+    crb = 1.0 / np.sqrt(1.0 / B0 ** 2 + seconds / ARW ** 2)
+    assert np.all(bias_sig >= crb) and np.all(bias_sig < 1.15 * crb), (bias_sig.min(), bias_sig.max(), crb)
+    z2 = np.sum((bias_err / bias_sig) ** 2)                 # 3 M normalised squares
+    lo_b, hi_b = chi2.ppf([0.0025, 0.9975], 3 * M)
+    assert lo_b < z2 < hi_b, (z2, lo_b, hi_b)
 
 
 def test_latency_costs_nothing():
