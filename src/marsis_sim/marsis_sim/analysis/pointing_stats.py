@@ -1,0 +1,148 @@
+"""The statistical interpretations of ECSS-E-ST-60-10C that turn an error index into a number.
+
+A pointing requirement reads "RPE over 1 s below 2 arcsec, 99.7 % temporal, 95 % confidence":
+the index's magnitude must stay below the bound with probability ``p`` in a stated sense, and
+the claim must hold at confidence ``C`` given the finite samples it was measured from.
+
+* **temporal**: for one run (one instance), the fraction of its time;
+* **ensemble**: over the instances (a campaign's cases), the fraction of cases, at the worst
+  time (the level is the largest over the times);
+* **mixed**: over all times of all instances together.
+
+The level reported is a distribution-free upper confidence bound of the ``p``-quantile: the
+order statistic ``x_(r)`` with the smallest ``r`` such that the binomial probability of at
+most ``r - 1`` of ``n`` independent samples below the true quantile is at least ``C``
+(``P(q_p <= x_(r)) >= C``). Samples along one run are correlated, so ``n`` is then their
+effective number (:func:`effective_samples`: the run's length over its integrated
+autocorrelation time) and ``r`` maps to the same fraction of the whole sample. When even the
+largest sample cannot be a bound at ``C`` (too few independent samples: ``p^n > 1 - C``), the
+level is not evaluable (``None``), and a requirement on it fails. ``confidence=None`` gives
+the plain empirical quantile (a deterministic signal's fraction of time).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+INTERPRETATIONS = ("temporal", "ensemble", "mixed")
+
+
+@dataclass(frozen=True)
+class Statistic:
+    """An index's level at probability ``probability`` (and ``confidence``), or None."""
+    level: float | None
+    probability: float
+    confidence: float | None
+    interpretation: str
+    samples: int                  # the values it was read from
+    independent: float            # their effective number
+    detail: str = ""
+
+    @property
+    def evaluable(self) -> bool:
+        return self.level is not None
+
+
+def check_probability(p: float, name: str = "probability") -> float:
+    """``p`` in (0, 1), or one line naming it."""
+    if not isinstance(p, (int, float)) or isinstance(p, bool) or not 0.0 < float(p) < 1.0:
+        raise ValueError(f"{name} = {p!r}: allowed a fraction in (0, 1), e.g. 0.997")
+    return float(p)
+
+
+def effective_samples(x: np.ndarray) -> float:
+    """The number of independent samples ``x`` (one run's values, in time order) is worth:
+    ``n / tau`` with ``tau = 1 + 2 sum(rho_k)`` its integrated autocorrelation time, summed by
+    Geyer's initial positive sequence (pairs of lags while their sum is positive). Between 1
+    and ``n``."""
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    if n < 3:
+        return float(n)
+    d = x - x.mean()
+    var = float(d @ d) / n
+    if var <= 0.0:
+        return float(n)              # a constant: every sample says the same, and exactly
+    f = np.fft.rfft(d, 2 * n)
+    rho = np.fft.irfft(f * np.conj(f))[:n] / (var * n)
+    tau = -1.0
+    for k in range(0, n - 1, 2):
+        pair = rho[k] + rho[k + 1]
+        if pair <= 0.0:
+            break
+        tau += 2.0 * pair
+    return float(min(n, max(1.0, n / max(tau, 1e-12))))
+
+
+def samples_needed(probability: float, confidence: float) -> int:
+    """The fewest independent samples whose largest can bound the ``probability``-quantile at
+    ``confidence``: ``p^n <= 1 - C`` (997 for 99.7 % at 95 %)."""
+    return int(math.ceil(math.log(1.0 - confidence) / math.log(probability) - 1e-12))
+
+
+def quantile_bound(x: np.ndarray, probability: float, confidence: float | None,
+                   independent: float | None = None) -> tuple[float | None, str]:
+    """The upper ``confidence`` bound of the ``probability``-quantile of ``x`` (module text),
+    ``x``'s values worth ``independent`` samples (default: all of them); (None, why) when the
+    samples cannot support it."""
+    p = check_probability(probability)
+    x = np.sort(np.asarray(x, dtype=float).ravel())
+    n = x.size
+    if n == 0:
+        return None, "no samples"
+    if not np.all(np.isfinite(x)):
+        return None, "non-finite samples"
+    if confidence is None:
+        return float(np.quantile(x, p, method="inverted_cdf")), ""
+    c = check_probability(confidence, "confidence")
+    from scipy.stats import binom
+    ne = int(math.floor(independent if independent is not None else n))
+    ne = max(1, min(ne, n))
+    r = int(binom.ppf(c, ne, p)) + 1                   # smallest r: P(Bin(ne, p) <= r - 1) >= C
+    if r > ne or binom.cdf(r - 1, ne, p) < c:
+        need = samples_needed(p, c)
+        return None, (f"{ne} independent samples cannot bound the {100 * p:g} % level at {100 * c:g} % "
+                      f"confidence (at least {need} needed)")
+    i = min(n, int(math.ceil(r / ne * n))) - 1
+    return float(x[i]), f"order statistic {r} of {ne} independent"
+
+
+def temporal(x: np.ndarray, probability: float, confidence: float | None = 0.95) -> Statistic:
+    """One run's values (time order; an index's magnitude, :func:`.pointing.magnitude`, as
+    for every interpretation here): the level they stay below for ``probability`` of its
+    time, at ``confidence``."""
+    x = np.asarray(x, dtype=float).ravel()
+    ne = effective_samples(x)
+    level, why = quantile_bound(x, probability, confidence, ne)
+    return Statistic(level, probability, confidence, "temporal", x.size, ne, why)
+
+
+def ensemble(x: np.ndarray, probability: float, confidence: float | None = 0.95) -> Statistic:
+    """Values ``(cases, times)``, every case sampled at the same times: at each time the level
+    ``probability`` of the cases stay below (the cases independent), the worst over time."""
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 2:
+        raise ValueError("ensemble: values (cases, times)")
+    levels = []
+    for j in range(x.shape[1]):
+        level, why = quantile_bound(x[:, j], probability, confidence)
+        if level is None:
+            return Statistic(None, probability, confidence, "ensemble", x.size, float(x.shape[0]), why)
+        levels.append(level)
+    if not levels:
+        return Statistic(None, probability, confidence, "ensemble", 0, 0.0, "no samples")
+    j = int(np.argmax(levels))
+    return Statistic(levels[j], probability, confidence, "ensemble", x.size, float(x.shape[0]),
+                     f"worst at sample {j}")
+
+
+def mixed(runs: list[np.ndarray], probability: float, confidence: float | None = 0.95) -> Statistic:
+    """Every run's values together (runs may differ in length): the level ``probability`` of all
+    times of all runs stay below; independent samples the sum of each run's."""
+    runs = [np.asarray(r, dtype=float).ravel() for r in runs]
+    allx = np.concatenate(runs) if runs else np.zeros(0)
+    ne = float(sum(effective_samples(r) for r in runs))
+    level, why = quantile_bound(allx, probability, confidence, ne)
+    return Statistic(level, probability, confidence, "mixed", allx.size, ne, why)
