@@ -163,3 +163,76 @@ def test_bad_input_is_one_clear_line():
         rpe(T, sine(), -1)
     with pytest.raises(ValueError, match="boresight"):
         line_of_sight_rad(np.zeros((1, 3)), [0, 0, 0])
+
+
+def test_a_runs_indices_from_its_euler_angles():
+    """The run-level indices (analysis.pointing_run): the quaternion rebuilt from the published
+    Z-X-Y angles is the frames module's; a run of a pitch sine on a 0.1 s grid gives the
+    closed-form APE and RPE in arcsec; a run shorter than a window is not evaluable; AKE without
+    an estimate is not evaluable, and with one is the estimate's error."""
+    from marsis_sim.analysis.metrics import ARCSEC_RAD
+    from marsis_sim.analysis.pointing_run import PointingSpec, _q_zxy, evaluate_indices
+    from marsis_sim.physics.frames import from_euler_zxy
+    eul = np.array([[1e-3, -2e-3, 5e-4], [0.3, 0.2, -0.1]])
+    for row, q in zip(eul, _q_zxy(eul)):
+        np.testing.assert_allclose(q, from_euler_zxy(*row), atol=1e-15)
+    t = np.arange(0, 2000.0 + 0.05, 0.1)
+    e = np.zeros((t.size, 3))
+    e[:, 1] = 5e-5 * np.sin(2 * np.pi * 0.05 * t)                # pitch: the second Euler angle
+    specs = (PointingSpec("APE", "pitch", 0.9, 0.95), PointingSpec("RPE", "pitch", 0.9, 0.95, window_s=1.0),
+             PointingSpec("APE", "los", 0.9, 0.95), PointingSpec("AKE", "los"),
+             PointingSpec("PDE", "pitch", 0.9, 0.95, window_s=100.0, separation_s=1990.0))
+    out = evaluate_indices(t, e, specs, np.array([0.0, 1.0, 0.0]))
+    ape = out["APE_pitch"]["level_arcsec"] * ARCSEC_RAD
+    assert 5e-5 * math.sin(0.9 * math.pi / 2) <= ape < 5e-5 * 1.01          # the 95 % bound: a little above
+    assert out["APE_los"]["level_arcsec"] == pytest.approx(out["APE_pitch"]["level_arcsec"], rel=1e-9)
+    n = 11
+    D = math.sin(n * 2 * np.pi * 0.05 * 0.1 / 2) / (n * math.sin(2 * np.pi * 0.05 * 0.1 / 2))
+    assert out["RPE_1s_pitch"]["level_arcsec"] * ARCSEC_RAD <= 5e-5 * (1 - D) * (1 + 1e-9)
+    assert out["RPE_1s_pitch"]["level_arcsec"] * ARCSEC_RAD >= 5e-5 * (1 - D) * math.sin(0.9 * math.pi / 2)
+    assert out["AKE_los"]["level_arcsec"] is None and "no on-board estimate" in out["AKE_los"]["detail"]
+    assert out["PDE_100s_1990s_pitch"]["level_arcsec"] is None                 # windows beyond the run
+    est = e.copy()
+    est[:, 0] += 1e-5 + np.random.default_rng(2).normal(0.0, 1e-7, t.size)    # off by 1e-5 rad in roll
+    k = evaluate_indices(t, e, (PointingSpec("AKE", "roll", 0.5, 0.95),), np.array([0.0, 1.0, 0.0]), est)
+    # (the roll of the estimate against the truth, whose pitch is not zero: still 1e-5 to 0.1 %)
+    assert k["AKE_roll"]["level_arcsec"] * ARCSEC_RAD == pytest.approx(1e-5, rel=1e-3)
+
+
+def test_pointing_requirements_read_and_judge(tmp_path):
+    from marsis_sim.analysis.metrics import ARCSEC_RAD as ARCSEC
+    from marsis_sim.analysis.run_metrics import RunSeries, analyze
+    from marsis_sim.params import ParameterError
+    from marsis_sim.sil.requirements import evaluate, load_requirements, thresholds
+    req = load_requirements("science_pointing.yaml")
+    assert [s.key for s in req["pointing"]] == ["APE_los", "RPE_1s_los", "PDE_10s_60s_los"]
+    t = np.arange(0, 300.0 + 0.05, 0.1)
+    e = np.zeros((t.size, 3))
+    e[:, 0] = 1e-4 * np.sin(2 * np.pi * 1.0 * t + 0.3)          # roll: across the +Y boresight, 1 Hz
+    z = np.zeros((t.size, 3))
+    s = RunSeries(t, e, ("roll", "pitch", "yaw"), z, z, z.astype(bool), z.astype(bool),
+                  run={"planned_duration_s": 300.0, "end": "completed"})
+    m = analyze(s, thresholds(req))
+    v = {x.requirement: x for x in evaluate(req, m, 10.0)}
+    ape = v["APE, line of sight, 99.7 % temporal, 95 % confidence"]
+    assert ape.passed and 20.0 < ape.measured < 20.7, ape                # 1e-4 rad = 20.6 arcsec
+    rpe_v = v["RPE over 1 s, line of sight, 99.7 % temporal, 95 % confidence"]
+    D = math.sin(11 * 2 * np.pi * 0.1 / 2) / (11 * math.sin(2 * np.pi * 0.1 / 2))   # an 11-sample window
+    assert not rpe_v.passed and 0.9 < rpe_v.measured / (1e-4 * (1 - D) / ARCSEC) <= 1.0 + 1e-9, rpe_v
+    # a slow sine (0.01 Hz: three periods) is worth too few independent samples for 99.7 %
+    e[:, 0] = 1e-4 * np.sin(2 * np.pi * 0.01 * t)
+    m = analyze(s, thresholds(req))
+    slow = {x.requirement: x for x in evaluate(req, m, 10.0)}["APE, line of sight, 99.7 % temporal, 95 % confidence"]
+    assert not slow.passed and slow.measured is None and "at least 998 needed" in slow.detail
+    assert "m.pointing" not in m and "RPE_1s_los" in m["pointing"]["indices"]
+    for bad, msg in (({"index": "XPE", "axis": "los", "max_arcsec": 1}, "index = 'XPE': allowed APE"),
+                     ({"index": "RPE", "axis": "los", "max_arcsec": 1}, "window_s: required for RPE"),
+                     ({"index": "APE", "axis": "boresight", "max_arcsec": 1}, "axis = 'boresight'"),
+                     ({"index": "APE", "axis": "los", "probability": 1.5, "max_arcsec": 1}, "probability = 1.5"),
+                     ({"index": "APE", "axis": "los"}, "max_arcsec: required"),
+                     ({"index": "APE", "axis": "los", "windw_s": 1, "max_arcsec": 1}, "did you mean")):
+        f = tmp_path / "r.yaml"
+        import yaml
+        f.write_text(yaml.safe_dump({"requirements": {"pointing": [bad]}}))
+        with pytest.raises(ParameterError, match=msg):
+            load_requirements(f)

@@ -50,6 +50,17 @@ def metrics_text(bag: str, m: dict) -> str:
         lines.append(f"  real time: command latency median {_f(lat and lat['median'] * 1e3)} ms, "
                      f"p99 {_f(lat and lat['p99'] * 1e3)} ms, max {_f(lat and lat['max'] * 1e3)} ms; "
                      f"missing commands {rt['missing_commands']}, late {_f(rt.get('late_commands'), '{}')}")
+    pt = m.get("pointing") or {}
+    if pt.get("indices"):
+        b = ", ".join(f"{x:g}" for x in pt["boresight_body"])
+        lines.append(f"  pointing (ECSS-E-ST-60-10C; line of sight of the boresight [{b}] in body axes):")
+        for ix in pt["indices"].values():
+            lvl = ix["level_arcsec"]
+            own = ix.get("sample_level_arcsec")
+            lines.append(f"    {ix['name']:<64} {_f(lvl, '{:10.3f}')} arcsec" + (
+                f"  (n/e: {ix['detail']})" if lvl is None and own is None else
+                f"  (the run's own level {own:.3f} arcsec, not claimable: {ix['detail']})" if lvl is None
+                else f"  ({ix['independent_samples']:g} independent samples)"))
     reasons: dict[str, list[str]] = {}
     for path, why in m["not_evaluable"].items():
         reasons.setdefault(why, []).append(path)

@@ -18,6 +18,9 @@ analysis. :func:`analyze` returns a plain dict (the JSON layout of ``marsis anal
      "realtime": {"command_latency_s": {"median", "p99", "max"}, "missing_commands",
                   "late_commands"} | None,
      "events": [{"step", "t_s", "severity", "source", "code", "text"}],
+     "pointing": {"boresight_body", "indices": {"RPE_1s_pitch": {"name", "index", "axis",
+                  "level_arcsec", "sample_level_arcsec", "probability", "confidence", "window_s", "separation_s",
+                  "samples", "independent_samples", "detail"}, ...}},
      "not_evaluable": {"axes.pitch.settling_band_s": "the run ended at 20.1 s, before ...", ...},
      "thresholds": {...}}
 
@@ -63,6 +66,7 @@ class Thresholds:
     settle_hold_s: float = 10.0          # a settling time holds once the signal stayed settled this long
     min_fit_window_s: float = 20.0       # the fit needs at least this much of the run
     min_fit_r2: float = 0.5              # a fit explaining less of the signal is noise: no oscillation
+    pointing: tuple = ()                 # ECSS indices beyond pointing.yaml's (a requirement's)
 
 
 @dataclass
@@ -84,6 +88,7 @@ class RunSeries:
     missing_commands: int | None = None
     late_commands: int | None = None               # the plant's count (its run-complete line)
     events: list = field(default_factory=list)     # the run's Event messages, as dicts
+    euler_est_rad: np.ndarray | None = None        # n x 3: the flight software's estimate, if recorded
     run: dict = field(default_factory=dict)        # the run's record (bag.run_record), {} if none
 
 
@@ -329,4 +334,14 @@ def analyze(s: RunSeries, th: Thresholds = Thresholds()) -> dict:
             "disturbance": {"start_s": cov.start, "end_s": d1, "peak_nm": cov.peak_nm,
                             "planned_end_s": cov.planned_end, "recorded_end_s": cov.recorded_end},
             "axes": axes, "wheels": wheels, "booms": booms, "realtime": rt, "events": s.events,
-            "not_evaluable": cov.missing, "thresholds": asdict(th)}
+            "pointing": pointing_metrics(s, th), "not_evaluable": cov.missing, "thresholds": asdict(th)}
+
+
+def pointing_metrics(s: RunSeries, th: Thresholds) -> dict:
+    """The ECSS indices of ``ros_ws/config/pointing.yaml`` and of ``th.pointing``
+    (:mod:`.pointing_run`): ``{"boresight_body", "indices": {key: {...}}}``."""
+    from .pointing_run import default_pointing, evaluate_indices
+    boresight, specs = default_pointing()
+    specs = tuple(dict.fromkeys(specs + tuple(th.pointing)))
+    return {"boresight_body": boresight.tolist(),
+            "indices": evaluate_indices(s.t_s, s.euler_rad, specs, boresight, s.euler_est_rad)}

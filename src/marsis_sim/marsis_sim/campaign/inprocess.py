@@ -175,6 +175,8 @@ def metric_columns(m: dict) -> dict:
             elif isinstance(v, (int, float)) or v is None:
                 out[path] = float("nan") if v is None else float(v)
     walk({k: v for k, v in m.items() if k in ("duration_s", "steps", "axes", "wheels", "booms", "realtime")}, "m")
+    for key, ix in m.get("pointing", {}).get("indices", {}).items():
+        out[f"m.pointing.{key}.level_arcsec"] = float("nan") if ix["level_arcsec"] is None else ix["level_arcsec"]
     for name, w in m["wheels"].items():
         ev = w["saturation_events"]
         out[f"m.wheels.{name}.saturated_s"] = float("nan") if ev is None else float(sum(e["duration_s"] for e in ev))

@@ -16,7 +16,7 @@ from ..params import ParameterError, check_number, config_dir, load_yaml
 
 KEYS = ("max_pointing_error_deg", "settling", "min_oscillation_damping", "min_wheel_momentum_margin",
         "no_torque_saturation",
-        "no_momentum_saturation", "max_boom_tip_deflection_m", "realtime")
+        "no_momentum_saturation", "max_boom_tip_deflection_m", "realtime", "pointing")
 AXES = ("roll", "pitch", "yaw")
 DEFAULT = "paper_closed_loop.yaml"
 #: the two settling definitions, by the key that gives the size: the metric each is judged by
@@ -110,18 +110,36 @@ def load_requirements(path: str | Path | None = None) -> dict:
         _check_keys(path, r["realtime"], ("max_command_latency_s", "max_missed_steps"), ("requirements", "realtime"))
         for k in r["realtime"]:
             _number(path, r["realtime"], k, "realtime.", 0.0, 1e9)
+    if "pointing" in r:
+        r = dict(r, pointing=pointing_specs(path, r["pointing"]))
     return r
+
+
+def pointing_specs(path, items) -> tuple:
+    """A requirements file's ``pointing:`` list as :class:`~marsis_sim.analysis.pointing_run.PointingSpec`
+    (each with its bound, ``max_arcsec``), one line naming the key when one is wrong."""
+    from ..analysis.pointing_run import spec_from_dict
+    if not isinstance(items, list) or not items:
+        raise ParameterError(f"{path}: requirements.pointing = {items!r}: a list of indices, e.g. "
+                             f"[{{index: RPE, axis: pitch, window_s: 1.0, probability: 0.997, confidence: 0.95, "
+                             f"max_arcsec: 2.0}}]")
+    specs = tuple(spec_from_dict(d, path, f"requirements.pointing[{i}]") for i, d in enumerate(items))
+    for i, sp in enumerate(specs):
+        if sp.max_arcsec is None:
+            raise ParameterError(f"{path}: requirements.pointing[{i}].max_arcsec: required (the bound)")
+    return specs
 
 
 def thresholds(req: dict):
     """The analysis thresholds these requirements are judged with (their settling size)."""
     from ..analysis.run_metrics import Thresholds
     s = req.get("settling")
+    pointing = tuple(req.get("pointing", ()))
     if not s:
-        return Thresholds()
+        return Thresholds(pointing=pointing)
     if "band_deg" in s:
-        return Thresholds(band_arcsec=3600.0 * s["band_deg"])
-    return Thresholds(p2p_deg=s["peak_to_peak_deg"])
+        return Thresholds(band_arcsec=3600.0 * s["band_deg"], pointing=pointing)
+    return Thresholds(p2p_deg=s["peak_to_peak_deg"], pointing=pointing)
 
 
 def settling_name(s: dict) -> str:
@@ -220,6 +238,16 @@ def evaluate(req: dict, m: dict, wheel_capacity_nms: float) -> list[Verdict]:
         if "max_missed_steps" in rt:
             v = m["realtime"]["missing_commands"]
             out.append(Verdict("missed steps", v, rt["max_missed_steps"], "", v <= rt["max_missed_steps"]))
+    for sp in req.get("pointing", ()):
+        ix = m.get("pointing", {}).get("indices", {}).get(sp.key)
+        if ix is None:
+            raise ValueError("the metrics were computed without this pointing index (see thresholds())")
+        path = f"pointing.indices.{sp.key}.level_arcsec"
+        if ix["level_arcsec"] is None:
+            m.setdefault("not_evaluable", {})[path] = ix["detail"]
+        out.append(_judge(m, sp.name(), path, ix["level_arcsec"], sp.max_arcsec, "arcsec",
+                          lambda v, lim=sp.max_arcsec: v <= lim,
+                          f"{ix['independent_samples']:g} independent of {ix['samples']} samples"))
     out.append(completed_verdict(m))
     bad = [e for e in m.get("events", []) if e["code"] == "invalid_command"]
     out.append(Verdict("commands valid (none rejected by the plant)", len(bad), 0, "", not bad,
