@@ -40,8 +40,9 @@ from ..physics.vehicle.shapes import axis_basis
 from ..visual.scene import SceneModel, SceneParams
 from .common import SAMPLE_QOS, exit_now, node_params, quat, run, vec3
 
-#: at its stop: drawing the samples still queued until none came for this long (at most DRAIN_MAX_S)
-DRAIN_QUIET_S, DRAIN_MAX_S = 0.02, 0.5
+#: at its stop: drawing the samples still on their way, until the run's last one came (the
+#: launcher says its step), else until none came for DRAIN_QUIET_S; at most DRAIN_MAX_S
+DRAIN_QUIET_S, DRAIN_MAX_S = 0.02, 3.0
 #: as tf2's broadcaster and RViz's marker display
 OUTPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
@@ -69,6 +70,8 @@ class SceneNode(Node):
         self.epoch = epoch_ns(p.get("epoch_utc"))
         self.model = SceneModel(p, deflection_scale=self.sp.deflection_scale)
         self.every = self.sp.every_steps(self.dt)
+        self.last_step = require(p, "scene.last_sample_step", -1, 1e12, kind=int, default=-1)   # -1: not known
+        self.seen_step = -1
         self.markers = SceneMarkers(self.model, self.sp)
         self.frames_tf = SceneFrames()
         self.frames = self.received = 0
@@ -87,6 +90,7 @@ class SceneNode(Node):
     # ---- inputs --------------------------------------------------------------------------
     def on_sample(self, m: StateSample) -> None:
         self.received += 1
+        self.seen_step = max(self.seen_step, m.step)
         if m.step % self.every == 0:
             self.draw(m)
 
@@ -107,7 +111,12 @@ class SceneNode(Node):
         if executor is not None:
             t0 = last = time.monotonic()
             n = self.received
-            while time.monotonic() - last < DRAIN_QUIET_S and time.monotonic() - t0 < DRAIN_MAX_S:
+
+            def waiting() -> bool:
+                if self.last_step >= 0:              # a plant that ended early: DRAIN_MAX_S at most
+                    return self.seen_step < self.last_step
+                return time.monotonic() - last < DRAIN_QUIET_S
+            while waiting() and time.monotonic() - t0 < DRAIN_MAX_S:
                 executor.spin_once(timeout_sec=0.01)
                 if self.received != n:
                     n, last = self.received, time.monotonic()

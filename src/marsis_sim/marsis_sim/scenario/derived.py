@@ -40,7 +40,12 @@ def scene_parameters(sc: Scenario) -> dict:
     p = plant_parameters(sc)
     topics = p.pop("topics", None) or {}
     p["use_sim_time"] = False
-    p["scene"] = {"inputs": {"sample": topics.get("sample", "/marsis/state_sample")}}
+    from ..visual.scene import SceneParams
+    every = SceneParams.from_dict(sc.merged.get("scene", {})).every_steps(sc.step_s)
+    # the step of a whole run's last sample (samples at steps 0, every, ...): at its stop the
+    # scene draws those still on their way until that one came (a loaded machine is late)
+    p["scene"] = {"inputs": {"sample": topics.get("sample", "/marsis/state_sample")},
+                  "last_sample_step": int(round(sc.duration_s / sc.step_s)) // every * every}
     return p
 
 
