@@ -334,7 +334,8 @@ def analyze(s: RunSeries, th: Thresholds = Thresholds()) -> dict:
             "disturbance": {"start_s": cov.start, "end_s": d1, "peak_nm": cov.peak_nm,
                             "planned_end_s": cov.planned_end, "recorded_end_s": cov.recorded_end},
             "axes": axes, "wheels": wheels, "booms": booms, "realtime": rt, "events": s.events,
-            "pointing": pointing_metrics(s, th), "not_evaluable": cov.missing, "thresholds": asdict(th)}
+            "pointing": pointing_metrics(s, th), "not_evaluable": cov.missing,
+            "thresholds": {**asdict(th), "pointing": [asdict(x) for x in th.pointing]}}   # (as JSON gives it back)
 
 
 def pointing_metrics(s: RunSeries, th: Thresholds) -> dict:
