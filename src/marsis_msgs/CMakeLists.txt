@@ -18,6 +18,9 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/RecorderStatus.msg"
   "msg/Event.msg"
   "msg/StateSample.msg"
+  "msg/StarTrackerMeasurement.msg"
+  "msg/SensorFrame.msg"
+  "msg/AttitudeEstimate.msg"
   DEPENDENCIES std_msgs geometry_msgs builtin_interfaces
 )
 

@@ -78,10 +78,15 @@ class _Sample:
 
 
 class GyroStellarMEKF:
-    def __init__(self, p: EstimatorParams, t0_s: float, q0_mci_to_body, b0_rad_s=(0.0, 0.0, 0.0)):
+    def __init__(self, p: EstimatorParams, t0_s: float, q0_mci_to_body, b0_rad_s=(0.0, 0.0, 0.0),
+                 attitude_covariance0=None):
+        """``attitude_covariance0``: the initial attitude's covariance (3 x 3, body axes, rad^2),
+        when it is known better than ``initial_sigma_rad`` says (a star tracker's solution)."""
         self.p = p
         self.Ginv = np.linalg.inv(np.asarray(p.gyro_axes_body, dtype=float))
         P0 = np.diag([p.initial_sigma_rad ** 2] * 3 + [p.initial_bias_sigma_rad_s ** 2] * 3)
+        if attitude_covariance0 is not None:
+            P0[:3, :3] = np.asarray(attitude_covariance0, dtype=float)
         self.hist: deque[_Sample] = deque(maxlen=max(2, int(round(p.history_s / p.gyro_period_s)) + 2))
         q0 = np.asarray(q0_mci_to_body, dtype=float)
         self.hist.append(_Sample(float(t0_s), q0 / np.linalg.norm(q0), np.array(b0_rad_s, dtype=float), P0, None))
