@@ -9,8 +9,18 @@
 #      tracker blinding for three-axes-stabilized interplanetary spacecraft", 2007 (NTRS 20080012644):
 #      "a redundant set of ring laser gyroscopes".
 #  [A] our assumption, stated with the figure: a navigation-grade ring laser gyro of the class flown.
+#  [F] NASA/GSFC Mars Fact Sheet (nssdc.gsfc.nasa.gov/planetary/factsheet/marsfact.html).
 sensors:
   ros__parameters:
+    environment:                                  # what the sensors see besides the spacecraft
+      sun_solar_longitude_deg: 0.0                # [A] the Sun's areocentric longitude Ls at the epoch, not
+                                                  # computed from an ephemeris: the Sun along MCI +X
+      mars_obliquity_deg: 25.19                   # [F] the tilt of Mars's equator (MCI X-Y) to its orbit
+    topics:
+      attitude: /marsis/attitude                  # the truth the sensors measure
+      orbit: /marsis/orbit
+      gyro: /marsis/sensors/gyro                  # sensor_msgs/Imu, one per gyro sample
+      frame: /marsis/sensors/frame                # marsis_msgs/SensorFrame, one per step
     gyros:
       axes_body: [1.0, 0.0, 0.0,  0.0, 1.0, 0.0,  0.0, 0.0, 1.0]   # [A] one along each body axis ([B]: a set of three)
       sample_rate_hz: 10.0                        # [A] the control loop's rate

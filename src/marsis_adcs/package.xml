@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>marsis_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
   <export>
     <build_type>ament_python</build_type>
   </export>

@@ -1,8 +1,11 @@
 """ADCS node: the flight software's attitude loop, one command per plant step.
 
-Inputs (same step index k): attitude (``AttitudeState``), wheel tachometers (``WheelState``)
-and the navigation solution (``OrbitState``, for the LVLH rate and its derivative). Output:
-``WheelTorqueCommand`` for step k and ``AdcsStatus``. An input that is not finite or not
+Inputs (same step index k): its attitude, wheel tachometers (``WheelState``) and the
+navigation solution (``OrbitState``: the LVLH frame, its rate and their derivative). Its
+attitude is, by ``navigation.sensors``, ``ideal``: the plant's true ``AttitudeState`` (the
+paper's perfect sensors), or ``flown``: its own estimate (:mod:`.navigation`) from the gyros'
+``sensor_msgs/Imu`` samples and the star trackers of the step's ``SensorFrame``, published as
+``AttitudeEstimate``. Output: ``WheelTorqueCommand`` for step k and ``AdcsStatus``. An input that is not finite or not
 consistent puts the software in FAULT for that step: zero torque is commanded, the reason is
 published in ``AdcsStatus.detail`` and logged; the loop is never left without an answer.
 It shares no code with the simulator: only marsis_msgs and the parameter files.
@@ -17,14 +20,17 @@ import sys
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import Vector3
-from marsis_msgs.msg import AdcsStatus, AttitudeState, OrbitState, WheelState, WheelTorqueCommand
+from geometry_msgs.msg import Quaternion, Vector3
+from sensor_msgs.msg import Imu
+from marsis_msgs.msg import (AdcsStatus, AttitudeEstimate, AttitudeState, OrbitState, SensorFrame, WheelState,
+                             WheelTorqueCommand)
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .allocation import WheelConfig, allocate
 from .config import ConfigError, from_ros_parameters, number
 from .control_law import NadirHoldLaw
+from .navigation import AttitudeDetermination, NavigationParams
 
 # reliable, keep-last 1000, transient-local: the states of a step published before this node
 # was matched to their writer still reach it (docs/reference/controller-interface.md, "Starting")
@@ -40,6 +46,14 @@ def _vec(a) -> Vector3:
     return Vector3(x=float(a[0]), y=float(a[1]), z=float(a[2]))
 
 
+def _quat(q) -> Quaternion:
+    return Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
+
+
+class _NotYet(Exception):
+    """No attitude to control yet (flown sensors before the first star tracker solution)."""
+
+
 class AdcsNode(Node):
     def __init__(self):
         super().__init__("adcs", automatically_declare_parameters_from_overrides=True)
@@ -52,10 +66,22 @@ class AdcsNode(Node):
         topics = p.get("topics", {})
         t = lambda k, d: str(topics.get(k, d))  # noqa: E731
         self.inbox: dict[int, dict] = {}
-        for key, typ, default in (("attitude", AttitudeState, "/marsis/attitude"),
-                                  ("wheels", WheelState, "/marsis/wheels"),
-                                  ("orbit", OrbitState, "/marsis/orbit")):
-            self.create_subscription(typ, t(key, default), lambda m, k=key: self.on_input(k, m), QOS)
+        mode = (p.get("navigation") or {}).get("sensors", "ideal")
+        if mode not in ("ideal", "flown"):
+            raise ConfigError(f"parameter 'navigation.sensors' = {mode!r}: allowed ideal, flown")
+        self.nav = AttitudeDetermination(NavigationParams.from_dict(p)) if mode == "flown" else None
+        self.gyro: dict[int, np.ndarray] = {}               # stamp [ns] -> mean rate of a gyro sample
+        self.t0_ns: int | None = None                       # the first step's stamp: the software's clock
+        inputs = [("wheels", WheelState, "/marsis/wheels"), ("orbit", OrbitState, "/marsis/orbit")]
+        inputs.append(("frame", SensorFrame, "/marsis/sensors/frame") if self.nav else
+                      ("attitude", AttitudeState, "/marsis/attitude"))
+        self.needed = len(inputs)
+        for key, typ, default in inputs:
+            self.create_subscription(typ, t(key if key != "frame" else "sensor_frame", default),
+                                     lambda m, k=key: self.on_input(k, m), QOS)
+        if self.nav:
+            self.create_subscription(Imu, t("gyro", "/marsis/sensors/gyro"), self.on_gyro, QOS)
+            self.pub_est = self.create_publisher(AttitudeEstimate, t("estimate", "/marsis/adcs/estimate"), QOS)
         # the start contract: the command publisher last, once every input is subscribed (the
         # plant starts when it sees it; a state sent before a subscription exists is lost)
         self.pub_status = self.create_publisher(AdcsStatus, t("status", "/marsis/adcs/status"), QOS)
@@ -65,27 +91,82 @@ class AdcsNode(Node):
     def on_input(self, key: str, msg) -> None:
         box = self.inbox.setdefault(msg.step, {})
         box[key] = msg
-        if len(box) == 3:
-            del self.inbox[msg.step]
-            for old in [s for s in self.inbox if s < msg.step]:   # never answered: drop
-                del self.inbox[old]
-            self.control(msg.step, box)
+        self._answer(msg.step)
+
+    def on_gyro(self, msg: Imu) -> None:
+        self.gyro[msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec] = _v(msg.angular_velocity)
+        for step in sorted(self.inbox):
+            self._answer(step)
+
+    def _samples(self, frame: SensorFrame) -> list | None:
+        """The gyro samples of a frame's period ``(t_end_s, rate)``, None until all have come."""
+        end = frame.header.stamp.sec * 1_000_000_000 + frame.header.stamp.nanosec
+        start = end - int(round(self.dt * 1e9))
+        mine = sorted(ns for ns in self.gyro if start < ns <= end)
+        if len(mine) < frame.gyro_samples:
+            return None
+        if self.t0_ns is None:
+            self.t0_ns = end - int(round(frame.step * self.dt * 1e9))     # the clock of step 0
+        out = [((ns - self.t0_ns) * 1e-9, self.gyro.pop(ns)) for ns in mine]
+        for old in [ns for ns in self.gyro if ns <= start]:           # never claimed: drop
+            del self.gyro[old]
+        return out
+
+    def _answer(self, step: int) -> None:
+        box = self.inbox.get(step)
+        if box is None or len(box) < self.needed:
+            return
+        if self.nav is not None:
+            samples = self._samples(box["frame"])
+            if samples is None:
+                return
+            box["gyro"] = samples
+        del self.inbox[step]
+        for old in [s for s in self.inbox if s < step]:   # never answered: drop
+            del self.inbox[old]
+        self.control(step, box)
+
+    def _estimate(self, step: int, box: dict):
+        """``(q_lvlh_to_body, omega_body_mci)`` the law works on: the truth's (ideal) or this
+        software's estimate (flown; None before its first star tracker solution)."""
+        orb = box["orbit"]
+        if self.nav is None:
+            a = box["attitude"].q_lvlh_to_body
+            return np.array([a.x, a.y, a.z, a.w]), _v(box["attitude"].omega_body_mci_rad_s)
+        fr = box["frame"]
+        qo = orb.q_mci_to_lvlh
+        trk = [(m.tracker, (m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec - self.t0_ns) * 1e-9,
+                m.valid, np.array([m.q_mci_to_tracker.x, m.q_mci_to_tracker.y, m.q_mci_to_tracker.z,
+                                   m.q_mci_to_tracker.w])) for m in fr.star_trackers]
+        e = self.nav.step(box["gyro"], trk, np.array([qo.x, qo.y, qo.z, qo.w]))
+        msg = AttitudeEstimate(step=step, valid=e.valid, star_tracker_nis=e.nis)
+        msg.header.stamp, msg.header.frame_id = fr.header.stamp, "body"
+        if e.valid:
+            msg.q_mci_to_body_est = _quat(e.q_mci_to_body_est)
+            msg.q_lvlh_to_body_est = _quat(e.q_lvlh_to_body_est)
+            msg.omega_body_mci_rad_s_est = _vec(e.omega_body_mci_rad_s_est)
+            msg.gyro_bias_rad_s_est = _vec(e.gyro_bias_rad_s_est)
+            msg.covariance = [float(x) for x in e.covariance.ravel()]
+        self.pub_est.publish(msg)
+        return (e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est) if e.valid else None
 
     def control(self, step: int, box: dict) -> None:
-        att, whl, orb = box["attitude"], box["wheels"], box["orbit"]
+        whl, orb = box["wheels"], box["orbit"]
         n = self.wheels.axes_body.shape[1]
         st = AdcsStatus(step=step, mode=AdcsStatus.MODE_NADIR_HOLD)
-        st.header = att.header
+        hdr = box["frame"].header if self.nav is not None else box["attitude"].header
+        st.header = hdr
         u = np.zeros(n)
         try:
-            q = np.array([att.q_lvlh_to_body.x, att.q_lvlh_to_body.y, att.q_lvlh_to_body.z,
-                          att.q_lvlh_to_body.w])
+            known = self._estimate(step, box)
             h = np.asarray(whl.momentum_nms, dtype=float)
             if h.size != n:
                 raise ValueError(f"WheelState.momentum_nms has {h.size} wheels, the ADCS is "
                                  f"configured for {n}")
-            out = self.law.compute(q, _v(att.omega_body_mci_rad_s), orb.lvlh_rate_rad_s,
-                                   orb.lvlh_accel_rad_s2)
+            if known is None:
+                raise _NotYet("attitude not yet determined: no valid star tracker measurement yet")
+            q, w = known
+            out = self.law.compute(q, w, orb.lvlh_rate_rad_s, orb.lvlh_accel_rad_s2)
             alloc = allocate(self.wheels, out.torque_body_nm, h, self.dt)
             u = alloc.motor_torque_nm
             st.attitude_error_rad = _vec(out.attitude_error_rad)
@@ -95,13 +176,17 @@ class AdcsNode(Node):
             st.torque_allocated_body_nm = _vec(alloc.torque_body_nm)
             st.torque_limited = [bool(b) for b in alloc.torque_limited]
             st.momentum_limited = [bool(b) for b in alloc.momentum_limited]
+        except _NotYet as exc:
+            st.mode, st.detail = AdcsStatus.MODE_STANDBY, str(exc)
+            st.torque_limited = [False] * n
+            st.momentum_limited = [False] * n
         except ValueError as exc:
             st.mode, st.detail = AdcsStatus.MODE_FAULT, str(exc)
             st.torque_limited = [False] * n
             st.momentum_limited = [False] * n
             self.get_logger().error(f"step {step}: FAULT, zero torque: {exc}")
         cmd = WheelTorqueCommand(step=step, motor_torque_nm=u.tolist())
-        cmd.header = att.header
+        cmd.header = hdr
         st.motor_torque_nm = u.tolist()
         self.pub_cmd.publish(cmd)
         self.pub_status.publish(st)

@@ -134,7 +134,9 @@ def evaluate_indices(t_s: np.ndarray, euler_rad: np.ndarray, specs, boresight: n
     confidence)."""
     out = {}
     e_p = attitude_error_rad(np.array([0.0, 0.0, 0.0, 1.0]), _q_zxy(euler_rad)) if len(t_s) else np.zeros((0, 3))
-    e_k = None if euler_est_rad is None else attitude_error_rad(_q_zxy(euler_rad), _q_zxy(euler_est_rad))
+    e_k = None
+    if euler_est_rad is not None and np.isfinite(euler_est_rad).any():
+        e_k = attitude_error_rad(_q_zxy(euler_rad), _q_zxy(euler_est_rad))   # NaN rows: no estimate
     for s in specs:
         row = {"name": s.name(), "index": s.index, "axis": s.axis, "probability": s.probability,
                "confidence": s.confidence, "window_s": s.window_s, "separation_s": s.separation_s,
@@ -147,7 +149,10 @@ def evaluate_indices(t_s: np.ndarray, euler_rad: np.ndarray, specs, boresight: n
         if len(t_s) < 2:
             row["detail"] = "the run has fewer than two samples"
             continue
-        x = _signal(e_k if s.index == "AKE" else e_p, s.axis, boresight)
+        src = e_p
+        if s.index == "AKE":                      # the steps with an estimate (it starts after the first
+            src = e_k[np.all(np.isfinite(e_k), axis=1)]      # star tracker solution)
+        x = _signal(src, s.axis, boresight)
         if s.index == "MPE":
             x = mpe(t_s, x, s.window_s)
         elif s.index == "RPE":

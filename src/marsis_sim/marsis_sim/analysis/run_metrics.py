@@ -120,6 +120,8 @@ def series_from_bag(bag) -> RunSeries:
         if b["tip_deflection_body_m.x"].ndim == 2 and b["tip_deflection_body_m.x"].shape[1]:
             s.boom_names = tuple(b["boom_names"][0])
             s.tip_deflection_body_m = b.vector("tip_deflection_body_m")[:n]
+    if ESTIMATE_TOPIC in bag and len(bag[ESTIMATE_TOPIC]):
+        s.euler_est_rad = _estimated_euler(bag[ESTIMATE_TOPIC], att.step[:n])
     if "/marsis/disturbance" in bag and len(bag["/marsis/disturbance"]):
         d = bag["/marsis/disturbance"]
         s.disturbance_t_s, s.disturbance_nm = d.t, d.vector("torque_body_nm")
@@ -134,6 +136,27 @@ def series_from_bag(bag) -> RunSeries:
         st = loop_stats(bag.path)
         s.late_commands = st.late if st else None
     return s
+
+
+ESTIMATE_TOPIC = "/marsis/adcs/estimate"
+
+
+def _estimated_euler(est, steps: np.ndarray) -> np.ndarray:
+    """The flight software's estimated Z-X-Y angles at the attitude's ``steps`` (NaN where it
+    had no estimate yet, or none was recorded)."""
+    from ..physics.batch import euler_zxy
+    out = np.full((steps.size, 3), np.nan)
+    valid = np.asarray(est["valid"], dtype=bool)
+    q = np.column_stack([est[f"q_lvlh_to_body_est.{c}"] for c in "xyzw"])[valid]
+    if not q.size:
+        return out
+    e = euler_zxy(q)
+    row = {int(k): i for i, k in enumerate(steps)}
+    for k, v in zip(np.asarray(est.step)[valid], e):
+        i = row.get(int(k))
+        if i is not None:
+            out[i] = v
+    return out
 
 
 def loop_mode(bag_path) -> str | None:

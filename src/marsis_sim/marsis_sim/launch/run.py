@@ -23,7 +23,7 @@ from ..scenario.model import MODULES, NodeSpec, Scenario, check_run_name, defaul
 
 # the scene before the flight software, whose command publisher opens the loop: it then sees
 # the run from its first steps (it is never waited for)
-START_ORDER = ("recorder", "plant", "faults", "disturbance", "scene", "adcs")
+START_ORDER = ("recorder", "plant", "faults", "disturbance", "scene", "sensors", "adcs")
 
 
 @dataclass
@@ -88,6 +88,10 @@ def _node_parameters(sc: Scenario, nodes: dict, bag_dir: Path, required: list[st
         "adcs": {"use_sim_time": False},
         "disturbance": {"use_sim_time": False},
     }
+    if sc.sensors == "flown":     # the flight software's datasheet: the sensors node's parameters
+        node_run["sensors"] = {"use_sim_time": False}
+        node_run["adcs"].update(navigation={"sensors": "flown"},
+                                sensors={k: sc.merged["sensors"][k] for k in ("gyros", "star_trackers")})
     # one message per step beside the plant's own topics: the run ends once the bag has them all
     step_topics = ["/marsis/adcs/status"] if "adcs" in sc.nodes else []
     if sc.faults:

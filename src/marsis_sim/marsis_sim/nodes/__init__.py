@@ -12,6 +12,7 @@ NODE_CLASSES = {
     "faults": ("marsis_sim.nodes.fault_node", "FaultNode"),
     "disturbance": ("marsis_sim.nodes.disturbance_node", "DisturbanceNode"),
     "scene": ("marsis_sim.nodes.scene_node", "SceneNode"),
+    "sensors": ("marsis_sim.nodes.sensors_node", "SensorsNode"),
 }
 
 _held: list[int] = []

@@ -50,8 +50,13 @@ SCENARIO_SCHEMA = {
                    "their common libraries once (numpy, rclpy, the interfaces: a run starts sooner, on two "
                    "cores each interpreter's imports were most of the start); `exec`, each its own interpreter "
                    "(`python -m <module>`)", "`fork`"),
+    "sensors": ("what the flight software measures its attitude with: `ideal`, the plant's true attitude "
+                "and rates (the paper's perfect sensors); `flown`, the sensors of `sensors.yaml` as the "
+                "`sensors` node models them (gyros, star trackers), the software estimating its attitude on "
+                "board (its datasheet is that node's parameters)", "`ideal`"),
 }
 SCENARIO_KEYS = tuple(SCENARIO_SCHEMA)
+SENSOR_MODES = ("ideal", "flown")
 LAYOUTS = ("processes", "composed")
 NODE_STARTS = ("fork", "exec")
 NODE_KEYS = ("params", "overrides", "command")
@@ -98,6 +103,7 @@ class Scenario:
     layout: str = "processes"                  # or composed: the simulator's nodes in one process
     node_start: str = "fork"                   # or exec: each shipped node its own interpreter
     merged: dict = field(default_factory=dict)  # node -> the parameters it gets (checked)
+    sensors: str = "ideal"                     # or flown: the sensors node, on-board estimation
 
     @classmethod
     def load(cls, path: str | Path, out_dir: str | Path | None = None) -> "Scenario":
@@ -163,11 +169,20 @@ class Scenario:
         start = d.get("node_start", "fork")
         if start not in NODE_STARTS:
             raise ParameterError(f"{path}: 'node_start' = {start!r}: allowed {', '.join(NODE_STARTS)}")
+        sensors = d.get("sensors", "ideal")
+        if sensors not in SENSOR_MODES:
+            raise ParameterError(f"{path}: 'sensors' = {sensors!r}: allowed {', '.join(SENSOR_MODES)}")
+        if (sensors == "flown") != ("sensors" in nodes):
+            raise ParameterError(f"{path}: 'sensors: flown' and a 'sensors' node go together (the node models "
+                                 f"the sensors: nodes.sensors.params [timing.yaml, orbit.yaml, sensors.yaml]); "
+                                 f"here sensors is {sensors!r} and the nodes are {', '.join(nodes)}")
+        if sensors == "flown" and "adcs" not in nodes:
+            raise ParameterError(f"{path}: 'sensors: flown' needs the flight software ('adcs' node) to read them")
         return cls(require(d, "name", kind=str), duration,
                    step, mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
                    None if dom is None else int(require(d, "domain_id", *DOMAIN_IDS, kind=int)), req,
-                   faults or None, epoch, layout, start, merged)
+                   faults or None, epoch, layout, start, merged, sensors)
 
     def epoch_ns(self) -> int:
         """The mission epoch the plant stamps its steps from [ns since 1970]."""

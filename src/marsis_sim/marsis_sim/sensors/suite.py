@@ -27,6 +27,16 @@ class Readings:
     sun: list = field(default_factory=list)           # (name, t_s, SunMeasurement)
 
 
+def sun_direction_mci(params: Mapping) -> np.ndarray:
+    """The unit vector to the Sun in MCI from ``environment.sun_solar_longitude_deg`` (Ls) and
+    ``environment.mars_obliquity_deg``: the Sun moves in Mars's orbital plane, tilted by the
+    obliquity about MCI X (the vernal equinox, Ls = 0)."""
+    from ..params import require
+    ls = math.radians(require(params, "environment.sun_solar_longitude_deg", -360.0, 360.0))
+    eps = math.radians(require(params, "environment.mars_obliquity_deg", 0.0, 90.0))
+    return np.array([math.cos(ls), math.sin(ls) * math.cos(eps), math.sin(ls) * math.sin(eps)])
+
+
 def _whole(period_s: float, dt: float, what: str) -> int:
     n = period_s / dt
     if abs(n - round(n)) > 1e-9 or round(n) < 1:

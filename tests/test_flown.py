@@ -1,0 +1,125 @@
+"""The flown sensors through ROS (``sensors: flown``): the sensors node's gyro samples
+(sensor_msgs/Imu) and star tracker measurements (each stamped when taken, delivered its
+latency later), the flight software's on-board estimate (AttitudeEstimate) and its control on
+it; the node's readings are the sensor library's fed the recorded truth, and the software's
+estimates those of its navigation library fed the recorded readings, to the bit."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import CONFIG, ROOT
+
+pytestmark = pytest.mark.integration
+DT, SECONDS = 0.1, 20.0
+
+
+@pytest.fixture(scope="module")
+def flown(tmp_path_factory):
+    from marsis_sim.bag.dataset import open_bag
+    from marsis_sim.launch import Scenario, run_scenario
+    tmp = tmp_path_factory.mktemp("flown")
+    d = yaml.safe_load((ROOT / "ros_ws/scenarios/flown_closed_loop_flex_2pct.yaml").read_text())
+    d.update(duration_s=SECONDS, params_dir=str(CONFIG))
+    res = run_scenario(Scenario.from_dict(d, tmp / "flown.yaml", tmp / "bags"), quiet=True)
+    assert res.code == 0, res.message
+    return open_bag(res.bag_dir)
+
+
+def _ns(t) -> np.ndarray:
+    return np.asarray(t.stamp_ns, dtype=np.int64)
+
+
+def test_the_sensor_topics_carry_what_the_flight_software_gets(flown):
+    n = int(round(SECONDS / DT))
+    gyro, frame = flown["/marsis/sensors/gyro"], flown["/marsis/sensors/frame"]
+    att = flown["/marsis/attitude"]
+    assert len(gyro) == n and len(frame) == n + 1
+    assert np.all(gyro["orientation_covariance"][:, 0] == -1.0)          # sensor_msgs/Imu: no orientation
+    np.testing.assert_array_equal(_ns(gyro), _ns(att)[1:])                # each sample stamped at its end
+    assert frame["gyro_samples"].tolist() == [0] + [1] * n
+    # star trackers: 2 Hz, each measurement stamped when taken (a multiple of 0.5 s) and in the
+    # frame of the first step that ends 0.25 s or more after it (0.3 s later here)
+    from marsis_sim.bag.reader import decoded
+    frames = decoded(flown.path, topics=["/marsis/sensors/frame"])["/marsis/sensors/frame"]
+    ep = _ns(att)[0]
+    tags = [(f.step, m.tracker, (m.header.stamp.sec * 10**9 + m.header.stamp.nanosec) - ep, m.valid)
+            for f in frames for m in f.star_trackers]
+    assert len(tags) == 2 * int(SECONDS * 2 - 1)                          # the last one still on its way
+    for step, _name, tag_ns, _valid in tags:
+        assert tag_ns % 500_000_000 == 0 and step * 100_000_000 - tag_ns == 300_000_000
+    assert {name for _, name, _, _ in tags} == {"str_a", "str_b"}
+
+
+def test_the_flight_software_estimates_then_controls_on_its_estimate(flown):
+    from marsis_sim.analysis.metrics import ARCSEC_RAD
+    from marsis_sim.analysis.pointing import attitude_error_rad
+    est, status, cmd = flown["/marsis/adcs/estimate"], flown["/marsis/adcs/status"], flown["/marsis/wheel_cmd"]
+    valid = np.asarray(est["valid"], dtype=bool)
+    assert not valid[:8].any() and valid[8:].all()                         # the first solution at step 8
+    assert np.all(status["mode"][:8] == 0) and np.all(status["mode"][8:] == 1)    # STANDBY, then NADIR_HOLD
+    assert np.all(np.asarray(cmd["motor_torque_nm"])[:8] == 0.0)
+    att = flown["/marsis/attitude"]
+    q_true = np.column_stack([att[f"q_lvlh_to_body.{c}"] for c in "xyzw"])
+    q_est = np.column_stack([est[f"q_lvlh_to_body_est.{c}"] for c in "xyzw"])
+    e = attitude_error_rad(q_true[100:], q_est[100:]) / ARCSEC_RAD
+    assert 0.5 < np.abs(e).max() < 30.0, np.abs(e).max(axis=0)           # arcseconds: not the truth
+    sig = np.sqrt(np.asarray(est["covariance"])[100:, [0, 7, 14]]) / ARCSEC_RAD
+    assert np.all(sig < 10.0) and np.all(sig > 0.05)
+    # the ECSS knowledge error from the bag: there, and of the same size
+    from marsis_sim.analysis.run_metrics import analyze, series_from_bag
+    ake = analyze(series_from_bag(flown))["pointing"]["indices"]["AKE_los"]
+    assert ake["sample_level_arcsec"] is not None and 0.5 < ake["sample_level_arcsec"] < 30.0
+
+
+def test_the_nodes_are_their_libraries_to_the_bit(flown):
+    """The sensor library fed the bag's truth gives the node's readings; the navigation library
+    fed the bag's readings gives the flight software's estimates: the in-process tier's code."""
+    from marsis_adcs.config import load_params_file
+    from marsis_adcs.navigation import AttitudeDetermination, NavigationParams
+    from marsis_sim.bag.reader import decoded
+    from marsis_sim.params import merged_parameters
+    from marsis_sim.sensors.suite import SensorSuite, sun_direction_mci
+    from conftest import adcs_params
+    sp = merged_parameters(["timing.yaml", "orbit.yaml", "sensors.yaml"], "sensors", CONFIG)
+    suite = SensorSuite(sp, DT, sp["orbit"]["mars_radius_m"], sun_direction_mci(sp))
+    m = decoded(flown.path, topics=["/marsis/attitude", "/marsis/orbit", "/marsis/sensors/gyro",
+                                    "/marsis/sensors/frame", "/marsis/adcs/estimate"])
+    att, orb, gyro, frames, est = (m[t] for t in ("/marsis/attitude", "/marsis/orbit", "/marsis/sensors/gyro",
+                                                  "/marsis/sensors/frame", "/marsis/adcs/estimate"))
+    ap = adcs_params()
+    ap["sensors"] = load_params_file(CONFIG / "sensors.yaml", "sensors")
+    nav = AttitudeDetermination(NavigationParams.from_dict(ap))
+    v = lambda x: np.array([x.x, x.y, x.z])               # noqa: E731
+    q = lambda x: np.array([x.x, x.y, x.z, x.w])          # noqa: E731
+    for k in range(1, len(att)):
+        r = suite.step(k - 1, k * DT, v(att[k - 1].omega_body_mci_rad_s), v(att[k].omega_body_mci_rad_s),
+                       q(att[k].q_mci_to_body), v(orb[k].position_mci_m))
+        assert v(gyro[k - 1].angular_velocity).tolist() == (np.asarray(r.gyro[0][1]) / suite.gyro.dt).tolist(), k
+        got = [(s.tracker, q(s.q_mci_to_tracker).tolist()) for s in frames[k].star_trackers]
+        assert got == [(name, x.q_mci_to_st.tolist()) for name, x in r.trackers], k
+    for k in range(len(att)):
+        g = [((k * DT), v(gyro[k - 1].angular_velocity))] if k else []
+        trk = [(s.tracker, round((s.header.stamp.sec * 10**9 + s.header.stamp.nanosec
+                                  - (att[0].header.stamp.sec * 10**9 + att[0].header.stamp.nanosec))) * 1e-9,
+                s.valid, q(s.q_mci_to_tracker)) for s in frames[k].star_trackers]
+        e = nav.step(g, trk, q(orb[k].q_mci_to_lvlh))
+        assert e.valid == est[k].valid, k
+        if e.valid:
+            assert q(est[k].q_lvlh_to_body_est).tolist() == e.q_lvlh_to_body_est.tolist(), k
+            assert list(est[k].covariance) == e.covariance.ravel().tolist(), k
+
+
+def test_sensors_flown_and_the_sensors_node_go_together(tmp_path):
+    from marsis_sim.launch import Scenario
+    from marsis_sim.params import ParameterError
+    d = yaml.safe_load((ROOT / "ros_ws/scenarios/flown_closed_loop_flex_2pct.yaml").read_text())
+    d["params_dir"] = str(CONFIG)
+    for change, msg in (({"sensors": "perfect"}, r"'sensors' = 'perfect': allowed ideal, flown"),
+                        ({"sensors": "ideal"}, "go together"),):
+        with pytest.raises(ParameterError, match=msg):
+            Scenario.from_dict({**d, **change}, tmp_path / "s.yaml")
+    nodes = {k: v for k, v in d["nodes"].items() if k != "sensors"}
+    with pytest.raises(ParameterError, match="go together"):
+        Scenario.from_dict({**d, "nodes": nodes}, tmp_path / "s.yaml")
