@@ -192,6 +192,9 @@ def test_a_runs_indices_from_its_euler_angles():
     assert out["RPE_1s_pitch"]["level_arcsec"] * ARCSEC_RAD >= 5e-5 * (1 - D) * math.sin(0.9 * math.pi / 2)
     assert out["AKE_los"]["level_arcsec"] is None and "no on-board estimate" in out["AKE_los"]["detail"]
     assert out["PDE_100s_1990s_pitch"]["level_arcsec"] is None                 # windows beyond the run
+    one = evaluate_indices(t[::10], e[::10], (PointingSpec("RPE", "pitch", 0.9, 0.95, window_s=1.0),),
+                           np.array([0.0, 1.0, 0.0]))["RPE_1s_pitch"]             # 1 s samples: a 1 s window
+    assert one["level_arcsec"] is None and "holds 1 sample(s)" in one["detail"]
     est = e.copy()
     est[:, 0] += 1e-5 + np.random.default_rng(2).normal(0.0, 1e-7, t.size)    # off by 1e-5 rad in roll
     k = evaluate_indices(t, e, (PointingSpec("AKE", "roll", 0.5, 0.95),), np.array([0.0, 1.0, 0.0]), est)

@@ -149,6 +149,12 @@ def evaluate_indices(t_s: np.ndarray, euler_rad: np.ndarray, specs, boresight: n
         if len(t_s) < 2:
             row["detail"] = "the run has fewer than two samples"
             continue
+        if s.window_s is not None:
+            step = float(np.median(np.diff(t_s)))
+            if round(s.window_s / step) < 3:
+                row["detail"] = (f"a {s.window_s:g} s window holds {max(1, round(s.window_s / step))} sample(s) at "
+                                 f"this run's {step:g} s sampling: it needs three at least")
+                continue
         src = e_p
         if s.index == "AKE":                      # the steps with an estimate (it starts after the first
             src = e_k[np.all(np.isfinite(e_k), axis=1)]      # star tracker solution)

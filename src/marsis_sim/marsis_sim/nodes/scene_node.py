@@ -40,9 +40,10 @@ from ..physics.vehicle.shapes import axis_basis
 from ..visual.scene import SceneModel, SceneParams
 from .common import SAMPLE_QOS, exit_now, node_params, quat, run, vec3
 
-#: at its stop: drawing the samples still on their way, until the run's last one came (the
-#: launcher says its step), else until none came for DRAIN_QUIET_S; at most DRAIN_MAX_S
-DRAIN_QUIET_S, DRAIN_MAX_S = 0.02, 3.0
+#: at its stop: drawing the samples still on their way until none came for DRAIN_QUIET_S, or,
+#: while the run's last one (the launcher says its step) has not come, for DRAIN_LATE_S (a run
+#: cut short never sends it); at most DRAIN_MAX_S
+DRAIN_QUIET_S, DRAIN_LATE_S, DRAIN_MAX_S = 0.02, 0.5, 3.0
 #: as tf2's broadcaster and RViz's marker display
 OUTPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
@@ -113,9 +114,8 @@ class SceneNode(Node):
             n = self.received
 
             def waiting() -> bool:
-                if self.last_step >= 0:              # a plant that ended early: DRAIN_MAX_S at most
-                    return self.seen_step < self.last_step
-                return time.monotonic() - last < DRAIN_QUIET_S
+                late = self.last_step >= 0 and self.seen_step < self.last_step
+                return time.monotonic() - last < (DRAIN_LATE_S if late else DRAIN_QUIET_S)
             while waiting() and time.monotonic() - t0 < DRAIN_MAX_S:
                 executor.spin_once(timeout_sec=0.01)
                 if self.received != n:
