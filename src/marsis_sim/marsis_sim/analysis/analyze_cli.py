@@ -89,19 +89,39 @@ def analyze_bags(bags, th: Thresholds = Thresholds()) -> list[dict]:
     return runs
 
 
+def _wheel_capacity_nms(bag: str) -> float:
+    """The wheels' momentum capacity of a recorded run (its launch/plant.params.yaml), NaN when
+    the bag has none."""
+    from ..params import ParameterError, load_yaml
+    from ..physics.spacecraft import WheelParams
+    from ..scenario.derived import PLANT_PARAMS_FILE
+    f = Path(bag) / "launch" / PLANT_PARAMS_FILE
+    try:
+        return WheelParams.from_dict(load_yaml(f, "plant parameters")).max_momentum_nms
+    except (ParameterError, OSError):
+        return float("nan")
+
+
 def cmd_analyze(a) -> int:
     from dataclasses import replace
     th = Thresholds(band_arcsec=a.band_arcsec, p2p_deg=a.p2p_deg, fit_delay_s=a.fit_delay_s,
                     settle_hold_s=a.settle_hold_s)
+    req = None
     if a.requirements:             # the thresholds `marsis sil` judges these requirements with
         from ..sil.requirements import load_requirements, thresholds
-        r = thresholds(load_requirements(a.requirements))
-        th = replace(th, band_arcsec=r.band_arcsec, p2p_deg=r.p2p_deg)
+        req = load_requirements(a.requirements)
+        r = thresholds(req)
+        th = replace(th, band_arcsec=r.band_arcsec, p2p_deg=r.p2p_deg, pointing=r.pointing)
     runs = analyze_bags(a.bags, th)
     for r in runs:
         print(metrics_text(r["bag"], r))
         if r["incomplete"]:
             print(f"  INCOMPLETE: {r['incomplete']}")
+        if req is not None:
+            from ..sil.requirements import evaluate
+            print(f"  requirements {a.requirements}:")
+            for v in evaluate(req, r, _wheel_capacity_nms(r["bag"])):
+                print(f"    {v.line()}")
     if a.json:
         Path(a.json).write_text(json.dumps(json_safe({"runs": runs}), indent=1))
         print(f"wrote {a.json}")

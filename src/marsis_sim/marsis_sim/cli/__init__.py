@@ -58,7 +58,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the oscillation fit starts this long after the disturbance ends [s] (default 10)")
     p.add_argument("--settle-hold-s", type=float, default=DEFAULTS["settle_hold_s"],
                    help="a settling time counts once the signal stayed settled this long [s] (default 10)")
-    p.add_argument("--requirements", help="use the settling size of this requirements file (as marsis sil does)")
+    p.add_argument("--requirements", help="use the settling size and pointing indices of this requirements file "
+                                          "(as marsis sil does) and print each run's verdicts against it (the exit "
+                                          "status stays 0: marsis sil judges with its exit status)")
 
     p = _command(sub, "plot", "marsis_sim.analysis.plots:cmd_plot",
                  "PNG figures like the paper's Figures 2-8, wheels, booms, modes, any field")
