@@ -5,7 +5,8 @@
 2. The full system (plant, ADCS, disturbance, recorder) in lock-step at 10 Hz (step 0.1 s)
    with the flexible and the rigid plant, and at 100 Hz (flexible), on the paper's
    closed-loop scenario: every node its own process, and (flexible) the simulator's nodes
-   composed in one process beside the ADCS's (``layout: composed``).
+   composed in one process beside the ADCS's (``layout: composed``); and the same loop with
+   the flown sensors (the sensors node, its topics, the on-board MEKF) beside the ideal one.
 3. The flexible vehicle in process (no ROS) beside the rigid one, and one eigen-solution.
 4. Bags: loading a 100 Hz, 100 s bag into numpy beside the raw MCAP read; playback timing.
 5. SIL: a `marsis sil` run beside a plain launch of the same scenario.
@@ -92,6 +93,19 @@ def library_costs() -> dict:
     return {"flexible plant step+outputs [us]": t_plant * 1e6, "adcs law+allocation [us]": t_adcs * 1e6}
 
 
+def flown_vs_ideal(pairs: int = 3) -> dict:
+    """The lock-step loop with the flown sensors (the sensors node, the gyro and star tracker
+    topics, the flight software's MEKF) beside the same loop on the ideal sensors, run in
+    alternation: the medians' ratio of steps per second."""
+    import statistics
+    ideal, flown = [], []
+    for _ in range(pairs):
+        ideal.append(loop(0.1, 200.0, "paper_closed_loop_flex_2pct")[1])
+        flown.append(loop(0.1, 200.0, "flown_closed_loop_flex_2pct")[1])
+    i, f = statistics.median(ideal), statistics.median(flown)
+    return {"pairs": pairs, "ideal_steps_s": i, "flown_steps_s": f, "ratio": f / i}
+
+
 def main():
     import json
     from benchmarks import bags, campaign, cli, convergence, scene, sil, structure, vehicle
@@ -126,6 +140,10 @@ def main():
         if kind == "flexible" and step_s == 0.1:
             goal[layout] = rt
     res["loops"] = loops
+    res["flown_vs_ideal"] = flown = flown_vs_ideal()
+    print(f"  flown sensors and on-board estimation against the ideal sensors (10 Hz, 200 s, {flown['pairs']} "
+          f"pairs side by side): {flown['flown_steps_s']:.1f} against {flown['ideal_steps_s']:.1f} steps/s, "
+          f"ratio {flown['ratio']:.2f} (goal at least 0.8: {'met' if flown['ratio'] >= 0.8 else 'NOT met'})")
     print(f"  goal 50x real time at 10 Hz (flexible, full system): composed {goal['composed']:.1f}x "
           f"{'met' if goal['composed'] >= 50 else 'NOT met'}; every node its own process "
           f"{goal['processes']:.1f}x {'met' if goal['processes'] >= 50 else 'NOT met'} (that layout runs at "
