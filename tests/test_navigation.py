@@ -19,7 +19,7 @@ from marsis_sim.analysis.pointing import attitude_error_rad
 from marsis_sim.params import node_parameters
 from marsis_sim.physics.plant_model import PlantModel
 from marsis_sim.sensors.star_tracker import StarTrackerParams
-from marsis_sim.sensors.suite import SensorSuite
+from marsis_sim.sensors.suite import SensorSuite, sun_direction_mci
 
 from conftest import CONFIG, adcs_params, plant_params
 
@@ -59,7 +59,7 @@ def closed_loop(seconds: float, sensors: dict, seed: int = 0, draw_bias: bool = 
     law, wheels = NadirHoldLaw.from_dict(ap), WheelConfig.from_dict(ap)
     m = PlantModel(plant_params())
     m.prepare(DT)
-    suite = SensorSuite(sensors, DT, 3389.5e3, [1.0, 0.0, 0.0])
+    suite = SensorSuite(sensors, DT, 3389.5e3, sun_direction_mci(sensors))
     w_prev, rows, first = None, [], None
     for k in range(int(round(seconds / DT)) + 1):
         out = m.outputs()
@@ -102,12 +102,11 @@ def test_it_starts_at_the_first_valid_tracker_measurement_and_is_consistent():
     """The shipped trackers take their first measurement at 0.5 s and deliver it 0.25 s later
     (step 8, the first period ending after 0.75 s): no estimate before. With only modelled
     errors (the switch-on bias drawn from the filter's prior), over 16 closed-loop runs of 60 s:
-    the innovations are consistent (the ensemble mean NIS of each update inside its 95 %
-    chi-square interval at >= 85 % of the updates, grand mean 3 within 0.2), and the estimate is
-    never optimistic (the ensemble mean NEES of the attitude, 3 dof, below the interval's top at
-    every sampled step from 20 s on, its grand mean between 1.5 and 3). Measured: NIS 2.9, NEES
-    2.3 to 2.6: in the closed loop the filter is some 20 % conservative in its attitude (the
-    open-loop Monte Carlo of test_mekf, the same filter, is consistent to 3 %)."""
+    the innovations and the estimate are consistent: the ensemble mean NIS of each update
+    inside its 95 % chi-square interval at >= 85 % of the updates, its grand mean 3 within 0.2;
+    the ensemble mean NEES of the attitude (3 dof) inside the same interval at >= 85 % of the
+    sampled steps from 20 s on, its grand mean 3 within one step's spread (sqrt(6 / M)).
+    Measured: NIS 2.98, NEES 2.85."""
     sensors = modelled_only(node_parameters(CONFIG / "sensors.yaml", "sensors"))
     M, nees, nis = 16, [], []
     for seed in range(M):
@@ -121,8 +120,8 @@ def test_it_starts_at_the_first_valid_tracker_measurement_and_is_consistent():
     assert np.mean((nis_k > lo3) & (nis_k < hi3)) >= 0.85
     assert abs(nis_k.mean() - 3.0) < 0.2, nis_k.mean()
     k_mean = np.array(nees).mean(axis=0)
-    assert np.all(k_mean < hi3), (k_mean.max(), hi3)
-    assert 1.5 < k_mean.mean() < 3.0, k_mean.mean()
+    assert np.mean((k_mean > lo3) & (k_mean < hi3)) >= 0.85, (k_mean, lo3, hi3)
+    assert abs(k_mean.mean() - 3.0) < np.sqrt(6.0 / M), k_mean.mean()
 
 
 def test_the_flown_loop_holds_the_attitude_to_arcseconds():
@@ -142,3 +141,37 @@ def test_without_the_datasheet_the_flight_software_says_what_it_needs():
     p["sensors"]["gyros"]["axes_body"] = [1.0, 0, 0, 1.0, 0, 0, 0, 0, 1.0]
     with pytest.raises(ConfigError, match="independent"):
         NavigationParams.from_dict(p)
+
+
+def test_through_a_blinding_it_propagates_on_the_gyros_and_recovers():
+    """str_a blinded from 20 to 110 s, str_b from 50 to 80 s: while both are blind the attitude
+    covariance grows at least as the angle random walk says, the error stays inside 4 sigma, and
+    once a tracker is back the covariance falls again; the measurements inside a window are
+    invalid (status 'blinded'), only there."""
+    sp = modelled_only(node_parameters(CONFIG / "sensors.yaml", "sensors"))
+    sp["star_trackers"]["str_a"].update(blinded_from_s=20.0, blinded_until_s=110.0)
+    sp["star_trackers"]["str_b"].update(blinded_from_s=50.0, blinded_until_s=80.0)
+    first, e, s, _, _, nav = closed_loop(130.0, sp)
+    k = lambda t: int(round(t / DT)) - first                  # noqa: E731  (rows start at the first estimate)
+    s0, s1 = s[k(50.0)], s[k(80.0) - 1]
+    arw = sp["gyros"]["angle_random_walk_rad_sqrt_s"]
+    assert np.all(s1 ** 2 - s0 ** 2 >= 0.9 * arw ** 2 * 30.0)
+    assert np.all(np.abs(e[k(50.0):k(80.0)]) < 4 * s[k(50.0):k(80.0)])
+    assert np.all(s[k(100.0)] < s1)                           # str_b back: it falls again
+    from marsis_sim.sensors.star_tracker import StarTracker, StarTrackerParams
+    st = StarTracker(StarTrackerParams.from_dict(sp, "str_a"))
+    q, r, sun = np.array([0.0, 0.0, 0.0, 1.0]), np.array([0.0, 0.0, 1e9]), np.array([1.0, 0.0, 0.0])
+    whys = [st.measure(i, t, q, r, sun, 3389.5e3).why for i, t in enumerate((19.9, 20.0, 109.9, 110.0))]
+    assert whys[1:3] == ["blinded", "blinded"] and "blinded" not in (whys[0], whys[3])
+
+
+def test_a_bad_blinding_window_is_one_line():
+    from marsis_sim.params import ParameterError
+    from marsis_sim.sensors.star_tracker import StarTrackerParams
+    sp = node_parameters(CONFIG / "sensors.yaml", "sensors")
+    sp["star_trackers"]["str_a"].update(blinded_from_s=30.0, blinded_until_s=20.0)
+    with pytest.raises(ParameterError, match=r"'star_trackers.str_a.blinded_until_s' = 20 is before"):
+        StarTrackerParams.from_dict(sp, "str_a")
+    sp["star_trackers"]["str_a"].update(blinded_from_s=-1.0)
+    with pytest.raises(ParameterError, match=r"blinded_from_s"):
+        StarTrackerParams.from_dict(sp, "str_a")

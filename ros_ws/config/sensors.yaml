@@ -13,8 +13,11 @@
 sensors:
   ros__parameters:
     environment:                                  # what the sensors see besides the spacecraft
-      sun_solar_longitude_deg: 0.0                # [A] the Sun's areocentric longitude Ls at the epoch, not
-                                                  # computed from an ephemeris: the Sun along MCI +X
+      sun_solar_longitude_deg: 90.0               # [A] the Sun's areocentric longitude Ls, not the epoch's
+                                                  # (no ephemeris here): it puts the Sun 61 deg out of orbit.yaml's
+                                                  # orbit plane (beta angle -61 deg), clear of the zenith trackers'
+                                                  # fields as an attitude plan keeps it; at Ls 0 (beta 0) each
+                                                  # tracker would face the Sun for half of the paper's 100 s
       mars_obliquity_deg: 25.19                   # [F] the tilt of Mars's equator (MCI X-Y) to its orbit
     topics:
       attitude: /marsis/attitude                  # the truth the sensors measure
@@ -47,6 +50,8 @@ sensors:
         sun_exclusion_deg: 30.0                   # [A]
         mars_exclusion_margin_deg: 5.0            # [A] the limb's glare beyond the field's edge
         half_field_of_view_deg: 8.2               # [A] a 16.4 deg square field's half width
+        blinded_from_s: 0.0                       # no valid measurement from ... (a scenario's overrides:
+        blinded_until_s: 0.0                      # flown_blinded_tracker); equal: never blinded
         seed: 11
       str_b:
         boresight_body: [-0.5, -0.8660254037844386, 0.0]  # [A] its mirror image about the Y-Z plane
@@ -61,6 +66,8 @@ sensors:
         sun_exclusion_deg: 30.0
         mars_exclusion_margin_deg: 5.0
         half_field_of_view_deg: 8.2
+        blinded_from_s: 0.0
+        blinded_until_s: 0.0
         seed: 12
     sun_sensors:                                  # [A] two coarse heads (the safe mode's Sun acquisition)
       css_plus_x:

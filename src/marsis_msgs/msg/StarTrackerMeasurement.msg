@@ -8,5 +8,6 @@ bool valid                      # false: no attitude (inside an exclusion), q is
 uint8 STATUS_OK=0
 uint8 STATUS_SUN_EXCLUSION=1    # the Sun inside its exclusion cone
 uint8 STATUS_MARS_EXCLUSION=2   # the lit Mars disc inside its exclusion cone
+uint8 STATUS_BLINDED=3          # blinded (a scenario's blinded_s window: stray light, a failure)
 uint8 status
 geometry_msgs/Quaternion q_mci_to_tracker   # the tracker frame's attitude relative to MCI [-]

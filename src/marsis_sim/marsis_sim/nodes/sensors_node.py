@@ -27,7 +27,7 @@ from ..sensors.suite import SensorSuite, sun_direction_mci
 from .common import STATE_QOS, exit_now, node_params, quat, run, stamp, to_array, vec3
 
 STATUS = {"": StarTrackerMeasurement.STATUS_OK, "sun": StarTrackerMeasurement.STATUS_SUN_EXCLUSION,
-          "mars": StarTrackerMeasurement.STATUS_MARS_EXCLUSION}
+          "mars": StarTrackerMeasurement.STATUS_MARS_EXCLUSION, "blinded": StarTrackerMeasurement.STATUS_BLINDED}
 
 
 class SensorsNode(Node):

@@ -26,6 +26,18 @@ from ..physics.frames import axis_angle, dcm, from_dcm, qmul
 from .common import Draws, normals, unit_vector
 
 
+def _blinded(p: Mapping, f: str) -> tuple:
+    """``(from_s, until_s)`` of ``{f}.blinded_from_s`` and ``{f}.blinded_until_s`` (equal: never
+    blinded), or one line naming them."""
+    from ..params import ParameterError
+    a = require(p, f"{f}.blinded_from_s", 0.0, 1e7, default=0.0)
+    b = require(p, f"{f}.blinded_until_s", 0.0, 1e7, default=0.0)
+    if b < a:
+        raise ParameterError(f"parameter '{f}.blinded_until_s' = {b:g} is before '{f}.blinded_from_s' = {a:g}: "
+                             f"allowed a window from <= until (equal: never blinded)")
+    return ((a, b),) if b > a else ()
+
+
 @dataclass(frozen=True)
 class StarTrackerParams:
     name: str
@@ -42,6 +54,7 @@ class StarTrackerParams:
     mars_exclusion_margin_rad: float    # the disc's edge must stay this far outside the half field of view
     field_of_view_rad: float            # half field of view
     seed: int
+    blinded_s: tuple = ()               # (from_s, until_s): no valid measurement taken then; () never
 
     @classmethod
     def from_dict(cls, p: Mapping, name: str, prefix: str = "star_trackers") -> "StarTrackerParams":
@@ -59,7 +72,7 @@ class StarTrackerParams:
                    deg * require(p, f"{f}.sun_exclusion_deg", 0.0, 90.0),
                    deg * require(p, f"{f}.mars_exclusion_margin_deg", 0.0, 90.0),
                    deg * require(p, f"{f}.half_field_of_view_deg", 0.1, 45.0),
-                   require(p, f"{f}.seed", 0, 2**31 - 1, kind=int))
+                   require(p, f"{f}.seed", 0, 2**31 - 1, kind=int), _blinded(p, f))
 
     def q_body_to_st(self) -> np.ndarray:
         """The mounting: the tracker's axes (columns: x, y, z = boresight) in body axes."""
@@ -75,7 +88,7 @@ class Measurement:
     t_s: float                          # when it was taken (its time tag)
     q_mci_to_st: np.ndarray             # scalar last
     valid: bool
-    why: str                            # "" when valid: "sun" or "mars" inside its exclusion
+    why: str                            # "" when valid: "sun" or "mars" inside its exclusion, "blinded"
 
 
 class StarTracker:
@@ -93,12 +106,15 @@ class StarTracker:
         lf = p.low_frequency_rad * math.sin(2 * math.pi * t_s / p.low_frequency_period_s)
         return p.bias_rad + lf + sig * self.draws.row(k)
 
-    def excluded(self, q_mci_to_body, r_mci_m, sun_mci, mars_radius_m: float) -> str:
-        """``"sun"``, ``"mars"`` or "" (nothing in the way) for the tracker at this attitude and
+    def excluded(self, q_mci_to_body, r_mci_m, sun_mci, mars_radius_m: float, t_s: float | None = None) -> str:
+        """``"blinded"`` (inside one of its ``blinded_s`` windows at ``t_s``: a stray light, a
+        failure, a blinding), ``"sun"``, ``"mars"`` or "" (nothing in the way) for the tracker at this attitude and
         position (``sun_mci``: the unit vector to the Sun): the Sun inside its exclusion cone, or
         the Mars disc (``mars_radius_m``, orbit.yaml's) inside its field of view and margin."""
         p = self.p
         bore = dcm(qmul(np.asarray(q_mci_to_body, dtype=float), self.q_bs))[:, 2]     # boresight in MCI
+        if t_s is not None and any(a <= t_s < b for a, b in p.blinded_s):
+            return "blinded"
         if math.acos(max(-1.0, min(1.0, float(bore @ sun_mci)))) < p.sun_exclusion_rad:
             return "sun"
         r = np.asarray(r_mci_m, dtype=float)
@@ -112,7 +128,7 @@ class StarTracker:
 
     def measure(self, k: int, t_s: float, q_mci_to_body, r_mci_m, sun_mci, mars_radius_m: float) -> Measurement:
         """Sample ``k`` of the truth at ``t_s`` (the body's attitude and position then)."""
-        why = self.excluded(q_mci_to_body, r_mci_m, sun_mci, mars_radius_m)
+        why = self.excluded(q_mci_to_body, r_mci_m, sun_mci, mars_radius_m, t_s)
         q_true = qmul(np.asarray(q_mci_to_body, dtype=float), self.q_bs)
         e = self.error_rad(k, t_s)
         ang = float(np.linalg.norm(e))
