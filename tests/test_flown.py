@@ -123,3 +123,42 @@ def test_sensors_flown_and_the_sensors_node_go_together(tmp_path):
     nodes = {k: v for k, v in d["nodes"].items() if k != "sensors"}
     with pytest.raises(ParameterError, match="go together"):
         Scenario.from_dict({**d, "nodes": nodes}, tmp_path / "s.yaml")
+
+
+def test_the_in_process_tier_flies_the_same_sensors_to_the_bit(flown, installed_kernel):
+    """The same 20 s of the flown doublet in process (marsis_sim.sensors.loop, the flight
+    software's marsis_adcs.inprocess.flown_controller): every recorded attitude, wheel momentum
+    and on-board estimate is the in-process loop's, bit for bit."""
+    from marsis_adcs.config import load_params_files
+    from marsis_adcs.inprocess import flown_controller
+    from marsis_sim.bag.reader import decoded
+    from marsis_sim.params import merged_parameters, node_parameters, plant_parameters
+    from marsis_sim.physics.disturbance import TorqueProfile
+    from marsis_sim.physics.epoch import epoch_ns
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.sensors.loop import FlownSensing
+    from marsis_sim.simulate import simulate
+    sp = merged_parameters(["timing.yaml", "orbit.yaml", "sensors.yaml"], "sensors", CONFIG)
+    ap = load_params_files([CONFIG / f for f in ("timing.yaml", "spacecraft.yaml", "adcs_inertia_calibrated.yaml",
+                                                 "adcs.yaml")])
+    ap["sensors"] = {k: sp[k] for k in ("gyros", "star_trackers")}
+    ep = epoch_ns(node_parameters(CONFIG / "timing.yaml", "plant").get("epoch_utc"))
+    sensing = FlownSensing(sp, DT, sp["orbit"]["mars_radius_m"], ep)
+    fsw = flown_controller(ap, DT)
+    estimates = []
+
+    def controller(out):
+        u = fsw(sensing.inputs(out))
+        estimates.append(fsw.estimate)
+        return u
+    n = int(round(SECONDS / DT))
+    prof = TorqueProfile.from_dict(node_parameters(CONFIG / "disturbance.yaml", "disturbance"))
+    tr = simulate(PlantModel(plant_parameters("calibrated", CONFIG)), DT, n, controller, prof)
+    m = decoded(flown.path, topics=["/marsis/attitude", "/marsis/wheels", "/marsis/adcs/estimate"])
+    np.testing.assert_array_equal([[a.roll_rad, a.pitch_rad, a.yaw_rad] for a in m["/marsis/attitude"]], tr.euler_rad)
+    np.testing.assert_array_equal([list(w.momentum_nms) for w in m["/marsis/wheels"]], tr.wheel_momentum_nms)
+    for k, (rec, e) in enumerate(zip(m["/marsis/adcs/estimate"], estimates)):
+        assert rec.valid == e.valid, k
+        if e.valid:
+            q = rec.q_lvlh_to_body_est
+            assert [q.x, q.y, q.z, q.w] == e.q_lvlh_to_body_est.tolist(), k

@@ -115,14 +115,14 @@ def test_a_cache_is_never_shared_between_blas_kernels():
             "from marsis_sim.physics.vehicle.model import VehicleParams; "
             "print(cache.numerics().split('|')[3], cache.key(VehicleParams.from_dict(plant_params())))")
 
-    def key(core):
+    def key(core, first=""):
         env = dict(os.environ, OPENBLAS_CORETYPE=core)
-        r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+        r = subprocess.run([sys.executable, "-c", first + code], env=env, capture_output=True, text=True,
                            cwd=str(Path(__file__).parent), check=True)
         return r.stdout.split()
-    (ha, k1), (_, k2), (sb, k3) = key("Haswell"), key("Haswell"), key("Sandybridge")
+    (ha, k1), (_, k2), (sb, k3) = key("Haswell"), key("Haswell", "import scipy.linalg; "), key("Sandybridge")
     assert (ha, sb) == ("Haswell", "Sandybridge")
-    assert k1 == k2 and k1 != k3
+    assert k1 == k2 and k1 != k3            # (scipy's own OpenBLAS loaded or not: the same key)
 
 
 def test_the_scene_draws_the_cached_plants_vehicle_and_builds_its_own_on_a_miss(tmp_path, monkeypatch):

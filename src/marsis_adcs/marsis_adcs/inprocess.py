@@ -12,6 +12,7 @@ import numpy as np
 
 from .allocation import AllocationBatch, WheelConfig, allocate
 from .control_law import LawBatch, NadirHoldLaw
+from .navigation import AttitudeDetermination, NavigationParams
 
 AXES = ("roll", "yaw", "pitch")
 
@@ -37,6 +38,34 @@ def controller(parameters: Mapping, step_s: float):
             return zero
         return allocate(wheels, o.torque_body_nm, h, step_s).motor_torque_nm
 
+    step.applied = applied(law)
+    return step
+
+
+def flown_controller(parameters: Mapping, step_s: float):
+    """The ADCS node's flown path as an in-process controller: ``step(inputs) -> motor
+    torques``, ``inputs`` one step's sensor readings, navigation solution and wheel momenta
+    (the fields of the simulator's ``FlightInputs``: what the node's messages carry). The
+    estimate of the step is ``step.estimate``; nothing is commanded before the first star
+    tracker solution, as the node's STANDBY."""
+    law = NadirHoldLaw.from_dict(parameters)
+    wheels = WheelConfig.from_dict(parameters)
+    nav = AttitudeDetermination(NavigationParams.from_dict(parameters))
+    zero = np.zeros(wheels.axes_body.shape[1])
+
+    def step(inputs) -> np.ndarray:
+        e = step.estimate = nav.step(inputs.gyro, inputs.trackers, inputs.q_mci_to_lvlh)
+        h = np.asarray(inputs.wheel_momentum_nms, dtype=float)
+        if not e.valid or h.size != zero.size:
+            return zero
+        try:
+            o = law.compute(e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est, inputs.lvlh_rate_rad_s,
+                            inputs.lvlh_accel_rad_s2)
+        except ValueError:
+            return zero
+        return allocate(wheels, o.torque_body_nm, h, step_s).motor_torque_nm
+
+    step.estimate = None
     step.applied = applied(law)
     return step
 

@@ -67,8 +67,8 @@ def numerics() -> str:
     except ImportError:                                      # (numpy < 2)
         from numpy.core._multiarray_umath import __cpu_features__ as features
     cores = []
-    try:
-        with open("/proc/self/maps") as fh:
+    try:              # numpy's own OpenBLAS (ILP64, loaded with numpy): the same in every process,
+        with open("/proc/self/maps") as fh:      # whether scipy's has been loaded yet or not
             libs = sorted({ln.split()[-1] for ln in fh if "openblas" in ln.lower() and ln.rstrip().endswith(".so")})
     except OSError:
         libs = []
@@ -77,13 +77,14 @@ def numerics() -> str:
             so = ctypes.CDLL(lib)
         except OSError:
             continue
-        for name in ("scipy_openblas_get_corename64_", "scipy_openblas_get_corename", "openblas_get_corename64_",
-                     "openblas_get_corename"):
+        for name in ("scipy_openblas_get_corename64_", "openblas_get_corename64_"):
             f = getattr(so, name, None)
             if f is not None:
                 f.restype = ctypes.c_char_p
                 cores.append(f().decode())
                 break
+        if cores:
+            break
     on = sorted(k for k, v in features.items() if v)
     return "|".join([platform.machine(), np.__version__, version("scipy"), ",".join(cores) or platform.processor(),
                      ",".join(on)])
