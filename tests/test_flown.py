@@ -162,3 +162,26 @@ def test_the_in_process_tier_flies_the_same_sensors_to_the_bit(flown, installed_
         if e.valid:
             q = rec.q_lvlh_to_body_est
             assert [q.x, q.y, q.z, q.w] == e.q_lvlh_to_body_est.tolist(), k
+
+
+@pytest.mark.parametrize("override, msg", [
+    ({"gyros": {"angle_random_walk_rad_sqrt_s": -1.0}}, "gyros.angle_random_walk_rad_sqrt_s"),
+    ({"star_trackers": {"str_a": {"boresight_body": [0.5, 0.5, 0.0]}}}, "must be a unit vector"),
+    ({"star_trackers": {"str_a": {"sun_exclusion_deg": 200.0}}}, "sun_exclusion_deg"),
+    ({"star_trackers": {"str_b": {"update_rate_hz": 3.0}}}, "whole number of control periods"),
+])
+def test_a_bad_sensor_figure_is_one_line_exit_2_and_nothing_written(tmp_path, override, msg):
+    """Checked before any process starts: the command says which key, exits 2, and writes no bag."""
+    import subprocess
+    import sys
+    d = yaml.safe_load((ROOT / "ros_ws/scenarios/flown_closed_loop_flex_2pct.yaml").read_text())
+    d["params_dir"] = str(CONFIG)
+    d["nodes"]["sensors"]["overrides"] = override
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump(d))
+    r = subprocess.run([sys.executable, "-m", "marsis_sim.cli", "launch", str(f), "--out", str(tmp_path / "bags")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2, r.stdout + r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and msg in lines[0] and "node 'sensors'" in lines[0], r.stderr
+    assert not (tmp_path / "bags").exists()
