@@ -50,6 +50,18 @@ def test_the_sensor_topics_carry_what_the_flight_software_gets(flown):
     for step, _name, tag_ns, _valid in tags:
         assert tag_ns % 500_000_000 == 0 and step * 100_000_000 - tag_ns == 300_000_000
     assert {name for _, name, _, _ in tags} == {"str_a", "str_b"}
+    # the sun sensors: both heads at 2 Hz, taken at the period's end; a valid one a unit vector
+    # inside its 70 deg field, an invalid one says why
+    sun = [(f.step, s) for f in frames for s in f.sun_sensors]
+    assert len(sun) == 2 * int(SECONDS * 2) and {s.sensor for _, s in sun} == {"css_plus_x", "css_minus_x"}
+    for step, s in sun:
+        assert (s.header.stamp.sec * 10**9 + s.header.stamp.nanosec) - ep == step * 100_000_000
+        v = np.array([s.sun_body.x, s.sun_body.y, s.sun_body.z])
+        if s.valid:
+            axis = 1.0 if s.sensor == "css_plus_x" else -1.0
+            assert abs(np.linalg.norm(v) - 1) < 1e-12 and axis * v[0] > np.cos(np.radians(70.0))
+        else:
+            assert s.status in (1, 2) and not v.any()
 
 
 def test_the_flight_software_estimates_then_controls_on_its_estimate(flown):

@@ -19,6 +19,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Event.msg"
   "msg/StateSample.msg"
   "msg/StarTrackerMeasurement.msg"
+  "msg/SunSensorMeasurement.msg"
   "msg/SensorFrame.msg"
   "msg/AttitudeEstimate.msg"
   DEPENDENCIES std_msgs geometry_msgs builtin_interfaces

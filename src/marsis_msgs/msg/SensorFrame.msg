@@ -6,3 +6,4 @@ std_msgs/Header header          # stamp = simulation time of step k (the period'
 uint64 step                     # lock-step index k
 uint32 gyro_samples             # Imu messages of this period (stamped in (t_k - dt, t_k])
 StarTrackerMeasurement[] star_trackers   # measurements delivered in this period (taken earlier)
+SunSensorMeasurement[] sun_sensors       # measurements taken at this period's end

@@ -7,8 +7,8 @@ the gyros' samples of the period that ends then (``sensor_msgs/Imu`` on ``/marsi
 the mean rate over each sample interval in the gyros' axes, stamped at the interval's end; no
 orientation, ``orientation_covariance[0] = -1`` as the message defines) and then one
 ``marsis_msgs/SensorFrame`` with the star tracker measurements delivered in that period (each
-stamped with the time it was taken) and the number of gyro samples: the flight software
-answers step k once it has both.
+stamped with the time it was taken), the sun sensors' measurements taken at its end and the
+number of gyro samples: the flight software answers step k once it has both.
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ if __name__ == "__main__":      # launched: a stop during the imports below is k
     hold_stop_signals()
 
 import numpy as np
-from marsis_msgs.msg import AttitudeState, OrbitState, SensorFrame, StarTrackerMeasurement
+from marsis_msgs.msg import AttitudeState, OrbitState, SensorFrame, StarTrackerMeasurement, SunSensorMeasurement
 from rclpy.node import Node
 from sensor_msgs.msg import Imu
 
@@ -28,6 +28,8 @@ from .common import STATE_QOS, exit_now, node_params, quat, run, stamp, to_array
 
 STATUS = {"": StarTrackerMeasurement.STATUS_OK, "sun": StarTrackerMeasurement.STATUS_SUN_EXCLUSION,
           "mars": StarTrackerMeasurement.STATUS_MARS_EXCLUSION, "blinded": StarTrackerMeasurement.STATUS_BLINDED}
+SUN_STATUS = {"": SunSensorMeasurement.STATUS_OK, "field_of_view": SunSensorMeasurement.STATUS_FIELD_OF_VIEW,
+              "eclipse": SunSensorMeasurement.STATUS_ECLIPSE}
 
 
 class SensorsNode(Node):
@@ -88,6 +90,11 @@ class SensorsNode(Node):
                                             q_mci_to_tracker=quat(meas.q_mci_to_st))
                 st.header.stamp, st.header.frame_id = stamp(meas.t_s, self.epoch), name
                 frame.star_trackers.append(st)
+            for name, t_s, sm in r.sun:
+                ss = SunSensorMeasurement(sensor=name, valid=bool(sm.valid), status=SUN_STATUS[sm.why],
+                                          sun_body=vec3(sm.sun_body if sm.valid else (0.0, 0.0, 0.0)))
+                ss.header.stamp, ss.header.frame_id = stamp(t_s, self.epoch), name
+                frame.sun_sensors.append(ss)
         self.prev_rate = w
         self.pub_frame.publish(frame)
 

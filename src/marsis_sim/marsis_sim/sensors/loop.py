@@ -22,6 +22,7 @@ from .suite import SensorSuite, sun_direction_mci
 class FlightInputs:
     gyro: list = field(default_factory=list)          # (t_s, mean rate (3,) [rad/s], gyro axes)
     trackers: list = field(default_factory=list)      # (name, t_tag_s, valid, q_mci_to_tracker)
+    sun: list = field(default_factory=list)           # (name, t_s, valid, sun_body (3,) or zeros)
     q_mci_to_lvlh: np.ndarray | None = None
     lvlh_rate_rad_s: float = 0.0
     lvlh_accel_rad_s2: float = 0.0
@@ -64,5 +65,7 @@ class FlownSensing:
                        for t, d in r.gyro]
             fi.trackers = [(name, clock(m.t_s), bool(m.valid), np.array([float(x) for x in m.q_mci_to_st]))
                            for name, m in r.trackers]
+            fi.sun = [(name, clock(t), bool(m.valid), np.array([float(x) for x in m.sun_body]) if m.valid
+                       else np.zeros(3)) for name, t, m in r.sun]
         self.prev_rate = w
         return fi
