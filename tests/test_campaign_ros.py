@@ -86,3 +86,27 @@ def test_a_user_controller_runs_in_both_tiers(tmp_path):
     r = cli("campaign", "rerun", str(out), "0", "--quiet")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "bit for bit" in r.stdout
+
+
+def test_a_flown_case_replays_through_ros_to_the_bit(tmp_path):
+    """A campaign of the flown doublet (the sensors node's figures dispersed: the trackers'
+    noise, the gyros' angle random walk): the case run in process (the sensors library, the
+    flight software's flown form) and its replay through ROS (the sensors node, the ADCS
+    estimating on board) give the same metrics, every number equal."""
+    disp = {"run_length": {"path": "scenario.duration_s", "value": {"dist": "fixed", "value": 15.0}},
+            "tracker_noise": {"path": "nodes.sensors.star_trackers.str_a.noise_cross_boresight_rad",
+                              "value": {"dist": "uniform", "low": 1e-5, "high": 3e-5}},
+            "gyro_arw": {"path": "nodes.sensors.gyros.angle_random_walk_rad_sqrt_s",
+                         "scale": {"dist": "uniform", "low": 0.5, "high": 2.0}}}
+    f = write_spec(tmp_path, "flown", cases=2, dispersions=disp, scenario="flown_closed_loop_flex_2pct.yaml")
+    out = tmp_path / "out"
+    r = cli("campaign", "run", str(f), "--out", str(out), "--quiet")
+    assert r.returncode == 0, r.stdout + r.stderr
+    r = cli("campaign", "rerun", str(out), "1", "--quiet")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "bit for bit" in r.stdout
+    cmp_ = json.loads((out / "rerun" / "case_00001" / "comparison.json").read_text())
+    assert cmp_["differences"] == [] and cmp_["numbers"] > 30
+    from marsis_sim.bag.dataset import open_bag
+    bag = open_bag(out / "rerun" / "case_00001" / "flown_case_00001")
+    assert "/marsis/adcs/estimate" in bag and len(bag["/marsis/sensors/gyro"]) == 150

@@ -104,3 +104,4 @@ def batch(parameters: list, step_s: float):
 
 
 controller.batch = batch
+controller.flown = flown_controller

@@ -121,10 +121,15 @@ def series_from_bag(bag) -> RunSeries:
             s.boom_names = tuple(b["boom_names"][0])
             s.tip_deflection_body_m = b.vector("tip_deflection_body_m")[:n]
     if ESTIMATE_TOPIC in bag and len(bag[ESTIMATE_TOPIC]):
-        s.euler_est_rad = _estimated_euler(bag[ESTIMATE_TOPIC], att.step[:n])
+        # the estimates of the steps the run stepped on (0..n-1): the last state's, which no
+        # command follows, is not the in-process loop's to make
+        s.euler_est_rad = _estimated_euler(bag[ESTIMATE_TOPIC], np.append(att.step[:n - 1], -1))
     if "/marsis/disturbance" in bag and len(bag["/marsis/disturbance"]):
         d = bag["/marsis/disturbance"]
-        s.disturbance_t_s, s.disturbance_nm = d.t, d.vector("torque_body_nm")
+        # the torques applied over the steps (0..n-1): the answer to the last state, which no
+        # step follows, reaches the bag or not as the run's end falls (the in-process loop has none)
+        keep = np.asarray(d.step) < att.step[n - 1]
+        s.disturbance_t_s, s.disturbance_nm = d.t[keep], d.vector("torque_body_nm")[keep]
     if "/marsis/events" in bag and len(bag["/marsis/events"]):
         e = bag["/marsis/events"]
         s.events = [{"step": int(k), "t_s": float(t), "severity": ("info", "warn", "error")[min(int(sv), 2)],
@@ -144,15 +149,22 @@ ESTIMATE_TOPIC = "/marsis/adcs/estimate"
 def _estimated_euler(est, steps: np.ndarray) -> np.ndarray:
     """The flight software's estimated Z-X-Y angles at the attitude's ``steps`` (NaN where it
     had no estimate yet, or none was recorded)."""
+    q = np.column_stack([est[f"q_lvlh_to_body_est.{c}"] for c in "xyzw"])
+    return estimated_euler(np.asarray(est.step), np.asarray(est["valid"], dtype=bool), q, steps)
+
+
+def estimated_euler(est_steps: np.ndarray, valid: np.ndarray, q_lvlh_to_body_est: np.ndarray,
+                    steps: np.ndarray) -> np.ndarray:
+    """Estimated Z-X-Y angles (n, 3) at ``steps`` from estimates of ``est_steps`` (their validity
+    and quaternions): NaN where there is none. The bag's and the in-process loop's alike."""
     from ..physics.batch import euler_zxy
-    out = np.full((steps.size, 3), np.nan)
-    valid = np.asarray(est["valid"], dtype=bool)
-    q = np.column_stack([est[f"q_lvlh_to_body_est.{c}"] for c in "xyzw"])[valid]
+    out = np.full((np.asarray(steps).size, 3), np.nan)
+    q = np.asarray(q_lvlh_to_body_est, dtype=float)[valid]
     if not q.size:
         return out
     e = euler_zxy(q)
     row = {int(k): i for i, k in enumerate(steps)}
-    for k, v in zip(np.asarray(est.step)[valid], e):
+    for k, v in zip(np.asarray(est_steps)[valid], e):
         i = row.get(int(k))
         if i is not None:
             out[i] = v

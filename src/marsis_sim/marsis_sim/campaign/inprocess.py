@@ -43,11 +43,13 @@ class Prepared:
     gate: object
     initial: object
     prep_s: float                 # wall time of its preparation
+    sensing: object = None        # sensors: flown: the sensors node of this case (sensors.loop)
 
     @property
     def layout(self) -> tuple:
         m = self.model
-        return (m.flexible, m.x.size, m.n_wheels, m.substeps, self.dt, self.n, self.node is None)
+        return (m.flexible, m.x.size, m.n_wheels, m.substeps, self.dt, self.n, self.node is None,
+                self.sensing is None)
 
 
 def prepare(spec: CampaignSpec, case: Case) -> Prepared:
@@ -72,8 +74,17 @@ def prepare(spec: CampaignSpec, case: Case) -> Prepared:
         injector = FaultInjector(FaultPlan.from_dict({k: v for k, v in sc.faults.items() if k != "wheel_failure"}))
     gate = CommandGate.from_loop(LoopParams.from_dict(sc.merged["plant"]), model.n_wheels,
                                  model.wheels.max_torque_nm, plant_command_topic(sc)) if node is not None else None
-    return Prepared(case, sc, model, dt, n, node, sc.merged[node] if node else None, profile, injector, gate,
-                    model.outputs(), time.perf_counter() - t0)
+    params, sensing = (sc.merged[node] if node else None), None
+    if sc.sensors == "flown":
+        from ..scenario.derived import flight_software_flown
+        from ..sensors.loop import FlownSensing
+        from ..params import deep_update
+        import copy
+        params = deep_update(copy.deepcopy(params), flight_software_flown(sc))
+        sp = sc.merged["sensors"]
+        sensing = FlownSensing(sp, dt, sp["orbit"]["mars_radius_m"], sc.epoch_ns())
+    return Prepared(case, sc, model, dt, n, node, params, profile, injector, gate,
+                    model.outputs(), time.perf_counter() - t0, sensing)
 
 
 def batch_controller(spec: CampaignSpec, cases: list[Prepared], factories: dict):
@@ -85,6 +96,22 @@ def batch_controller(spec: CampaignSpec, cases: list[Prepared], factories: dict)
         factories[ref] = load_factory(ref, spec.path.parent)
     factory = factories[ref]
     dt = cases[0].dt
+    if cases[0].sensing is not None:          # sensors: flown: each case its sensors and its estimator
+        if not hasattr(factory, "flown"):
+            raise ParameterError(f"campaign.controller {ref}: the scenario flies the sensors (sensors: flown), and "
+                                 f"this factory has no flown form (a .flown(parameters, step_s) taking the "
+                                 f"sensors' readings, as marsis_adcs.inprocess:controller has)")
+        steps = [factory.flown(p.params, dt) for p in cases]
+
+        def flown(bo):
+            u = []
+            for b, (s, p) in enumerate(zip(steps, cases)):
+                u.append(np.asarray(s(p.sensing.inputs(bo.case(b))), dtype=float))
+                e = getattr(s, "estimate", None)          # the estimate, as the node publishes it
+                p.sensing.estimates.append((e is not None and e.valid,
+                                            e.q_lvlh_to_body_est if e is not None and e.valid else np.zeros(4)))
+            return np.stack(u)
+        return flown, [getattr(s, "applied", {}) for s in steps]
     if hasattr(factory, "batch"):
         step = factory.batch([p.params for p in cases], dt)
         return step, list(getattr(step, "applied", [{}] * len(cases)))
@@ -123,8 +150,13 @@ def run_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None 
         run = run_record.completed(plan) if not tr.stopped else {
             **plan, "end": "node_failed", "recorded_steps": len(tr.t_s) - 1,
             "end_detail": f"node 'plant' exited with status 4: {tr.stopped}"}
-        metrics = analyze(series_from_trajectory(tr, p.model.wheel_names, p.initial.boom_names, run),
-                          thresholds(req))
+        series = series_from_trajectory(tr, p.model.wheel_names, p.initial.boom_names, run)
+        if p.sensing is not None and p.sensing.estimates:
+            from ..analysis.run_metrics import estimated_euler
+            ok = np.array([v for v, _ in p.sensing.estimates])
+            q = np.array([x for _, x in p.sensing.estimates])
+            series.euler_est_rad = estimated_euler(np.arange(len(ok)), ok, q, np.arange(len(tr.t_s)))
+        metrics = analyze(series, thresholds(req))
         verdicts = evaluate(req, metrics, wheel_capacity_nms(p.sc))
         row = {"case": p.case.id, "status": "ok", "reason": "", "passed": all(v.passed for v in verdicts)}
         row.update({f"draw.{k}": v for k, v in p.case.draws.items()})

@@ -18,7 +18,7 @@ from .processes import (ForkServer, _Interrupted, _check_interrupted, _exit_word
                         _raise_interrupted, _set_stop_handlers, _start, _start_container, _stop, _stop_all, node_environment)
 from .progress import Progress
 from ..scenario.derived import (PLANT_COMMAND, PLANT_PARAMS_FILE, TRUTH_ATTITUDE, plant_parameters,  # noqa: F401
-                                run_plan, scene_parameters)
+                                run_plan, scene_parameters, flight_software_flown)
 from ..scenario.model import MODULES, NodeSpec, Scenario, check_run_name, default_command
 
 # the scene before the flight software, whose command publisher opens the loop: it then sees
@@ -90,8 +90,7 @@ def _node_parameters(sc: Scenario, nodes: dict, bag_dir: Path, required: list[st
     }
     if sc.sensors == "flown":     # the flight software's datasheet: the sensors node's parameters
         node_run["sensors"] = {"use_sim_time": False}
-        node_run["adcs"].update(navigation={"sensors": "flown"},
-                                sensors={k: sc.merged["sensors"][k] for k in ("gyros", "star_trackers")})
+        node_run["adcs"].update(flight_software_flown(sc))
     # one message per step beside the plant's own topics: the run ends once the bag has them all
     step_topics = ["/marsis/adcs/status"] if "adcs" in sc.nodes else []
     if sc.faults:

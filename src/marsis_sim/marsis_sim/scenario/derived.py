@@ -59,3 +59,10 @@ def wheel_capacity_nms(sc) -> float:
     from ..physics.spacecraft import WheelParams
     p = merged_parameters(sc.nodes["plant"].params, "plant", overrides=sc.nodes["plant"].overrides)
     return WheelParams.from_dict(p).max_momentum_nms
+
+
+def flight_software_flown(sc: Scenario) -> dict:
+    """What the launcher adds to the flight software's parameters when the scenario flies the
+    sensors (``sensors: flown``): the mode, and its datasheet, the sensors node's figures."""
+    return {"navigation": {"sensors": "flown"},
+            "sensors": {k: sc.merged["sensors"][k] for k in ("gyros", "star_trackers")}}

@@ -178,6 +178,9 @@ class Scenario:
                                  f"here sensors is {sensors!r} and the nodes are {', '.join(nodes)}")
         if sensors == "flown" and "adcs" not in nodes:
             raise ParameterError(f"{path}: 'sensors: flown' needs the flight software ('adcs' node) to read them")
+        if sensors == "flown" and (faults or {}).get("sensor"):
+            raise ParameterError(f"{path}: 'faults.sensor' turns the ideal sensors' truth; with 'sensors: flown' the "
+                                 f"sensors node's own figures are the sensor errors (nodes.sensors.overrides)")
         return cls(require(d, "name", kind=str), duration,
                    step, mode, out.resolve(), nodes,
                    require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
