@@ -23,7 +23,7 @@ import numpy as np
 from ..params import ParameterError, check_number
 from .metrics import ARCSEC_RAD
 from .pointing import AXIS_INDEX, INDICES, attitude_error_rad, line_of_sight_rad, magnitude, mpe, pde, rpe
-from .pointing_stats import temporal
+from .pointing_stats import quantile_bound, temporal
 
 POINTING_AXES = ("roll", "pitch", "yaw", "los")
 SPEC_KEYS = ("index", "axis", "window_s", "separation_s", "probability", "confidence", "max_arcsec")
@@ -170,7 +170,7 @@ def evaluate_indices(t_s: np.ndarray, euler_rad: np.ndarray, specs, boresight: n
             continue
         mag = magnitude(x)
         st = temporal(mag, s.probability, s.confidence)
-        plain = temporal(mag, s.probability, None).level
+        plain = quantile_bound(mag, s.probability, None)[0]
         row.update(level_arcsec=None if st.level is None else st.level / ARCSEC_RAD, samples=st.samples,
                    independent_samples=round(st.independent, 1), detail=st.detail,
                    sample_level_arcsec=plain / ARCSEC_RAD)

@@ -65,14 +65,13 @@ def effective_samples(x: np.ndarray) -> float:
     var = float(d @ d) / n
     if var <= 0.0:
         return float(n)              # a constant: every sample says the same, and exactly
-    f = np.fft.rfft(d, 2 * n)
-    rho = np.fft.irfft(f * np.conj(f))[:n] / (var * n)
-    tau = -1.0
-    for k in range(0, n - 1, 2):
-        pair = rho[k] + rho[k + 1]
-        if pair <= 0.0:
-            break
-        tau += 2.0 * pair
+    nfft = 1 << (2 * n - 1).bit_length()             # >= 2n - 1: the linear autocorrelation, a fast size
+    f = np.fft.rfft(d, nfft)
+    rho = np.fft.irfft(f * np.conj(f), nfft)[:n] / (var * n)
+    m = n - n % 2
+    pairs = rho[0:m:2] + rho[1:m:2]                   # lags (0, 1), (2, 3), ...
+    stop = np.flatnonzero(pairs <= 0.0)
+    tau = -1.0 + 2.0 * float(pairs[:stop[0] if stop.size else pairs.size].sum())
     return float(min(n, max(1.0, n / max(tau, 1e-12))))
 
 
