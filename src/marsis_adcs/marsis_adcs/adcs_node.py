@@ -46,6 +46,11 @@ def _vec(a) -> Vector3:
     return Vector3(x=float(a[0]), y=float(a[1]), z=float(a[2]))
 
 
+def _ns(stamp) -> int:
+    """A header stamp in whole nanoseconds."""
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
 def _quat(q) -> Quaternion:
     return Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
 
@@ -94,13 +99,13 @@ class AdcsNode(Node):
         self._answer(msg.step)
 
     def on_gyro(self, msg: Imu) -> None:
-        self.gyro[msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec] = _v(msg.angular_velocity)
+        self.gyro[_ns(msg.header.stamp)] = _v(msg.angular_velocity)
         for step in sorted(self.inbox):
             self._answer(step)
 
     def _samples(self, frame: SensorFrame) -> list | None:
         """The gyro samples of a frame's period ``(t_end_s, rate)``, None until all have come."""
-        end = frame.header.stamp.sec * 1_000_000_000 + frame.header.stamp.nanosec
+        end = _ns(frame.header.stamp)
         start = end - int(round(self.dt * 1e9))
         mine = sorted(ns for ns in self.gyro if start < ns <= end)
         if len(mine) < frame.gyro_samples:
@@ -135,7 +140,7 @@ class AdcsNode(Node):
             return np.array([a.x, a.y, a.z, a.w]), _v(box["attitude"].omega_body_mci_rad_s)
         fr = box["frame"]
         qo = orb.q_mci_to_lvlh
-        trk = [(m.tracker, (m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec - self.t0_ns) * 1e-9,
+        trk = [(m.tracker, (_ns(m.header.stamp) - self.t0_ns) * 1e-9,
                 m.valid, np.array([m.q_mci_to_tracker.x, m.q_mci_to_tracker.y, m.q_mci_to_tracker.z,
                                    m.q_mci_to_tracker.w])) for m in fr.star_trackers]
         e = self.nav.step(box["gyro"], trk, np.array([qo.x, qo.y, qo.z, qo.w]))

@@ -23,33 +23,22 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..physics.batch import quat_product
+from ..sensors.common import normals
+
 #: a rotation vector's body component of each of the paper's axes (pitch is about z)
 AXIS_INDEX = {"roll": 0, "yaw": 1, "pitch": 2}
 INDICES = ("APE", "AKE", "MPE", "RPE", "PDE")
-
-
-def _conj(q: np.ndarray) -> np.ndarray:
-    return np.concatenate([-q[..., :3], q[..., 3:]], axis=-1)
-
-
-def _mul(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Hamilton products of scalar-last quaternions, row by row."""
-    px, py, pz, pw = np.moveaxis(p, -1, 0)
-    qx, qy, qz, qw = np.moveaxis(q, -1, 0)
-    return np.stack([pw * qx + px * qw + py * qz - pz * qy,
-                     pw * qy - px * qz + py * qw + pz * qx,
-                     pw * qz + px * qy - py * qx + pz * qw,
-                     pw * qw - px * qx - py * qy - pz * qz], axis=-1)
 
 
 def attitude_error_rad(q_lvlh_to_target: np.ndarray, q_lvlh_to_actual: np.ndarray) -> np.ndarray:
     """The rotation vectors [rad] (n, 3) that carry the target frame onto the actual one, in
     target axes: ``q_target_to_actual = conj(q_lvlh_to_target) * q_lvlh_to_actual``, the short
     way (angle <= pi). Scalar-last quaternions, one per row (or one target for all rows)."""
-    qt = np.atleast_2d(np.asarray(q_lvlh_to_target, dtype=float))
     qa = np.atleast_2d(np.asarray(q_lvlh_to_actual, dtype=float))
-    d = _mul(_conj(qt / np.linalg.norm(qt, axis=-1, keepdims=True)),
-             qa / np.linalg.norm(qa, axis=-1, keepdims=True))
+    qt = np.broadcast_to(np.atleast_2d(np.asarray(q_lvlh_to_target, dtype=float)), qa.shape)
+    qt = qt / np.linalg.norm(qt, axis=-1, keepdims=True)
+    d = quat_product(np.column_stack([-qt[:, :3], qt[:, 3]]), qa / np.linalg.norm(qa, axis=-1, keepdims=True))
     d = np.where(d[:, 3:] < 0, -d, d)
     s = np.linalg.norm(d[:, :3], axis=1)
     angle = 2.0 * np.arctan2(s, d[:, 3])
@@ -66,11 +55,7 @@ def line_of_sight_rad(error_rad: np.ndarray, boresight_body: np.ndarray) -> np.n
     n = np.linalg.norm(b)
     if b.shape != (3,) or not np.isfinite(n) or n == 0.0:
         raise ValueError(f"boresight = {boresight_body!r}: a non-zero 3-vector")
-    b = b / n
-    helper = np.eye(3)[int(np.argmin(np.abs(b)))]
-    u = np.cross(b, helper)
-    u /= np.linalg.norm(u)
-    v = np.cross(b, u)
+    u, v = normals(b / n)
     e = np.asarray(error_rad, dtype=float)
     return np.column_stack([e @ u, e @ v])
 

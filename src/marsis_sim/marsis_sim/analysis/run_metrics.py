@@ -123,7 +123,8 @@ def series_from_bag(bag) -> RunSeries:
     if ESTIMATE_TOPIC in bag and len(bag[ESTIMATE_TOPIC]):
         # the estimates of the steps the run stepped on (0..n-1): the last state's, which no
         # command follows, is not the in-process loop's to make
-        s.euler_est_rad = _estimated_euler(bag[ESTIMATE_TOPIC], np.append(att.step[:n - 1], -1))
+        s.euler_est_rad = _estimated_euler(bag[ESTIMATE_TOPIC], att.step[:n])
+        s.euler_est_rad[n - 1] = np.nan
     if "/marsis/disturbance" in bag and len(bag["/marsis/disturbance"]):
         d = bag["/marsis/disturbance"]
         # the torques applied over the steps (0..n-1): the answer to the last state, which no

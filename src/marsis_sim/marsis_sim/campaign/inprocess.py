@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import re
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -44,6 +44,7 @@ class Prepared:
     initial: object
     prep_s: float                 # wall time of its preparation
     sensing: object = None        # sensors: flown: the sensors node of this case (sensors.loop)
+    estimates: list = field(default_factory=list)   # and its flight software's, (valid, q_lvlh_to_body_est) a step
 
     @property
     def layout(self) -> tuple:
@@ -78,9 +79,8 @@ def prepare(spec: CampaignSpec, case: Case) -> Prepared:
     if sc.sensors == "flown":
         from ..scenario.derived import flight_software_flown
         from ..sensors.loop import FlownSensing
-        from ..params import deep_update
-        import copy
-        params = deep_update(copy.deepcopy(params), flight_software_flown(sc))
+        from ..params import _copy, deep_update
+        params = deep_update(_copy(params), flight_software_flown(sc))
         sp = sc.merged["sensors"]
         sensing = FlownSensing(sp, dt, sp["orbit"]["mars_radius_m"], sc.epoch_ns())
     return Prepared(case, sc, model, dt, n, node, params, profile, injector, gate,
@@ -108,8 +108,8 @@ def batch_controller(spec: CampaignSpec, cases: list[Prepared], factories: dict)
             for b, (s, p) in enumerate(zip(steps, cases)):
                 u.append(np.asarray(s(p.sensing.inputs(bo.case(b))), dtype=float))
                 e = getattr(s, "estimate", None)          # the estimate, as the node publishes it
-                p.sensing.estimates.append((e is not None and e.valid,
-                                            e.q_lvlh_to_body_est if e is not None and e.valid else np.zeros(4)))
+                ok = e is not None and e.valid
+                p.estimates.append((True, e.q_lvlh_to_body_est) if ok else (False, np.zeros(4)))
             return np.stack(u)
         return flown, [getattr(s, "applied", {}) for s in steps]
     if hasattr(factory, "batch"):
@@ -151,10 +151,10 @@ def run_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None 
             **plan, "end": "node_failed", "recorded_steps": len(tr.t_s) - 1,
             "end_detail": f"node 'plant' exited with status 4: {tr.stopped}"}
         series = series_from_trajectory(tr, p.model.wheel_names, p.initial.boom_names, run)
-        if p.sensing is not None and p.sensing.estimates:
+        if p.estimates:
             from ..analysis.run_metrics import estimated_euler
-            ok = np.array([v for v, _ in p.sensing.estimates])
-            q = np.array([x for _, x in p.sensing.estimates])
+            ok = np.array([v for v, _ in p.estimates])
+            q = np.array([x for _, x in p.estimates])
             series.euler_est_rad = estimated_euler(np.arange(len(ok)), ok, q, np.arange(len(tr.t_s)))
         metrics = analyze(series, thresholds(req))
         verdicts = evaluate(req, metrics, wheel_capacity_nms(p.sc))

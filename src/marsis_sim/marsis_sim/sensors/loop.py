@@ -43,7 +43,6 @@ class FlownSensing:
         self.k = 0
         self.prev_rate = None
         self.t0_ns = None
-        self.estimates: list = []             # (valid, q_lvlh_to_body_est) per step, as a campaign records them
 
     def inputs(self, out) -> FlightInputs:
         """The flight software's inputs of the next step from that step's plant outputs (one

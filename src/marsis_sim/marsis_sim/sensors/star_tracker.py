@@ -21,7 +21,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ..params import require, require_vector
+from ..params import ParameterError, require, require_vector
 from ..physics.frames import axis_angle, dcm, from_dcm, qmul
 from .common import Draws, normals, unit_vector
 
@@ -29,7 +29,6 @@ from .common import Draws, normals, unit_vector
 def _blinded(p: Mapping, f: str) -> tuple:
     """``(from_s, until_s)`` of ``{f}.blinded_from_s`` and ``{f}.blinded_until_s`` (equal: never
     blinded), or one line naming them."""
-    from ..params import ParameterError
     a = require(p, f"{f}.blinded_from_s", 0.0, 1e7, default=0.0)
     b = require(p, f"{f}.blinded_until_s", 0.0, 1e7, default=0.0)
     if b < a:
