@@ -25,6 +25,24 @@ def test_damped_sine_fit_recovers_frequency_and_damping_within_half_a_percent(f_
     assert fit.half_amplitude_s == pytest.approx(np.log(2) / (zeta * wn), rel=5e-3)
 
 
+@pytest.mark.parametrize("p", [(0.08, np.log(0.02)), (0.2, np.log(0.3)), (0.05, np.log(0.9)), (-0.07, np.log(0.1))])
+def test_damped_sine_projection_jacobian_is_the_residual_derivative(p):
+    """The fit's Jacobian (Golub and Pereyra's, exact) against central differences of its
+    residual, on a noisy signal of two modes that no single one matches (the term that
+    Kaufman's approximation drops is not small there)."""
+    from marsis_sim.analysis.metrics import DampedSineProjection
+    rng = np.random.default_rng(11)
+    x = (1e-4 * np.exp(-0.01 * T) * np.cos(2 * np.pi * 0.08 * T + 0.3)
+         + 4e-5 * np.exp(-0.03 * T) * np.cos(2 * np.pi * 0.095 * T) + rng.normal(scale=1e-5, size=T.size))
+    vp = DampedSineProjection(T, x)
+    J = vp.jac(np.array(p))
+    for k, h in enumerate((1e-6 * abs(p[0]), 1e-6)):
+        e = np.zeros(2)
+        e[k] = h
+        fd = (vp.resid(np.array(p) + e) - vp.resid(np.array(p) - e)) / (2 * h)
+        assert np.abs(J[:, k] - fd).max() <= 1e-6 * np.abs(fd).max()
+
+
 def series(pitch, dist_end_step=100, torque=None, momentum=None):
     n = T.size
     s = RunSeries(T.copy(), np.column_stack([np.zeros(n), pitch, np.zeros(n)]), ("roll", "yaw", "pitch"),

@@ -8,7 +8,7 @@ import pytest
 from marsis_sim.params import ParameterError, node_parameters
 from marsis_sim.physics.structure import analytic
 from marsis_sim.physics.structure.beam import Section
-from marsis_sim.physics.structure.boom import (BoomParams, Springs, constrained_model, direct_model,
+from marsis_sim.physics.structure.boom import (BoomParams, Springs, constrained_model, direct_model, plane_models,
                                        frequencies_hz)
 from marsis_sim.physics.structure.modal import boom_modes
 
@@ -142,3 +142,30 @@ def test_plane_by_plane_modes_are_the_whole_models(booms_file, root):
                                    atol=1e-8 * np.abs(w.participation).max())
         assert a.kind == w.kind
         assert {"bending_y", "bending_z"} <= set(a.kind)
+
+
+def test_a_dispersion_of_the_bending_springs_reuses_the_other_planes_solutions():
+    """Booms that differ only in their bending root springs share the axial and torsion planes'
+    eigen-solutions (solved once per process), and their modes are those of a boom solved from
+    nothing: the cache changes no number (bit for bit against the uncached planes)."""
+    from marsis_sim.physics.structure import modal
+    from marsis_sim.physics.structure.boom import chain_mass, low_modes
+    base = booms("dipole")
+    modal._plane_modes.cache_clear()
+    for f in (0.9, 0.95, 1.05):
+        b = replace(base, root=replace(base.root, about_y=base.root.about_y * f, about_z=base.root.about_z * f))
+        m = boom_modes(b, 20)
+        M_t = chain_mass(b)[0]
+        lam, phi = [], []
+        for pl in plane_models(b):
+            w, v = low_modes(pl.K_r0, pl.M_r, min(20, pl.M_r.shape[0]))
+            full = np.zeros((M_t.shape[0], w.size))
+            full[pl.dofs] = pl.P2 @ v
+            lam.append(w)
+            phi.append(full)
+        lam = np.concatenate(lam)
+        order = np.argsort(lam, kind="stable")[:20]
+        assert np.array_equal(m.frequencies_hz, np.sqrt(np.clip(lam[order], 0.0, None)) / (2 * np.pi))
+        assert np.array_equal(m.shapes, modal.sign_convention(np.hstack(phi)[:, order]))
+    info = modal._plane_modes.cache_info()
+    assert (info.hits, info.misses) == (4, 8)      # axial and torsion once; bending twice per boom

@@ -61,7 +61,87 @@ class DampedSine:
     def half_amplitude_s(self) -> float:
         """Time for the envelope to halve, ``ln 2 / (zeta omega_n)`` [s]."""
         wn = 2 * np.pi * self.frequency_hz / np.sqrt(max(1 - self.damping**2, 1e-12))
-        return float(np.log(2) / (self.damping * wn)) if self.damping > 0 else float("inf")
+        rate = self.damping * wn            # (an undamped fit's damping can be subnormal)
+        return float(np.log(2) / rate) if rate > 1e-300 else float("inf")
+
+
+class DampedSineProjection:
+    """The variable projection of ``a exp(-zeta wn s) cos(wd s + p) + b + c s`` on samples ``x``
+    at ``s`` [s]: for ``p = (frequency [Hz], log damping)`` the linear coefficients are solved
+    exactly (:meth:`solve`), leaving the residual :meth:`resid` and its exact Jacobian
+    :meth:`jac` (Golub and Pereyra) in two parameters. The basis is kept as rows (two
+    oscillating, a constant, a trend) with its Gram matrix, the constant rows' part once."""
+
+    def __init__(self, s: np.ndarray, x: np.ndarray):
+        self.s, self.x, self.n = s, x, s.size
+        self.B = np.empty((4, s.size))
+        self.B[2] = 1.0
+        self.B[3] = s
+        self.G = np.empty((4, 4))
+        self.G[2:, 2:] = self.B[2:] @ self.B[2:].T
+        self.Bx = np.empty(4)
+        self.Bx[2:] = self.B[2:] @ x
+        self._at = None
+
+    def fill(self, p) -> None:
+        """The oscillating rows and the Gram matrix at ``p`` (kept: Levenberg-Marquardt asks
+        the Jacobian at the point it just evaluated)."""
+        if self._at is not None and self._at[0] == p[0] and self._at[1] == p[1]:
+            return
+        B, s = self.B, self.s
+        f, z = abs(p[0]), np.exp(p[1])
+        wd = 2 * np.pi * f
+        wn = wd / np.sqrt(max(1 - z * z, 1e-12))
+        e = np.exp(-z * wn * s)
+        ws = wd * s
+        np.multiply(e, np.cos(ws), out=B[0])
+        np.multiply(e, np.sin(ws), out=B[1])
+        self.G[:2] = B[:2] @ B.T
+        self.G[2:, :2] = self.G[:2, 2:].T
+        self.Bx[:2] = B[:2] @ self.x
+        self._at = (float(p[0]), float(p[1]))
+
+    def _scale(self) -> np.ndarray:
+        d = np.sqrt(np.diag(self.G))
+        return np.where(d == 0, 1.0, d)
+
+    def solve(self) -> np.ndarray:
+        """The linear coefficients at the filled point by the normal equations (4 x 4; the rows
+        scaled to one size first, so that their conditioning stays that of the basis)."""
+        sc = self._scale()
+        try:
+            return np.linalg.solve(self.G / np.outer(sc, sc), self.Bx / sc) / sc
+        except np.linalg.LinAlgError:
+            return np.linalg.lstsq(self.B.T, self.x, rcond=None)[0]
+
+    def resid(self, p) -> np.ndarray:
+        """The model's residual at ``p`` with its best linear coefficients."""
+        self.fill(p)
+        return self.solve() @ self.B - self.x
+
+    def jac(self, p) -> np.ndarray:
+        """``dr/dp = P_perp dB c - pinv(B)^T dB^T r`` (n x 2), ``dB`` nonzero in the two
+        oscillating rows only."""
+        s, B = self.s, self.B
+        f, z = abs(p[0]), np.exp(p[1])
+        q = max(1 - z * z, 1e-12)
+        self.fill(p)
+        c = self.solve()
+        r = c @ B - self.x
+        sc = self._scale()
+        Gs = self.G / np.outer(sc, sc)
+        two_pi = 2 * np.pi * (1.0 if p[0] >= 0 else -1.0)
+        J = np.empty((self.n, 2))
+        for k, (g, w) in enumerate(((-z * two_pi / np.sqrt(q) * s, two_pi * s),        # d/d frequency
+                                    (-z * (2 * np.pi * f) * q ** -1.5 * s, None))):     # d/d log damping
+            d0 = g * B[0] - (w * B[1] if w is not None else 0.0)
+            d1 = g * B[1] + (w * B[0] if w is not None else 0.0)
+            v = c[0] * d0 + c[1] * d1
+            rhs = B @ v
+            rhs[0] += d0 @ r
+            rhs[1] += d1 @ r
+            J[:, k] = v - (np.linalg.solve(Gs, rhs / sc) / sc) @ B
+        return J
 
 
 def fit_damped_sine(t: np.ndarray, x: np.ndarray, f_guess: float | None = None,
@@ -71,8 +151,8 @@ def fit_damped_sine(t: np.ndarray, x: np.ndarray, f_guess: float | None = None,
 
     Variable projection (Golub and Pereyra): for a frequency and a damping the model is linear
     in ``[a cos p, -a sin p, b, c]``, solved exactly; only the frequency and the log of the
-    damping are searched (scipy's least_squares, from the FFT's frequency and the best of a grid
-    of dampings). ``screen_r2``: a start that explains less than this share of the signal's
+    damping are searched (scipy's Levenberg-Marquardt with the projection's exact Jacobian, from
+    the FFT's frequency and the best of a grid of dampings). ``screen_r2``: a start that explains less than this share of the signal's
     variance is returned unrefined (a caller that rejects fits below twice that saves the
     search on noise)."""
     from scipy.optimize import least_squares
@@ -83,29 +163,8 @@ def fit_damped_sine(t: np.ndarray, x: np.ndarray, f_guess: float | None = None,
         spec = np.abs(np.fft.rfft(y * np.hanning(y.size)))
         freqs = np.fft.rfftfreq(y.size, s[1] - s[0])
         f_guess = float(freqs[1 + np.argmax(spec[1:])])
-    ones = np.ones_like(s)
-
-    def basis(p):
-        f, z = abs(p[0]), np.exp(p[1])
-        wd = 2 * np.pi * f
-        wn = wd / np.sqrt(max(1 - z * z, 1e-12))
-        e = np.exp(-z * wn * s)
-        return np.column_stack([e * np.cos(wd * s), e * np.sin(wd * s), ones, s])
-
-    def solve(B):
-        """The linear coefficients by the normal equations (4 x 4; the columns scaled to one
-        size first, so that their conditioning stays that of the basis)."""
-        scale = np.sqrt(np.einsum("ij,ij->j", B, B))
-        scale[scale == 0] = 1.0
-        Bs = B / scale
-        try:
-            return np.linalg.solve(Bs.T @ Bs, Bs.T @ x) / scale
-        except np.linalg.LinAlgError:
-            return np.linalg.lstsq(B, x, rcond=None)[0]
-
-    def resid(p):
-        B = basis(p)
-        return B @ solve(B) - x
+    vp = DampedSineProjection(s, x)
+    fill, solve, resid, jac = vp.fill, vp.solve, vp.resid, vp.jac
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
@@ -113,17 +172,19 @@ def fit_damped_sine(t: np.ndarray, x: np.ndarray, f_guess: float | None = None,
         start = min(starts, key=lambda p0: float(np.sum(resid(p0) ** 2)))    # the best of a damping grid
         r0 = resid(start)
         if screen_r2 is not None and 1.0 - float(np.mean(r0 ** 2)) / max(float(np.var(x)), 1e-300) < screen_r2:
-            coef = solve(basis(start))       # not refined: it explains too little of the signal to be one
+            fill(start)
+            coef = solve()                   # not refined: it explains too little of the signal to be one
             return DampedSine(abs(float(start[0])), float(np.exp(start[1])), float(np.hypot(coef[0], coef[1])),
                               float(np.sqrt(np.mean(r0 ** 2))))
         try:
-            r = least_squares(resid, start, method="lm", x_scale=[max(f_guess, 1e-6), 1.0], max_nfev=400)
+            r = least_squares(resid, start, jac=jac, method="lm", x_scale=[max(f_guess, 1e-6), 1.0], max_nfev=400)
         except (ValueError, np.linalg.LinAlgError):
             raise ValueError("the damped-sinusoid fit did not converge") from None
     if not np.all(np.isfinite(r.fun)):
         raise ValueError("the damped-sinusoid fit did not converge")
     p, rms = r.x, float(np.sqrt(np.mean(r.fun ** 2)))
-    coef = solve(basis(p))
+    fill(p)
+    coef = solve()
     zeta = float(np.exp(p[1]))
     if not (np.isfinite(zeta) and zeta < 1.0):
         raise ValueError("the damped-sinusoid fit found no oscillation (damping >= 1)")

@@ -20,6 +20,7 @@ Two independent formulations give the same model:
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Mapping
@@ -135,10 +136,9 @@ def constrained_model(p: BoomParams, root: str = "spring") -> ConstrainedModel:
     ``R^T diag(k_root) R`` with ``R`` the rows of ``P2`` of those rotations: the rest does not
     depend on them and is computed once per chain (a campaign that disperses the springs pays
     only for its eigen-solution)."""
-    import dataclasses
     if root not in ("spring", "clamped", "free"):
         raise ValueError(f"root must be 'spring', 'clamped' or 'free', got {root!r}")
-    M_t, K_t0, Phi, P1, P2, M_r, K_r0, x = _chain(dataclasses.replace(p, root=Springs(0.0, 0.0, 0.0)), root)
+    M_t, K_t0, Phi, P1, P2, M_r, K_r0, x = _chain(springless(p), root)
     if root != "spring":
         return ConstrainedModel(M_t, K_t0, Phi, P1, P2, M_r, K_r0, x)
     k = p.root.array()
@@ -221,21 +221,30 @@ def plane_models(p: BoomParams, root: str = "spring") -> list[Plane]:
     null-space projection, eqs. 13-15, of each plane's constraints), in four blocks that an
     eigen-solution can take one at a time (a fifteenth of the dense solve's cost). The root
     springs enter each plane's stiffness as in :func:`constrained_model`."""
-    import dataclasses
     if root not in ("spring", "clamped", "free"):
         raise ValueError(f"root must be 'spring', 'clamped' or 'free', got {root!r}")
-    planes = _planes(dataclasses.replace(p, root=Springs(0.0, 0.0, 0.0)), root)
+    planes = _planes(springless(p), root)
     if root != "spring":
         return planes
     k = p.root.array()
-    return [dataclasses.replace(pl, K_r0=pl.K_r0 + pl.R.T @ (k[list(pl.root_axes), None] * pl.R)) if pl.root_axes
+    return [dataclasses.replace(pl, K_r0=with_root_springs(pl, k[list(pl.root_axes)])) if pl.root_axes
             else pl for pl in planes]
+
+
+def springless(p: BoomParams) -> BoomParams:
+    """The boom without its root springs (what the planes' reduction depends on)."""
+    return dataclasses.replace(p, root=Springs(0.0, 0.0, 0.0))
+
+
+def with_root_springs(pl: "Plane", k_axes: np.ndarray) -> np.ndarray:
+    """A plane's reduced stiffness with the root springs ``k_axes`` [N m/rad] about its root
+    axes (``pl.root_axes``, in that order) added."""
+    return pl.K_r0 + pl.R.T @ (np.asarray(k_axes, dtype=float)[:, None] * pl.R)
 
 
 def chain_mass(p: BoomParams, root: str = "spring") -> tuple[np.ndarray, np.ndarray]:
     """``(M_t, node_x_m)`` of the chain (what the root springs do not change), shared read-only."""
-    import dataclasses
-    c = _chain(dataclasses.replace(p, root=Springs(0.0, 0.0, 0.0)), root)
+    c = _chain(springless(p), root)
     return c[0], c[7]
 
 

@@ -10,11 +10,13 @@ paper's coupling term ``phi^T M_er``), ``L**2`` the effective modal masses and i
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
 from .beam import NDOF
-from .boom import BoomParams, chain_mass, constrained_model, low_modes, plane_models
+from .boom import (BoomParams, chain_mass, constrained_model, low_modes, plane_models, springless,
+                   with_root_springs)
 
 DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")
 KINDS = ("axial", "bending_y", "bending_z", "torsion")
@@ -75,17 +77,34 @@ def boom_modes(p: BoomParams, n_modes: int = 20, root: str = "spring") -> Modes:
     same modes as one eigen-solution of the whole :func:`.boom.constrained_model`, which the
     tests hold it to)."""
     M_t, x = chain_mass(p, root)            # (the whole reduced model is not needed here)
-    n_t = M_t.shape[0]
+    base = springless(p)
+    k = p.root.array()
     lams, cols = [], []
-    for pl in plane_models(p, root):
-        lam, vr = low_modes(pl.K_r0, pl.M_r, min(n_modes, pl.M_r.shape[0]))
-        phi = np.zeros((n_t, lam.size))
-        phi[pl.dofs] = pl.P2 @ vr
+    for i, pl in enumerate(plane_models(base, root)):
+        springs = tuple(float(k[a]) for a in pl.root_axes) if root == "spring" else ()
+        lam, phi = _plane_modes(base, root, i, springs, n_modes)
         lams.append(lam)
         cols.append(phi)
     lam_all, phi_all = np.concatenate(lams), np.hstack(cols)
     order = np.argsort(lam_all, kind="stable")[:min(n_modes, lam_all.size)]
     return _modes(M_t, x, lam_all[order], sign_convention(phi_all[:, order]))
+
+
+@lru_cache(maxsize=64)
+def _plane_modes(base: BoomParams, root: str, index: int, springs: tuple, n_modes: int
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """One plane's lowest modes (eigenvalues [rad^2/s^2], shapes on the chain's dofs) with the
+    root springs ``springs`` about its root axes: solved once per process for each, so that the
+    planes a dispersion leaves alone (the axial one, and the torsion when only the bending
+    springs are dispersed) are shared between a campaign's cases (read-only arrays)."""
+    pl = plane_models(base, root)[index]
+    K = with_root_springs(pl, np.array(springs)) if springs else pl.K_r0
+    lam, vr = low_modes(K, pl.M_r, min(n_modes, pl.M_r.shape[0]))
+    phi = np.zeros((chain_mass(base, root)[0].shape[0], lam.size))
+    phi[pl.dofs] = pl.P2 @ vr
+    for a in (lam, phi):
+        a.flags.writeable = False
+    return lam, phi
 
 
 def whole_boom_modes(p: BoomParams, n_modes: int = 20, root: str = "spring") -> Modes:
