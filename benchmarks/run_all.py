@@ -96,14 +96,23 @@ def library_costs() -> dict:
 def flown_vs_ideal(pairs: int = 3) -> dict:
     """The lock-step loop with the flown sensors (the sensors node, the gyro and star tracker
     topics, the flight software's MEKF) beside the same loop on the ideal sensors, run in
-    alternation: the medians' ratio of steps per second."""
+    alternation, in both layouts: the medians' ratio of steps per second, and (every node its
+    own process) each node's CPU per step [ms], where the flown loop's extra time goes."""
     import statistics
-    ideal, flown = [], []
-    for _ in range(pairs):
-        ideal.append(loop(0.1, 200.0, "paper_closed_loop_flex_2pct")[1])
-        flown.append(loop(0.1, 200.0, "flown_closed_loop_flex_2pct")[1])
-    i, f = statistics.median(ideal), statistics.median(flown)
-    return {"pairs": pairs, "ideal_steps_s": i, "flown_steps_s": f, "ratio": f / i}
+    out = {"pairs": pairs}
+    for layout in ("processes", "composed"):
+        ideal, flown, cpu = [], [], {"ideal": [], "flown": []}
+        for _ in range(pairs):
+            for kind, scen, got in (("ideal", "paper_closed_loop_flex_2pct", ideal),
+                                    ("flown", "flown_closed_loop_flex_2pct", flown)):
+                c: dict = {}
+                got.append(loop(0.1, 200.0, scen, layout, cpu_s=c)[1])
+                cpu[kind].append(c)
+        i, f = statistics.median(ideal), statistics.median(flown)
+        per_step = {kind: {n: 1e3 * statistics.median(c[n] for c in runs) / 2000 for n in runs[0]}
+                    for kind, runs in cpu.items() if runs and runs[0]}
+        out[layout] = {"ideal_steps_s": i, "flown_steps_s": f, "ratio": f / i, "cpu_ms_per_step": per_step}
+    return out
 
 
 def main():
@@ -141,9 +150,13 @@ def main():
             goal[layout] = rt
     res["loops"] = loops
     res["flown_vs_ideal"] = flown = flown_vs_ideal()
-    print(f"  flown sensors and on-board estimation against the ideal sensors (10 Hz, 200 s, {flown['pairs']} "
-          f"pairs side by side): {flown['flown_steps_s']:.1f} against {flown['ideal_steps_s']:.1f} steps/s, "
-          f"ratio {flown['ratio']:.2f} (goal at least 0.8: {'met' if flown['ratio'] >= 0.8 else 'NOT met'})")
+    for layout in ("processes", "composed"):
+        f = flown[layout]
+        print(f"  flown sensors and on-board estimation against the ideal sensors, {layout} (10 Hz, 200 s, "
+              f"{flown['pairs']} pairs side by side): {f['flown_steps_s']:.1f} against {f['ideal_steps_s']:.1f} "
+              f"steps/s, ratio {f['ratio']:.2f} (goal at least 0.8: {'met' if f['ratio'] >= 0.8 else 'NOT met'})")
+        for kind, nodes in f["cpu_ms_per_step"].items():
+            print(f"    CPU per step, {kind}: " + ", ".join(f"{n} {v:.2f} ms" for n, v in sorted(nodes.items())))
     print(f"  goal 50x real time at 10 Hz (flexible, full system): composed {goal['composed']:.1f}x "
           f"{'met' if goal['composed'] >= 50 else 'NOT met'}; every node its own process "
           f"{goal['processes']:.1f}x {'met' if goal['processes'] >= 50 else 'NOT met'} (that layout runs at "

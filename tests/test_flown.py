@@ -197,3 +197,30 @@ def test_a_bad_sensor_figure_is_one_line_exit_2_and_nothing_written(tmp_path, ov
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and msg in lines[0] and "node 'sensors'" in lines[0], r.stderr
     assert not (tmp_path / "bags").exists()
+
+
+def test_composed_the_sensors_take_the_plant_state_in_process_and_record_the_same_bag(flown, tmp_path):
+    """``layout: composed``: the sensors node, in the simulator's process with the plant, gets
+    the plant's attitude and orbit as calls (nodes.container.link_in_process: two deliveries
+    less per step on the loop's path) and no longer subscribes to them; every recorded
+    message of the loop, the sensors' and the flight software's estimates are those of the
+    run with every node in its own process, to the byte."""
+    from marsis_sim.bag.reader import raw_messages
+    from marsis_sim.launch import Scenario, run_scenario
+    d = yaml.safe_load((ROOT / "ros_ws/scenarios/flown_closed_loop_flex_2pct.yaml").read_text())
+    d.update(duration_s=SECONDS, params_dir=str(CONFIG), layout="composed")
+    res = run_scenario(Scenario.from_dict(d, tmp_path / "flown.yaml", tmp_path / "bags"), quiet=True)
+    assert res.code == 0, res.message
+    log = (res.bag_dir / "launch" / "sim.log").read_text()
+    assert "delivered in process: /marsis/attitude -> sensors, /marsis/orbit -> sensors" in log
+    topics = ["/marsis/attitude", "/marsis/wheels", "/marsis/orbit", "/marsis/sensors/gyro", "/marsis/sensors/frame",
+              "/marsis/adcs/estimate", "/marsis/wheel_cmd", "/marsis/adcs/status"]
+
+    def payloads(path):
+        out: dict = {}
+        for topic, _t, data in raw_messages(path, topics=topics):
+            out.setdefault(topic, []).append(data)
+        return out
+    a, b = payloads(flown.path), payloads(res.bag_dir)
+    for t in topics:
+        assert len(b[t]) >= SECONDS / DT and a[t] == b[t], t

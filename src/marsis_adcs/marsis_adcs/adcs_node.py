@@ -77,6 +77,7 @@ class AdcsNode(Node):
         self.nav = AttitudeDetermination(NavigationParams.from_dict(p)) if mode == "flown" else None
         self.gyro: dict[int, np.ndarray] = {}               # stamp [ns] -> mean rate of a gyro sample
         self.t0_ns: int | None = None                       # the first step's stamp: the software's clock
+        self._est_msg = None                                # this step's estimate, once commanded
         inputs = [("wheels", WheelState, "/marsis/wheels"), ("orbit", OrbitState, "/marsis/orbit")]
         inputs.append(("frame", SensorFrame, "/marsis/sensors/frame") if self.nav else
                       ("attitude", AttitudeState, "/marsis/attitude"))
@@ -152,7 +153,7 @@ class AdcsNode(Node):
             msg.omega_body_mci_rad_s_est = _vec(e.omega_body_mci_rad_s_est)
             msg.gyro_bias_rad_s_est = _vec(e.gyro_bias_rad_s_est)
             msg.covariance = [float(x) for x in e.covariance.ravel()]
-        self.pub_est.publish(msg)
+        self._est_msg = msg                  # published after the command (off the loop's path)
         return (e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est) if e.valid else None
 
     def control(self, step: int, box: dict) -> None:
@@ -194,6 +195,9 @@ class AdcsNode(Node):
         cmd.header = hdr
         st.motor_torque_nm = u.tolist()
         self.pub_cmd.publish(cmd)
+        if self.nav is not None and self._est_msg is not None:
+            self.pub_est.publish(self._est_msg)
+            self._est_msg = None
         self.pub_status.publish(st)
 
 

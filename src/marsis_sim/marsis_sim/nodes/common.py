@@ -120,11 +120,13 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
     return run_nodes([node_factory], args)
 
 
-def run_nodes(node_factories: list[Callable[[], Node]], args=None) -> int:
+def run_nodes(node_factories: list[Callable[[], Node]], args=None,
+              link: Callable[[list[Node]], None] | None = None) -> int:
     """:func:`run` for several nodes in one process (``nodes.container``) on one executor:
     until a signal, or until any node sets ``exit_code`` (the first non-zero one is returned).
     The ``on_shutdown`` hooks then run in the reverse of the factories' order (the recorder,
-    built first, drains last), even after an error."""
+    built first, drains last), even after an error. ``link``: called with the built nodes
+    before they spin (the container's in-process deliveries)."""
     rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     stop = {"sig": None}
 
@@ -143,6 +145,8 @@ def run_nodes(node_factories: list[Callable[[], Node]], args=None) -> int:
     try:
         for factory in node_factories:
             nodes.append(factory())
+        if link is not None:
+            link(nodes)
         executor = make_executor()
         for node in nodes:
             executor.add_node(node)

@@ -44,6 +44,37 @@ def factories(spec: dict) -> list:
     return out
 
 
+def link_in_process(nodes: list) -> list[str]:
+    """Hand a composed node's publications straight to the composed nodes that take them as
+    in-process inputs (a node's ``in_process_inputs``: subscriptions it accepts as calls),
+    and drop those subscriptions: the message goes on to the other processes over DDS as
+    before, and the composed reader gets the same object at once, in the publisher's callback,
+    instead of a delivery through the executor (two per step of the sensors node's inputs,
+    on the loop's critical path). Returns the linked topics."""
+    publishers = {}
+    for n in nodes:
+        for pub in n.publishers:
+            publishers.setdefault(pub.topic_name, []).append((n, pub))
+    linked = []
+    for n in nodes:
+        for sub in list(getattr(n, "in_process_inputs", ())):
+            found = [(owner, pub) for owner, pub in publishers.get(sub.topic_name, []) if owner is not n]
+            if len(found) != 1 or found[0][1].msg_type is not sub.msg_type:
+                continue                                 # another process publishes it: over DDS
+            pub = found[0][1]
+            pub.publish = _tee(pub.publish, sub.callback)
+            linked.append(f"{sub.topic_name} -> {n.get_name()}")
+            n.destroy_subscription(sub)
+    return linked
+
+
+def _tee(publish, callback):
+    def both(msg):
+        publish(msg)
+        callback(msg)
+    return both
+
+
 def main(argv: list[str] | None = None) -> None:
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 1:
@@ -54,7 +85,13 @@ def main(argv: list[str] | None = None) -> None:
     except ParameterError as exc:
         print(f"[FATAL] {exc}", flush=True)
         exit_now(2)
-    exit_now(run_nodes(made, []))
+    exit_now(run_nodes(made, [], link=_link))
+
+
+def _link(nodes: list) -> None:
+    linked = link_in_process(nodes)
+    if linked:
+        print(f"[container] delivered in process: {', '.join(linked)}", flush=True)
 
 
 if __name__ == "__main__":

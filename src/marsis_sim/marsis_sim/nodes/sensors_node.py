@@ -44,10 +44,12 @@ class SensorsNode(Node):
         self.inbox: dict[int, dict] = {}
         self.prev_rate: np.ndarray | None = None
         self.prev_step = -1
-        self.create_subscription(AttitudeState, t("attitude", "/marsis/attitude"),
-                                 lambda m: self.on_input("attitude", m), STATE_QOS)
-        self.create_subscription(OrbitState, t("orbit", "/marsis/orbit"), lambda m: self.on_input("orbit", m),
-                                 STATE_QOS)
+        # composed with the plant, these are delivered in process (nodes.container.link_in_process)
+        self.in_process_inputs = [
+            self.create_subscription(AttitudeState, t("attitude", "/marsis/attitude"),
+                                     lambda m: self.on_input("attitude", m), STATE_QOS),
+            self.create_subscription(OrbitState, t("orbit", "/marsis/orbit"), lambda m: self.on_input("orbit", m),
+                                     STATE_QOS)]
         self.pub_gyro = self.create_publisher(Imu, t("gyro", "/marsis/sensors/gyro"), STATE_QOS)
         self.pub_frame = self.create_publisher(SensorFrame, t("frame", "/marsis/sensors/frame"), STATE_QOS)
         cov = (self.suite.gyro.p.angle_random_walk_rad_sqrt_s ** 2) / self.suite.gyro.dt
