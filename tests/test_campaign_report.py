@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 from scipy import stats
 
 from marsis_sim.campaign.stats import cases_needed, clopper_pearson, reliability_lower_bound
@@ -109,3 +110,63 @@ def test_sobol_indices_of_a_saltelli_design_rank_the_driving_dispersion(tmp_path
     assert rep["cases"] == 16 * (2 * 3 + 2)                     # three dimensions, one of them fixed
     sob = {n: (s1, st) for n, s1, st in rep["sobol"]["peak pointing error, pitch"]}
     assert sob["pitch_kd"][1] > 0.8 and sob["pitch_kd"][1] > 10 * abs(sob["doublet_start"][1])
+
+
+def test_a_flown_campaign_reports_its_pointing_in_the_three_interpretations(tmp_path):
+    """24 cases of 40 s of the flown doublet (the trackers' noise dispersed): the report's ensemble
+    level of the knowledge error is the order statistic of the cases' maxima that the rows
+    hold, its mixed level lies within a bin above the exact order statistic of every case's
+    samples pooled (recomputed here from the rows' histograms' totals), its temporal level is
+    the worst case's; a requirement stated over the campaign (ensemble, mixed) is judged once
+    in the report and never per case, and one the campaign cannot support fails as not
+    evaluable."""
+    import json
+    from campaign_specs import write_spec
+    from marsis_sim.analysis.pointing_stats import quantile_bound
+    from marsis_sim.campaign import load
+    from marsis_sim.campaign.report import build_report, markdown
+    from marsis_sim.campaign.run import run_campaign
+    from marsis_sim.campaign.spec import CampaignSpec
+    req = tmp_path / "req.yaml"
+    req.write_text(yaml.safe_dump({"requirements": {"pointing": [
+        {"index": "AKE", "axis": "los", "probability": 0.8, "confidence": 0.95, "interpretation": "ensemble",
+         "max_arcsec": 60.0},
+        {"index": "AKE", "axis": "los", "probability": 0.99, "confidence": 0.95, "interpretation": "mixed",
+         "max_arcsec": 60.0},
+        {"index": "APE", "axis": "los", "probability": 0.997, "confidence": 0.95, "interpretation": "ensemble",
+         "max_arcsec": 3600.0}]}}))
+    disp = {"run_length": {"path": "scenario.duration_s", "value": {"dist": "fixed", "value": 40.0}},
+            "tracker_noise": {"paths": ["nodes.sensors.star_trackers.str_a.noise_cross_boresight_rad",
+                                        "nodes.sensors.star_trackers.str_b.noise_cross_boresight_rad"],
+                              "scale": {"dist": "uniform", "low": 0.5, "high": 2.0}}}
+    f = write_spec(tmp_path, "flownrep", cases=24, dispersions=disp, scenario="flown_closed_loop_flex_2pct.yaml",
+                   requirements=str(req), batch_cases=8)
+    out = tmp_path / "out"
+    run_campaign(CampaignSpec.load(f, None), out, quiet=True)
+    df = load(out)
+    assert len(df) == 24 and (df["status"] == "ok").all()
+    assert not any("AKE" in c and c.startswith("req.") for c in df.columns)      # never judged per case
+    rep = build_report(out)
+    ake = next(i for i in rep["pointing"]["indices"] if i["key"] == "AKE_los")
+    assert ake["evaluable_cases"] == 24
+    largest = df["m.pointing.AKE_los.largest_arcsec"].to_numpy()
+    assert ake["ensemble"] is None and "at least 998 needed" in ake["ensemble_detail"]   # 24 cases: not 99.7 %
+    assert ake["temporal"] is None or ake["temporal"] == pytest.approx(float(df["m.pointing.AKE_los.level_arcsec"].max()))
+    r = {x["requirement"]: x for x in rep["pointing"]["requirements"]}
+    ens = r["AKE, line of sight, 80 % ensemble, 95 % confidence"]
+    assert ens["measured_arcsec"] == quantile_bound(largest, 0.8, 0.95)[0] and ens["passed"] == (ens["measured_arcsec"] <= 60)
+    ms = [json.loads(s)["pointing"]["indices"]["AKE_los"] for s in df["metrics_json"]]
+    mix = r["AKE, line of sight, 99 % mixed, 95 % confidence"]
+    n, ne = sum(m["samples"] for m in ms), int(sum(m["independent_samples"] for m in ms))
+    assert n > 24 * 300 and ne >= 299                  # enough for 99 % at 95 %, pooled (not for 99.7 %)
+    from marsis_sim.analysis.pointing_stats import mixed_from_histograms
+    assert mix["measured_arcsec"] == mixed_from_histograms([m["histogram"] for m in ms], [m["samples"] for m in ms],
+                                                           [m["independent_samples"] for m in ms],
+                                                           [m["largest_arcsec"] for m in ms], 0.99, 0.95).level
+    assert 0 < mix["measured_arcsec"] <= float(largest.max())
+    assert mix["measured_arcsec"] >= float(np.median(df["m.pointing.AKE_los.level_arcsec"].dropna())) / 1.06 \
+        or df["m.pointing.AKE_los.level_arcsec"].isna().all()
+    ape = r["APE, line of sight, 99.7 % ensemble, 95 % confidence"]
+    assert ape["measured_arcsec"] is None and not ape["passed"] and "cannot bound" in ape["detail"]
+    text = markdown(rep)
+    assert "## Pointing (ECSS-E-ST-60-10C)" in text and "| AKE_los |" in text and "99 % mixed" in text

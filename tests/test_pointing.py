@@ -133,6 +133,38 @@ def test_the_interpretations_on_a_synthetic_campaign():
     assert not ensemble(mag, 0.997, 0.95).evaluable              # 100 cases cannot say 99.7 %
 
 
+def test_a_campaigns_interpretations_from_its_rows_summaries():
+    """What a campaign's rows keep of each case (its maximum, its histogram, its independent
+    samples) gives the interpretations: the ensemble of the maxima is the exact ensemble when
+    every case peaks at the same instant and above it when they do not; the mixed level from
+    the histograms lies within one bin (a factor 1.059) above the exact one, never below, at
+    every probability and with or without confidence."""
+    from marsis_sim.analysis.pointing_stats import (HIST_EDGES_ARCSEC, ensemble_of_maxima, histogram,
+                                                    mixed_from_histograms)
+    a = np.arange(1, 101) / 100.0
+    mag = np.abs(a[:, None] * np.sin(W * T)[None, :]) * 50.0          # [arcsec]
+    for p in (0.9, 0.95):
+        for c in (None, 0.95):
+            assert ensemble_of_maxima(mag.max(axis=1), p, c).level == pytest.approx(ensemble(mag, p, c).level,
+                                                                                     rel=1e-12)
+    shifted = np.abs(a[:, None] * np.sin(W * T[None, :] + a[:, None] * 7.0)) * 50.0   # peaks at other times
+    assert ensemble_of_maxima(shifted.max(axis=1), 0.9, None).level >= ensemble(shifted, 0.9, None).level
+    rng = np.random.default_rng(8)
+    runs = [np.abs(rng.normal(scale=s, size=400)) for s in rng.uniform(0.01, 30.0, 60)]    # [arcsec]
+    h = [histogram(r) for r in runs]
+    assert sum(sum(x["counts"]) for x in h) == 400 * 60
+    from marsis_sim.analysis.pointing_stats import effective_samples
+    ne = [effective_samples(r) for r in runs]
+    for p in (0.5, 0.9, 0.997):
+        for c in (None, 0.95):
+            exact = mixed(runs, p, c).level
+            got = mixed_from_histograms(h, [r.size for r in runs], ne, [r.max() for r in runs], p, c).level
+            assert exact <= got <= exact * 10 ** (1 / 40) * (1 + 1e-12), (p, c)
+    assert HIST_EDGES_ARCSEC[0] == pytest.approx(1e-4) and HIST_EDGES_ARCSEC[-1] == pytest.approx(1e5)
+    few = mixed_from_histograms([histogram(runs[0][:5])], [5], [2.0], [runs[0][:5].max()], 0.997, 0.95)
+    assert few.level is None and "cannot bound" in few.detail
+
+
 def test_attitude_error_and_line_of_sight():
     def q(axis, angle):
         axis = np.asarray(axis, float) / np.linalg.norm(axis)
@@ -228,12 +260,25 @@ def test_pointing_requirements_read_and_judge(tmp_path):
     slow = {x.requirement: x for x in evaluate(req, m, 10.0)}["APE, line of sight, 99.7 % temporal, 95 % confidence"]
     assert not slow.passed and slow.measured is None and "at least 998 needed" in slow.detail
     assert "m.pointing" not in m and "RPE_1s_los" in m["pointing"]["indices"]
+    # the same index at another level beside pointing.yaml's: both measured, each found by its spec
+    from marsis_sim.analysis.pointing_run import PointingSpec, lookup
+    at99 = PointingSpec("APE", "los", 0.99, 0.95, max_arcsec=30.0)
+    req2 = dict(req, pointing=(at99,))
+    e[:, 0] = 1e-4 * np.sin(2 * np.pi * 1.0 * t + 0.3)          # the 1 Hz roll again
+    m2 = analyze(s, thresholds(req2))
+    k99, e99 = lookup(m2["pointing"]["indices"], at99)
+    k997, e997 = lookup(m2["pointing"]["indices"], PointingSpec("APE", "los"))
+    assert (k99, k997) == ("APE_los_p99_c95", "APE_los") and e99["probability"] == 0.99 and e997["probability"] == 0.997
+    v99 = {x.requirement: x for x in evaluate(req2, m2, 10.0)}["APE, line of sight, 99 % temporal, 95 % confidence"]
+    assert v99.measured == e99["level_arcsec"] < e997["level_arcsec"]        # a lower level at 99 % than 99.7 %
     for bad, msg in (({"index": "XPE", "axis": "los", "max_arcsec": 1}, "index = 'XPE': allowed APE"),
                      ({"index": "RPE", "axis": "los", "max_arcsec": 1}, "window_s: required for RPE"),
                      ({"index": "APE", "axis": "boresight", "max_arcsec": 1}, "axis = 'boresight'"),
                      ({"index": "APE", "axis": "los", "probability": 1.5, "max_arcsec": 1}, "probability = 1.5"),
                      ({"index": "APE", "axis": "los"}, "max_arcsec: required"),
-                     ({"index": "APE", "axis": "los", "windw_s": 1, "max_arcsec": 1}, "did you mean")):
+                     ({"index": "APE", "axis": "los", "windw_s": 1, "max_arcsec": 1}, "did you mean"),
+                     ({"index": "APE", "axis": "los", "interpretation": "sometimes", "max_arcsec": 1},
+                      r"interpretation = 'sometimes': allowed temporal, ensemble, mixed")):
         f = tmp_path / "r.yaml"
         import yaml
         f.write_text(yaml.safe_dump({"requirements": {"pointing": [bad]}}))

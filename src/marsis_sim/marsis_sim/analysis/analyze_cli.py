@@ -122,6 +122,9 @@ def cmd_analyze(a) -> int:
             print(f"  requirements {a.requirements}:")
             for v in evaluate(req, r, _wheel_capacity_nms(r["bag"])):
                 print(f"    {v.line()}")
+            for sp in req.get("pointing", ()):
+                if sp.interpretation != "temporal":
+                    print(f"    -    {sp.name()}: over a campaign's cases, not one run (marsis campaign report)")
     if a.json:
         Path(a.json).write_text(json.dumps(json_safe({"runs": runs}), indent=1))
         print(f"wrote {a.json}")

@@ -233,7 +233,7 @@ def audit(dt: float = 0.1, duration_s: float = 100.0) -> dict:
                     notes.append(f"paired by mode: {hit['ours']}")
                 elif s == DEFAULT:
                     notes.append("no counterpart in the project's vehicle" + (
-                        f" (its loops are underdamped on every axis: no real pole)" if ident["kind"] == "real" else ""))
+                        " (its loops are underdamped on every axis: no real pole)" if ident["kind"] == "real" else ""))
             rows.append(Row(f"Table 4 {col}, mode {m} ({ap.ident_label(ident)})", pv, "Hz", vals,
                             "; ".join(notes) + ("; measured: outranks the model" if key == "experimental" else "")))
         rows.append(Row(f"Table 4 {col}s, RMS error over the pairs", 0.0, "%",

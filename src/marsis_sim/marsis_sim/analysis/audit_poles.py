@@ -16,7 +16,7 @@ import numpy as np
 from ..physics.vehicle.model import Vehicle
 from ..physics.vehicle.modes import vehicle_modes
 from ..physics.vehicle.pole_modes import PoleMode, pair_by_identity, pole_modes
-from ..physics.vehicle.statespace import closed_loop, pd_gain, poles, state_space
+from ..physics.vehicle.statespace import closed_loop, pd_gain, state_space
 from .metrics import ARCSEC_RAD
 
 def _dip(plane: str, symmetry: str) -> dict:

@@ -23,10 +23,11 @@ import numpy as np
 from ..params import ParameterError, check_number
 from .metrics import ARCSEC_RAD
 from .pointing import AXIS_INDEX, INDICES, attitude_error_rad, line_of_sight_rad, magnitude, mpe, pde, rpe
-from .pointing_stats import quantile_bound, temporal
+from .pointing_stats import INTERPRETATIONS, histogram, quantile_bound, temporal
 
 POINTING_AXES = ("roll", "pitch", "yaw", "los")
-SPEC_KEYS = ("index", "axis", "window_s", "separation_s", "probability", "confidence", "max_arcsec")
+SPEC_KEYS = ("index", "axis", "window_s", "separation_s", "probability", "confidence", "interpretation",
+             "max_arcsec")
 
 
 @dataclass(frozen=True)
@@ -38,6 +39,7 @@ class PointingSpec:
     window_s: float | None = None         # MPE, RPE, PDE
     separation_s: float | None = None     # PDE
     max_arcsec: float | None = None       # a requirement's bound
+    interpretation: str = "temporal"      # temporal (one run), ensemble or mixed (a campaign's cases)
 
     @property
     def key(self) -> str:
@@ -51,7 +53,7 @@ class PointingSpec:
         over = "" if self.window_s is None else f" over {self.window_s:g} s"
         apart = "" if self.separation_s is None else f", windows {self.separation_s:g} s apart"
         ax = "line of sight" if self.axis == "los" else self.axis
-        return (f"{self.index}{over}{apart}, {ax}, {100 * self.probability:g} % temporal, "
+        return (f"{self.index}{over}{apart}, {ax}, {100 * self.probability:g} % {self.interpretation}, "
                 f"{100 * self.confidence:g} % confidence")
 
 
@@ -81,8 +83,12 @@ def spec_from_dict(d, path, prefix: str) -> PointingSpec:
     c = num("confidence", 1e-9, 1 - 1e-12)
     if (p is not None and not 0 < p < 1) or (c is not None and not 0 < c < 1):
         raise ParameterError(f"{where}: probability and confidence: allowed fractions in (0, 1)")
+    how = d.get("interpretation", "temporal")
+    if how not in INTERPRETATIONS:
+        raise ParameterError(f"{where}.interpretation = {how!r}: allowed {', '.join(INTERPRETATIONS)} (temporal: "
+                             f"one run's time; ensemble, mixed: over a campaign's cases)")
     return PointingSpec(index, axis, 0.997 if p is None else p, 0.95 if c is None else c, window, sep,
-                        num("max_arcsec", 0.0, 1e9))
+                        num("max_arcsec", 0.0, 1e9), how)
 
 
 def load_pointing(path=None) -> tuple[np.ndarray, tuple[PointingSpec, ...]]:
@@ -125,24 +131,45 @@ def _signal(e: np.ndarray, axis: str, boresight: np.ndarray) -> np.ndarray:
     return line_of_sight_rad(e, boresight) if axis == "los" else e[:, AXIS_INDEX[axis]]
 
 
+def lookup(indices: dict, sp: PointingSpec) -> tuple[str, dict] | tuple[None, None]:
+    """The key and entry of :func:`evaluate_indices`' result that measured ``sp`` (its index,
+    axis, windows, probability and confidence), or ``(None, None)``."""
+    for key in (sp.key, f"{sp.key}_p{100 * sp.probability:g}_c{100 * sp.confidence:g}"):
+        e = indices.get(key)
+        if e is not None and (e["index"], e["axis"], e["window_s"], e["separation_s"], e["probability"],
+                              e["confidence"]) == (sp.index, sp.axis, sp.window_s, sp.separation_s,
+                                                   sp.probability, sp.confidence):
+            return key, e
+    return None, None
+
+
 def evaluate_indices(t_s: np.ndarray, euler_rad: np.ndarray, specs, boresight: np.ndarray,
                      euler_est_rad: np.ndarray | None = None) -> dict:
     """``{key: {"name", "index", "axis", "level_arcsec", "sample_level_arcsec", "probability",
-    "confidence", "samples", "independent_samples", "detail"}}``: ``level_arcsec`` the bound at
-    the confidence, None when not evaluable (``detail`` says why); ``sample_level_arcsec`` the
-    plain ``probability``-quantile of the run's own samples (what this run did, claimed at no
-    confidence)."""
+    "confidence", "samples", "independent_samples", "largest_arcsec", "histogram", "detail"}}``:
+    ``level_arcsec`` the bound at the confidence, None when not evaluable (``detail`` says why);
+    ``sample_level_arcsec`` the plain ``probability``-quantile of the run's own samples (what
+    this run did, claimed at no confidence); ``largest_arcsec`` and ``histogram`` (the
+    magnitudes' counts, :func:`.pointing_stats.histogram`) what a campaign's ensemble and mixed
+    interpretations are read from. An index asked for at two levels (a requirement's probability
+    beside pointing.yaml's) is keyed ``<key>_p<percent>_c<percent>`` the second time
+    (:func:`lookup` finds either)."""
     out = {}
     e_p = attitude_error_rad(np.array([0.0, 0.0, 0.0, 1.0]), _q_zxy(euler_rad)) if len(t_s) else np.zeros((0, 3))
     e_k = None
     if euler_est_rad is not None and np.isfinite(euler_est_rad).any():
         e_k = attitude_error_rad(_q_zxy(euler_rad), _q_zxy(euler_est_rad))   # NaN rows: no estimate
     for s in specs:
+        key = s.key
+        if key in out and (out[key]["probability"], out[key]["confidence"]) != (s.probability, s.confidence):
+            key = f"{key}_p{100 * s.probability:g}_c{100 * s.confidence:g}"   # the same index at another level
+        if key in out:
+            continue
         row = {"name": s.name(), "index": s.index, "axis": s.axis, "probability": s.probability,
                "confidence": s.confidence, "window_s": s.window_s, "separation_s": s.separation_s,
                "level_arcsec": None, "sample_level_arcsec": None, "samples": 0, "independent_samples": 0.0,
-               "detail": ""}
-        out[s.key] = row
+               "largest_arcsec": None, "histogram": None, "detail": ""}
+        out[key] = row
         if s.index == "AKE" and e_k is None:
             row["detail"] = "the run records no on-board estimate (sensors: ideal, the software reads the truth)"
             continue
@@ -173,5 +200,6 @@ def evaluate_indices(t_s: np.ndarray, euler_rad: np.ndarray, specs, boresight: n
         plain = quantile_bound(mag, s.probability, None)[0]
         row.update(level_arcsec=None if st.level is None else st.level / ARCSEC_RAD, samples=st.samples,
                    independent_samples=round(st.independent, 1), detail=st.detail,
-                   sample_level_arcsec=plain / ARCSEC_RAD)
+                   sample_level_arcsec=plain / ARCSEC_RAD, largest_arcsec=float(mag.max()) / ARCSEC_RAD,
+                   histogram=histogram(mag / ARCSEC_RAD))
     return out

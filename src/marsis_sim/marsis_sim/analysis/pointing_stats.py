@@ -77,7 +77,7 @@ def effective_samples(x: np.ndarray) -> float:
 
 def samples_needed(probability: float, confidence: float) -> int:
     """The fewest independent samples whose largest can bound the ``probability``-quantile at
-    ``confidence``: ``p^n <= 1 - C`` (997 for 99.7 % at 95 %)."""
+    ``confidence``: ``p^n <= 1 - C`` (998 for 99.7 % at 95 %: 0.997^997 is 0.05002)."""
     return int(math.ceil(math.log(1.0 - confidence) / math.log(probability) - 1e-12))
 
 
@@ -145,3 +145,73 @@ def mixed(runs: list[np.ndarray], probability: float, confidence: float | None =
     ne = float(sum(effective_samples(r) for r in runs))
     level, why = quantile_bound(allx, probability, confidence, ne)
     return Statistic(level, probability, confidence, "mixed", allx.size, ne, why)
+
+
+#: The fixed bins a run's index magnitudes are counted in [arcsec] for the campaign's mixed
+#: interpretation: 40 a decade (a factor 1.059 a bin) from 1e-4 to 1e5 arcsec, below and above
+#: which the first and the last bin count (each run's largest value is kept beside them).
+HIST_EDGES_ARCSEC = 10.0 ** (np.arange(-160, 201) / 40.0)
+
+
+def histogram(mag_arcsec: np.ndarray) -> dict:
+    """A run's magnitudes as counts in :data:`HIST_EDGES_ARCSEC` (``{"first": i, "counts": [...]}``:
+    the bins from the first non-empty one to the last; bin ``i`` holds the values in
+    ``(edge[i - 1], edge[i]]``, the first bin everything below ``edge[0]``, the last everything above)."""
+    x = np.asarray(mag_arcsec, dtype=float).ravel()
+    x = x[np.isfinite(x)]
+    if not x.size:
+        return {"first": 0, "counts": []}
+    i = np.clip(np.searchsorted(HIST_EDGES_ARCSEC, x, side="left"), 0, HIST_EDGES_ARCSEC.size - 1)
+    c = np.bincount(i, minlength=HIST_EDGES_ARCSEC.size)
+    nz = np.flatnonzero(c)
+    return {"first": int(nz[0]), "counts": c[nz[0]:nz[-1] + 1].astype(int).tolist()}
+
+
+def ensemble_of_maxima(maxima: np.ndarray, probability: float, confidence: float | None = 0.95) -> Statistic:
+    """The ensemble interpretation over a campaign's cases from each case's largest value over
+    its time: the ``probability``-quantile of the cases' maxima at ``confidence`` (the cases
+    independent). At every instant a case's value is at most its maximum, so this bounds the
+    standard's ensemble level (the worst instant's) from above; the two agree when the cases'
+    worst instants coincide (a disturbance at one time)."""
+    m = np.asarray(maxima, dtype=float).ravel()
+    level, why = quantile_bound(m, probability, confidence)
+    return Statistic(level, probability, confidence, "ensemble", m.size, float(m.size),
+                     why + (", of each case's maximum over time (an upper bound of the worst instant's)"
+                            if level is not None else ""))
+
+
+def mixed_from_histograms(hists: list[dict], samples: list[int], independent: list[float], largest: list[float],
+                          probability: float, confidence: float | None = 0.95) -> Statistic:
+    """:func:`mixed` from the runs' :func:`histogram` counts: the same order statistic of all
+    times of all runs (independent samples the sum of each run's), read as the upper edge of
+    the bin that holds it (or the largest value, when lower): at most a factor 1.059 above the
+    exact level, never below it."""
+    n = int(sum(samples))
+    ne = float(sum(independent))
+    if n == 0 or not hists:
+        return Statistic(None, probability, confidence, "mixed", 0, 0.0, "no samples")
+    counts = np.zeros(HIST_EDGES_ARCSEC.size, dtype=np.int64)
+    for h in hists:
+        c = np.asarray(h["counts"], dtype=np.int64)
+        counts[h["first"]:h["first"] + c.size] += c
+    if int(counts.sum()) != n:
+        return Statistic(None, probability, confidence, "mixed", n, ne, "the runs' histograms do not hold their samples")
+    p = check_probability(probability)
+    if confidence is None:
+        rank = int(math.ceil(p * n))
+        detail = "empirical"
+    else:
+        from scipy.stats import binom
+        c = check_probability(confidence, "confidence")
+        k = max(1, min(int(math.floor(ne)), n))
+        r = int(binom.ppf(c, k, p)) + 1
+        if r > k or binom.cdf(r - 1, k, p) < c:
+            return Statistic(None, probability, confidence, "mixed", n, ne,
+                             f"{k} independent samples cannot bound the {100 * p:g} % level at {100 * c:g} % "
+                             f"confidence (at least {samples_needed(p, c)} needed)")
+        rank = min(n, int(math.ceil(r / k * n)))
+        detail = f"order statistic {r} of {k} independent, to its bin's upper edge"
+    b = int(np.searchsorted(np.cumsum(counts), rank, side="left"))
+    top = float(max(largest))
+    edge = top if b == counts.size - 1 else float(HIST_EDGES_ARCSEC[b])
+    return Statistic(min(edge, top), probability, confidence, "mixed", n, ne, detail)

@@ -208,7 +208,8 @@ def metric_columns(m: dict) -> dict:
                 out[path] = float("nan") if v is None else float(v)
     walk({k: v for k, v in m.items() if k in ("duration_s", "steps", "axes", "wheels", "booms", "realtime")}, "m")
     for key, ix in m.get("pointing", {}).get("indices", {}).items():
-        out[f"m.pointing.{key}.level_arcsec"] = float("nan") if ix["level_arcsec"] is None else ix["level_arcsec"]
+        for f in ("level_arcsec", "largest_arcsec", "independent_samples"):
+            out[f"m.pointing.{key}.{f}"] = float("nan") if ix.get(f) is None else float(ix[f])
     for name, w in m["wheels"].items():
         ev = w["saturation_events"]
         out[f"m.wheels.{name}.saturated_s"] = float("nan") if ev is None else float(sum(e["duration_s"] for e in ev))

@@ -139,6 +139,8 @@ def build_report(d: Path, target: float = 0.9973, confidence: float = 0.95, figu
     if not len(df):
         return out
     out["requirements"].append(requirement_stats(df, "*", target, confidence))
+    from .pointing import pointing_over_cases
+    out["pointing"] = pointing_over_cases(df)
     for r in reqs:
         out["requirements"].append(requirement_stats(df, r, target, confidence))
     # the metrics' spread
@@ -217,6 +219,8 @@ def markdown(rep: dict) -> str:
     for m in rep["metrics"]:
         L.append(f"| {m['metric']} | {m['n']} | {m['not_evaluable']} | "
                  + " | ".join(_fmt(m[f'p{p}']) for p in PERCENTILES) + f" | {_fmt(m['max'])} |")
+    from .pointing import markdown_lines
+    L += markdown_lines(rep)
     for r, rows in rep["worst"].items():
         L += ["", f"## {r}", ""]
         if rep.get("figures", {}).get(r):
@@ -246,6 +250,10 @@ def summary_lines(rep: dict) -> list[str]:
                      f"R >= {r['demonstrated'][0.95]:.4f} at 95 %"
                      + (f"; {r['further_cases']} more cases for R = {r['target']:g}" if r["target_reachable"]
                         else f"; R = {r['target']:g} not reachable"))
+    for r in (rep.get("pointing") or {}).get("requirements", []):
+        m = "not evaluable" if r["measured_arcsec"] is None else f"{r['measured_arcsec']:.4g} arcsec"
+        lines.append(f"  {r['requirement']} (over the campaign): {'PASS' if r['passed'] else 'FAIL'}, {m}, "
+                     f"limit {r['limit_arcsec']:g} arcsec")
     return lines
 
 

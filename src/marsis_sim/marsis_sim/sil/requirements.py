@@ -239,10 +239,13 @@ def evaluate(req: dict, m: dict, wheel_capacity_nms: float) -> list[Verdict]:
             v = m["realtime"]["missing_commands"]
             out.append(Verdict("missed steps", v, rt["max_missed_steps"], "", v <= rt["max_missed_steps"]))
     for sp in req.get("pointing", ()):
-        ix = m.get("pointing", {}).get("indices", {}).get(sp.key)
+        if sp.interpretation != "temporal":
+            continue            # over a campaign's cases: `marsis campaign report` judges it
+        from ..analysis.pointing_run import lookup
+        key, ix = lookup(m.get("pointing", {}).get("indices", {}), sp)
         if ix is None:
             raise ValueError("the metrics were computed without this pointing index (see thresholds())")
-        path = f"pointing.indices.{sp.key}.level_arcsec"
+        path = f"pointing.indices.{key}.level_arcsec"
         if ix["level_arcsec"] is None:
             m.setdefault("not_evaluable", {})[path] = ix["detail"]
         out.append(_judge(m, sp.name(), path, ix["level_arcsec"], sp.max_arcsec, "arcsec",
