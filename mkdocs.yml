@@ -67,5 +67,6 @@ nav:
       - The vehicle: model/vehicle.md
       - Parameter sets and the mass budget: model/parameter-sets.md
       - The paper-consistency audit: model/audit.md
+      - The booms' share of the pointing error: model/booms-share.md
   - Benchmarks: benchmarks.md
   - Development: development.md

@@ -203,6 +203,10 @@ def model(tmp: Path) -> None:
     marsis("audit", "--markdown", OUT / "audit.md")
     marsis("modes", "--markdown", OUT / "modes.md", "--plot", OUT / "figures" / "modes", "--mode", "10", "--mode", "13")
     marsis("budget", "--markdown", OUT / "budget.md")
+    doublet = marsis("campaign", "booms", "flown_closed_loop").stdout
+    orbit = marsis("campaign", "booms", "flown_nadir_orbit").stdout
+    write("booms_share.md", "## Through the paper's doublet\n\n" + doublet + "\n## Over an orbit of nadir hold\n\n"
+          + orbit)
 
 
 # ---- measurements -------------------------------------------------------------------------

@@ -143,8 +143,14 @@ def lookup(indices: dict, sp: PointingSpec) -> tuple[str, dict] | tuple[None, No
     return None, None
 
 
+def relative_error_rad(euler_rad: np.ndarray, euler_ref_rad: np.ndarray) -> np.ndarray:
+    """(n, 3) the rotation vectors [rad, body axes] of attitudes ``euler_rad`` relative to
+    ``euler_ref_rad`` (both the published Z-X-Y angles; NaN rows stay NaN)."""
+    return attitude_error_rad(_q_zxy(euler_ref_rad), _q_zxy(euler_rad))
+
+
 def evaluate_indices(t_s: np.ndarray, euler_rad: np.ndarray, specs, boresight: np.ndarray,
-                     euler_est_rad: np.ndarray | None = None) -> dict:
+                     euler_est_rad: np.ndarray | None = None, error_rad: np.ndarray | None = None) -> dict:
     """``{key: {"name", "index", "axis", "level_arcsec", "sample_level_arcsec", "probability",
     "confidence", "samples", "independent_samples", "largest_arcsec", "histogram", "detail"}}``:
     ``level_arcsec`` the bound at the confidence, None when not evaluable (``detail`` says why);
@@ -153,12 +159,16 @@ def evaluate_indices(t_s: np.ndarray, euler_rad: np.ndarray, specs, boresight: n
     magnitudes' counts, :func:`.pointing_stats.histogram`) what a campaign's ensemble and mixed
     interpretations are read from. An index asked for at two levels (a requirement's probability
     beside pointing.yaml's) is keyed ``<key>_p<percent>_c<percent>`` the second time
-    (:func:`lookup` finds either)."""
+    (:func:`lookup` finds either). ``error_rad`` (n, 3): the performance error to measure
+    instead of the attitude against LVLH (e.g. one run's attitude against another's)."""
     out = {}
-    e_p = attitude_error_rad(np.array([0.0, 0.0, 0.0, 1.0]), _q_zxy(euler_rad)) if len(t_s) else np.zeros((0, 3))
+    if error_rad is not None:
+        e_p = np.asarray(error_rad, dtype=float)
+    else:
+        e_p = attitude_error_rad(np.array([0.0, 0.0, 0.0, 1.0]), _q_zxy(euler_rad)) if len(t_s) else np.zeros((0, 3))
     e_k = None
     if euler_est_rad is not None and np.isfinite(euler_est_rad).any():
-        e_k = attitude_error_rad(_q_zxy(euler_rad), _q_zxy(euler_est_rad))   # NaN rows: no estimate
+        e_k = relative_error_rad(euler_est_rad, euler_rad)                 # NaN rows: no estimate
     for s in specs:
         key = s.key
         if key in out and (out[key]["probability"], out[key]["confidence"]) != (s.probability, s.confidence):

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..params import ParameterError
-from .dists import UNBOUNDED_SIGMAS
+from .dists import UNBOUNDED_SIGMAS, case_rng
 from .paths import get_in, set_in, split_path
 
 if TYPE_CHECKING:                          # (annotations only: the spec is above the cases)
@@ -66,12 +66,29 @@ def build(spec: CampaignSpec, case_id: int, base=None, draws: dict | None = None
             _apply(d, base, disp, p, draws)
     if d.get("faults") and not any(p == "faults.seed" for disp in spec.dispersions for p in disp.paths):
         d["faults"]["seed"] = fault_seed(spec.seed, case_id)     # each case its own noise and drops
+    if "sensors" in d.get("nodes", {}) and "sensors" in base.merged:
+        dispersed = {p for disp in spec.dispersions for p in disp.paths}
+        over = d["nodes"]["sensors"].setdefault("overrides", {})
+        for keys in sensor_seed_paths(base.merged["sensors"]):   # each case its own sensor noise
+            path = "nodes.sensors." + ".".join(keys)
+            if path not in dispersed:
+                set_in(over, keys, int(case_rng(spec.seed, case_id, path).integers(0, 2**31 - 1)))
     return Case(case_id, draws, d)
+
+
+def sensor_seed_paths(sensors: dict) -> list[tuple[str, ...]]:
+    """The seeds of a sensors node's parameters (the gyros', each star tracker's and sun
+    sensor's), as key paths."""
+    out = [("gyros", "seed")] if isinstance(sensors.get("gyros"), dict) else []
+    for group in ("star_trackers", "sun_sensors"):
+        for name, v in sorted((sensors.get(group) or {}).items()):
+            if isinstance(v, dict) and "seed" in v:
+                out.append((group, name, "seed"))
+    return out
 
 
 def fault_seed(seed: int, case_id: int) -> int:
     """The seed of case ``case_id``'s fault draws (from its own SeedSequence stream)."""
-    from .dists import case_rng
     return int(case_rng(seed, case_id, "faults.seed").integers(0, 2**32 - 1))
 
 

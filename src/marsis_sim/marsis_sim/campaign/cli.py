@@ -107,6 +107,22 @@ def cmd_rerun(a) -> int:
     return rerun(results_dir(a.dir), a.case, Path(a.out) if a.out else None, quiet=a.quiet)
 
 
+def cmd_booms(a) -> int:
+    """``marsis campaign booms``: the booms' share of the pointing error (:mod:`.boom_share`)."""
+    import json
+    from .boom_share import boom_share, markdown_lines
+    from .spec import CampaignSpec
+    if a.cases < 0:
+        raise ParameterError(f"--cases = {a.cases}: allowed 0 or more")
+    spec = CampaignSpec.load(spec_file(a.spec))
+    res = boom_share(spec, a.cases)
+    print("\n".join(markdown_lines(res)))
+    if a.json:
+        Path(a.json).write_text(json.dumps(res, indent=1))
+        print(f"wrote {a.json}")
+    return 0
+
+
 def cmd_worst(a) -> int:
     """``marsis campaign worst``: the search (:func:`.worst.search`) and its limit, printed."""
     import os
@@ -167,7 +183,7 @@ def engine_options(r) -> None:
 
 
 def add_parsers(sub) -> None:
-    """The ``campaign`` command and its four subcommands (argparse, no heavy import)."""
+    """The ``campaign`` command and its five subcommands (argparse, no heavy import)."""
     p = sub.add_parser("campaign", help="Monte Carlo campaigns: run, report, rerun a case, search the worst case",
                        description="Monte Carlo campaigns: run, report, rerun a case, search the worst case")
     cs = p.add_subparsers(dest="campaign_cmd", required=True, metavar="SUBCOMMAND")
@@ -196,6 +212,12 @@ def add_parsers(sub) -> None:
     r.add_argument("--out", help="directory for the bag and figures (default: DIR/rerun/case_<id>)")
     r.add_argument("--quiet", action="store_true", help="no launcher output")
     r.set_defaults(fn="marsis_sim.campaign.cli:cmd_rerun")
+    r = cs.add_parser("booms", help="the booms' share of the pointing error: each case beside its twin with the "
+                                    "booms held rigid, by the ECSS indices")
+    r.add_argument("spec", help="campaign spec file, or the name of one in ros_ws/campaigns")
+    r.add_argument("--cases", type=int, default=0, help="dispersed cases beside the nominal one (default 0)")
+    r.add_argument("--json", help="also write the numbers to this file (default: none)")
+    r.set_defaults(fn="marsis_sim.campaign.cli:cmd_booms")
     r = cs.add_parser("worst", help="search the dispersions' bounds for the worst case (differential evolution)")
     r.add_argument("spec", help="campaign spec file, or the name of one in ros_ws/campaigns")
     r.add_argument("--metric", required=True,

@@ -120,16 +120,12 @@ def batch_controller(spec: CampaignSpec, cases: list[Prepared], factories: dict)
             [getattr(s, "applied", {}) for s in steps])
 
 
-def run_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None = None,
-              factories: dict | None = None) -> list[dict]:
-    """The rows of cases of one layout, stepped together (:func:`~..marsis_sim.simulate.simulate_batch`):
-    each case's row is the one it has alone."""
-    from ..analysis.run_metrics import analyze, series_from_trajectory
-    from ..bag import run_record
-    from ..scenario.derived import run_plan
+def step_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None = None,
+               factories: dict | None = None) -> tuple[list, list, float]:
+    """Cases of one layout stepped together (:func:`~..marsis_sim.simulate.simulate_batch`):
+    their trajectories, the parameters their controller applied, and each case's share of the
+    stepping's wall time [s]."""
     from ..simulate import simulate_batch
-    from ..scenario.derived import wheel_capacity_nms
-    from ..sil.requirements import evaluate, load_requirements, thresholds
     factories = {} if factories is None else factories
     p0 = cases[0]
     step, applied = (None, [{}] * len(cases)) if p0.node is None else batch_controller(spec, cases, factories)
@@ -141,21 +137,40 @@ def run_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None 
     t_run = time.perf_counter()
     trs = simulate_batch([p.model for p in cases], p0.dt, p0.n, step, [p.profile for p in cases],
                          [p.injector for p in cases], [p.gate for p in cases], check)
-    share = (time.perf_counter() - t_run) / len(cases)
+    return trs, applied, (time.perf_counter() - t_run) / len(cases)
+
+
+def case_series(p: Prepared, tr):
+    """A stepped case's :class:`~..analysis.run_metrics.RunSeries` (with the flight software's
+    estimates, when it flew the sensors), as its bag would give it."""
+    from ..analysis.run_metrics import estimated_euler, series_from_trajectory
+    from ..bag import run_record
+    from ..scenario.derived import run_plan
+    plan = run_plan(p.sc)
+    run = run_record.completed(plan) if not tr.stopped else {
+        **plan, "end": "node_failed", "recorded_steps": len(tr.t_s) - 1,
+        "end_detail": f"node 'plant' exited with status 4: {tr.stopped}"}
+    series = series_from_trajectory(tr, p.model.wheel_names, p.initial.boom_names, run)
+    if p.estimates:
+        ok = np.array([v for v, _ in p.estimates])
+        q = np.array([x for _, x in p.estimates])
+        series.euler_est_rad = estimated_euler(np.arange(len(ok)), ok, q, np.arange(len(tr.t_s)))
+    return series
+
+
+def run_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None = None,
+              factories: dict | None = None) -> list[dict]:
+    """The rows of cases of one layout, stepped together (:func:`step_batch`): each case's row
+    is the one it has alone."""
+    from ..analysis.run_metrics import analyze
+    from ..scenario.derived import wheel_capacity_nms
+    from ..sil.requirements import evaluate, load_requirements, thresholds
+    trs, applied, share = step_batch(spec, cases, deadline, factories)
     req = load_requirements(spec.requirements_path)
     rows = []
     for p, tr, ap in zip(cases, trs, applied):
         t_row = time.perf_counter()
-        plan = run_plan(p.sc)
-        run = run_record.completed(plan) if not tr.stopped else {
-            **plan, "end": "node_failed", "recorded_steps": len(tr.t_s) - 1,
-            "end_detail": f"node 'plant' exited with status 4: {tr.stopped}"}
-        series = series_from_trajectory(tr, p.model.wheel_names, p.initial.boom_names, run)
-        if p.estimates:
-            from ..analysis.run_metrics import estimated_euler
-            ok = np.array([v for v, _ in p.estimates])
-            q = np.array([x for _, x in p.estimates])
-            series.euler_est_rad = estimated_euler(np.arange(len(ok)), ok, q, np.arange(len(tr.t_s)))
+        series = case_series(p, tr)
         metrics = analyze(series, thresholds(req))
         verdicts = evaluate(req, metrics, wheel_capacity_nms(p.sc))
         row = {"case": p.case.id, "status": "ok", "reason": "", "passed": all(v.passed for v in verdicts)}

@@ -144,6 +144,8 @@ def tip_deflection(T: np.ndarray, eta: np.ndarray) -> np.ndarray:
     # twelfth of the loop's cost for one case, np.add.reduce or a product would sum in another
     # order), and for large batches the loop over the modes (the running sum's intermediate
     # array costs more there: 2.5 times at 256 cases)
+    if T.shape[1] == 0:                      # no mode (the booms held rigid): no deflection
+        return np.zeros(eta.shape[:-1] + (T.shape[0],))
     if eta.size <= 64 * T.shape[1]:
         return np.cumsum(eta[..., :, None] * T.T, axis=-2)[..., -1, :]
     out = T[:, 0] * eta[..., 0, None]

@@ -345,6 +345,8 @@ def low_modes(K: np.ndarray, M: np.ndarray, n: int) -> tuple[np.ndarray, np.ndar
     """
     import scipy.linalg as sla
     n = min(n, K.shape[0])
+    if n <= 0:                              # none asked (the booms held rigid)
+        return np.zeros(0), np.zeros((K.shape[0], 0))
     mu, v = sla.eigh(M, K + SHIFT * M, subset_by_index=(K.shape[0] - n, K.shape[0] - 1))
     lam = 1.0 / mu[::-1] - SHIFT
     v = v[:, ::-1]

@@ -115,7 +115,7 @@ class VehicleParams:
                    require(p, "vehicle.bus.mass_kg", 1e-3, 1e5),
                    require_vector(p, "vehicle.bus.com_m", 3, -10.0, 10.0), J,
                    WheelParams.from_dict(p), mounts, booms,
-                   require(p, "vehicle.modes_per_boom", 1, 500, kind=int),
+                   require(p, "vehicle.modes_per_boom", 0, 500, kind=int),
                    require(p, "vehicle.damping_ratio", 0.0, 1.0))
 
 

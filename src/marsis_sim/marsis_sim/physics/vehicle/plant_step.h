@@ -116,7 +116,7 @@ static void outputs_one(const double *x, const double *wc, const double *T, Py_s
     const double *eta = x + 7 + N;
     for (Py_ssize_t i = 0; i < nt; i++) {
         const double *row = T + i * n;
-        double s = eta[0] * row[0];
+        double s = n > 0 ? eta[0] * row[0] : 0.0;     /* no mode (the booms held rigid): no deflection */
         for (Py_ssize_t k = 1; k < n; k++)
             s = s + eta[k] * row[k];
         y[13 + 2 * N + i] = s;
@@ -230,7 +230,7 @@ static PyObject *plant_outputs(PyObject *self, PyObject *args)
     if (!PyArg_ParseTuple(args, "nnnnpOOOOOO", &B, &n, &N, &nt, &shared, &oo[0], &oo[1], &oo[2], &oo[3], &oo[4],
                           &oo[5]))
         return NULL;
-    if (B < 1 || n < 1 || N < 1 || nt < 0) {
+    if (B < 1 || n < 0 || N < 1 || nt < 0) {
         PyErr_SetString(PyExc_ValueError, "_etdrk4.plant_outputs: B, n, N, nt");
         return NULL;
     }
