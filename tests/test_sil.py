@@ -157,3 +157,54 @@ def test_marsis_sil_interrupted_exits_128_plus_the_signal(tmp_path, signum):
     name = signal.Signals(signum).name
     assert f"MARSIS SIL verdict: ERROR: interrupted (interrupted by {name})" in out
     assert "run: interrupted: interrupted by " + name in out
+
+
+def test_a_controller_on_the_flown_sensors_takes_the_on_board_estimate(tmp_path):
+    """``marsis sil --scenario flown_closed_loop_flex_2pct`` with the template on ``--attitude
+    estimate``: the flight software runs as the navigation alone (its estimate published, no
+    command: its status says so), the template commands nothing until the estimate is valid
+    and then its PD law on the estimate, bit for bit (recomputed from the bag); the run
+    passes the paper's requirements. Two commanders are refused before anything starts."""
+    import numpy as np
+    sys.path.insert(0, str(ROOT / "examples" / "pd_controller"))
+    import pd_law
+    from marsis_sim.bag.reader import decoded
+    r = marsis_cli("sil", "--scenario", "flown_closed_loop_flex_2pct", "--out", str(tmp_path), "--quiet",
+                   "--controller", f"{TEMPLATE} --attitude estimate", timeout=300)
+    assert r.returncode == 0 and r.stdout.startswith("MARSIS SIL verdict: PASS"), r.stdout + r.stderr
+    bag = tmp_path / "flown_closed_loop_flex_2pct"
+    m = decoded(bag, topics=["/marsis/adcs/estimate", "/marsis/wheel_cmd", "/marsis/orbit", "/marsis/wheels",
+                             "/marsis/adcs/status"])
+    est, cmd, orb = m["/marsis/adcs/estimate"], m["/marsis/wheel_cmd"], m["/marsis/orbit"]
+    assert len(cmd) == len(est) == 1000 or len(cmd) == len(est) == 1001
+    assert all(s.detail == "navigation only (navigation.commands: false)" for s in m["/marsis/adcs/status"])
+    g = pd_law.load_gains()
+    kp, kd = np.asarray(g["kp_nm_per_rad"], float), np.asarray(g["kd_nms_per_rad"], float)
+    pinv = pd_law.axes_pinv([[a.x, a.y, a.z] for a in m["/marsis/wheels"][0].axis_body])
+    first = next(k for k, e in enumerate(est) if e.valid)
+    assert 5 <= first <= 10                                   # the first tracker solution, delivered
+    for k, (e, c) in enumerate(zip(est, cmd)):
+        assert c.step == e.step == k
+        if not e.valid:
+            assert list(c.motor_torque_nm) == [0.0, 0.0, 0.0]
+            continue
+        q = [e.q_lvlh_to_body_est.x, e.q_lvlh_to_body_est.y, e.q_lvlh_to_body_est.z, e.q_lvlh_to_body_est.w]
+        o = e.omega_body_mci_rad_s_est
+        u = pd_law.motor_torques(q, pd_law.body_rate_lvlh([o.x, o.y, o.z], q, orb[k].lvlh_rate_rad_s), kp, kd, pinv)
+        assert list(c.motor_torque_nm) == [float(x) for x in u], k
+    # the flight software commanding beside a controller: refused, one line
+    d = yaml.safe_load((SCENARIOS / "flown_closed_loop_flex_2pct.yaml").read_text())
+    d["nodes"]["controller"] = {"command": TEMPLATE.split()}
+    d["params_dir"] = str(ROOT / "ros_ws/config")
+    f = tmp_path / "two.yaml"
+    f.write_text(yaml.safe_dump(d))
+    r = marsis_cli("launch", str(f), "--out", str(tmp_path / "two"), timeout=60)
+    assert r.returncode == 2 and "would both command the wheels" in r.stderr and not (tmp_path / "two").exists()
+    # the navigation alone on the ideal sensors: nothing to estimate
+    d = yaml.safe_load((SCENARIOS / "paper_closed_loop_flex_2pct.yaml").read_text())
+    d["nodes"]["adcs"]["overrides"] = {"navigation": {"commands": False}}
+    d["nodes"]["controller"] = {"command": TEMPLATE.split()}
+    d["params_dir"] = str(ROOT / "ros_ws/config")
+    f.write_text(yaml.safe_dump(d))
+    r = marsis_cli("launch", str(f), "--out", str(tmp_path / "two"), timeout=60)
+    assert r.returncode == 2 and "needs 'sensors: flown'" in r.stderr and not (tmp_path / "two").exists()

@@ -32,6 +32,14 @@ def motor_torques(q_lvlh_to_body, omega_body_lvlh_rad_s, kp, kd, pinv) -> np.nda
     return -pinv @ torque
 
 
+def body_rate_lvlh(omega_body_mci_rad_s, q_lvlh_to_body, lvlh_rate_rad_s) -> np.ndarray:
+    """The body's rate relative to LVLH [rad/s, body axes] from its inertial rate: less the LVLH
+    frame's rate ``lvlh_rate_rad_s`` (OrbitState) about LVLH z, that axis in body axes."""
+    x, y, z, w = (float(v) for v in q_lvlh_to_body)
+    z_body = np.array([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)])
+    return np.array([float(v) for v in omega_body_mci_rad_s]) - lvlh_rate_rad_s * z_body
+
+
 def controller(parameters, step_s):
     """The campaign's in-process factory: ``step(outputs) -> motor torques`` (the plant's
     outputs of a step); ``parameters`` (the replaced node's) are not used: the gains come

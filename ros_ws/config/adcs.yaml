@@ -1,4 +1,4 @@
-# Attitude control software (marsis_adcs). Version 2 (the estimation section). Gains in body
+# Attitude control software (marsis_adcs). Version 3 (navigation.commands). Gains in body
 # axes, SI units. [A]: an assumption of this project.
 adcs:
   ros__parameters:
@@ -8,6 +8,9 @@ adcs:
       yaw:   {kp_nm_per_rad: 47.300, kd_nms_per_rad: 109.95}
     control:
       feedforward: true              # J alpha_cmd term of eq. 28
+    navigation:
+      commands: true                 # false: the on-board navigation alone (sensors: flown): its estimate
+                                     # published, no wheel command (another controller commands: marsis sil)
     estimation:                      # the on-board MEKF's own tuning (sensors: flown); the sensors'
                                      # figures it uses are their datasheet's, sensors.yaml's nominal ones
       initial_sigma_rad: 1.0e-3      # [A] the first star tracker solution's attitude, 1 sigma per axis

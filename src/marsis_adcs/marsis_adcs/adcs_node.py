@@ -75,6 +75,12 @@ class AdcsNode(Node):
         if mode not in ("ideal", "flown"):
             raise ConfigError(f"parameter 'navigation.sensors' = {mode!r}: allowed ideal, flown")
         self.nav = AttitudeDetermination(NavigationParams.from_dict(p)) if mode == "flown" else None
+        self.commands = (p.get("navigation") or {}).get("commands", True)
+        if not isinstance(self.commands, bool):
+            raise ConfigError(f"parameter 'navigation.commands' = {self.commands!r}: allowed true, false")
+        if not self.commands and self.nav is None:
+            raise ConfigError("parameter 'navigation.commands' = false: the navigation alone needs the flown "
+                              "sensors (navigation.sensors: flown); with the ideal ones there is nothing to estimate")
         self.gyro: dict[int, np.ndarray] = {}               # stamp [ns] -> mean rate of a gyro sample
         self.t0_ns: int | None = None                       # the first step's stamp: the software's clock
         self._est_msg = None                                # this step's estimate, once commanded
@@ -91,7 +97,9 @@ class AdcsNode(Node):
         # the start contract: the command publisher last, once every input is subscribed (the
         # plant starts when it sees it; a state sent before a subscription exists is lost)
         self.pub_status = self.create_publisher(AdcsStatus, t("status", "/marsis/adcs/status"), QOS)
-        self.pub_cmd = self.create_publisher(WheelTorqueCommand, t("command", "/marsis/wheel_cmd"), QOS)
+        # (the navigation alone publishes no command: the controller that commands does)
+        self.pub_cmd = (self.create_publisher(WheelTorqueCommand, t("command", "/marsis/wheel_cmd"), QOS)
+                        if self.commands else None)
         self.get_logger().info(f"adcs ready: dt={self.dt} s, {self.wheels.axes_body.shape[1]} wheels")
 
     def on_input(self, key: str, msg) -> None:
@@ -163,6 +171,16 @@ class AdcsNode(Node):
         hdr = box["frame"].header if self.nav is not None else box["attitude"].header
         st.header = hdr
         u = np.zeros(n)
+        if not self.commands:                   # the on-board navigation alone
+            self._estimate(step, box)
+            self.pub_est.publish(self._est_msg)
+            self._est_msg = None
+            st.mode, st.detail = AdcsStatus.MODE_STANDBY, "navigation only (navigation.commands: false)"
+            st.torque_limited = [False] * n
+            st.momentum_limited = [False] * n
+            st.motor_torque_nm = u.tolist()
+            self.pub_status.publish(st)
+            return
         try:
             known = self._estimate(step, box)
             h = np.asarray(whl.momentum_nms, dtype=float)

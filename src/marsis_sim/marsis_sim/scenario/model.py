@@ -178,6 +178,18 @@ class Scenario:
                                  f"here sensors is {sensors!r} and the nodes are {', '.join(nodes)}")
         if sensors == "flown" and "adcs" not in nodes:
             raise ParameterError(f"{path}: 'sensors: flown' needs the flight software ('adcs' node) to read them")
+        if "adcs" in nodes and "controller" in nodes and \
+                (merged.get("adcs", {}).get("navigation") or {}).get("commands", True):
+            raise ParameterError(f"{path}: nodes 'adcs' and 'controller' would both command the wheels: beside a "
+                                 f"controller the flight software runs as the navigation alone (sensors: flown, "
+                                 f"nodes.adcs.overrides.navigation.commands: false)")
+        if "adcs" in nodes and (merged.get("adcs", {}).get("navigation") or {}).get("commands", True) is False:
+            if sensors != "flown":
+                raise ParameterError(f"{path}: 'nodes.adcs.overrides.navigation.commands: false' (the navigation alone) "
+                                     f"needs 'sensors: flown': with the ideal sensors there is nothing to estimate")
+            if "controller" not in nodes:
+                raise ParameterError(f"{path}: the flight software runs as the navigation alone "
+                                     f"(navigation.commands: false) and no 'controller' node commands the wheels")
         if sensors == "flown" and (faults or {}).get("sensor"):
             raise ParameterError(f"{path}: 'faults.sensor' turns the ideal sensors' truth; with 'sensors: flown' the "
                                  f"sensors node's own figures are the sensor errors (nodes.sensors.overrides)")

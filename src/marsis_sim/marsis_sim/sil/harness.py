@@ -65,8 +65,10 @@ class SilResult:
 
 def scenario_path(s: str | Path | None) -> Path:
     p = Path(s) if s else config_dir().parent / "scenarios" / DEFAULT_SCENARIO
-    if not p.is_file() and (config_dir().parent / "scenarios" / str(p)).is_file():
-        p = config_dir().parent / "scenarios" / str(p)
+    shipped = config_dir().parent / "scenarios"
+    for name in (str(p), f"{p}.yaml"):                 # a shipped scenario by its file name or its name
+        if not p.is_file() and (shipped / name).is_file():
+            p = shipped / name
     if not p.is_file():
         raise ParameterError(f"{p}: no such scenario file")
     return p.resolve()
@@ -82,7 +84,13 @@ def sil_scenario(scenario: Path, controller, faults: dict | None, out_dir: Path)
         cmd = shlex.split(controller) if isinstance(controller, str) else [str(c) for c in controller]
         if not cmd:
             raise ParameterError("--controller: an empty command")
-        d["nodes"].pop("adcs", None)
+        if d.get("sensors") == "flown" and "adcs" in d["nodes"]:
+            # the flight software stays as the on-board navigation (its estimate on
+            # /marsis/adcs/estimate, no command): the controller may take it or estimate itself
+            adcs = d["nodes"]["adcs"]
+            adcs["overrides"] = deep_update(dict(adcs.get("overrides") or {}), {"navigation": {"commands": False}})
+        else:
+            d["nodes"].pop("adcs", None)
         d["nodes"]["controller"] = {"command": cmd}
     elif "adcs" not in d["nodes"] and "controller" not in d["nodes"]:
         raise ParameterError(f"{scenario}: no controller given and the scenario runs none (an open-loop scenario)")
