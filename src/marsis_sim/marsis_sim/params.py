@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import functools
+import os
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -26,10 +27,22 @@ def load_yaml(path: str | Path, what: str = "parameter file") -> dict:
     parsed once per content (a scenario's parameter files are read by several checks)."""
     path = Path(path)
     try:
-        text = path.read_text()
+        st = os.stat(path)
+        key = (str(path), st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+        data = _BY_STAT.get(key)
+        if data is None:
+            data = _parse(str(path), path.read_text(), what)
+            if len(_BY_STAT) > 256:
+                _BY_STAT.clear()
+            _BY_STAT[key] = data
     except OSError as exc:
         raise ParameterError(f"cannot read {what} {path}: {exc.strerror}") from exc
-    return _copy(_parse(str(path), text, what))
+    return _copy(data)
+
+
+#: parsed files by their identity on disk (inode, size, modification and change times): a file
+#: read again unchanged is not read again (a campaign's cases check the same files many times)
+_BY_STAT: dict = {}
 
 
 def _copy(v):

@@ -241,9 +241,10 @@ def _node(path: Path, pdir: Path, name, nd) -> NodeSpec:
     for f in nd.get("params", []):
         # the scenario's own params_dir first, then the workspace's ros_ws/config, so that a
         # scenario copied elsewhere still finds the shipped files
-        tried = [(pdir / f).resolve(), (config_dir() / f).resolve()]
-        fp = next((c for c in tried if c.is_file()), None)
+        tried = [pdir / f, config_dir() / f]
+        fp = next((c.resolve() for c in tried if c.is_file()), None)
         if fp is None:
+            tried = [c.resolve() for c in tried]
             raise ParameterError(f"{path}: node '{name}': parameter file {f!r} not found in "
                                  f"{tried[0].parent} or {tried[1].parent}")
         load_yaml(fp)   # malformed YAML is reported now, not by a node later
