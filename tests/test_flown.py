@@ -39,6 +39,13 @@ def test_the_sensor_topics_carry_what_the_flight_software_gets(flown):
     assert np.all(gyro["orientation_covariance"][:, 0] == -1.0)          # sensor_msgs/Imu: no orientation
     np.testing.assert_array_equal(_ns(gyro), _ns(att)[1:])                # each sample stamped at its end
     assert frame["gyro_samples"].tolist() == [0] + [1] * n
+    # the frame carries the period's samples too (what the flight software reads), the same bits
+    from marsis_sim.bag.reader import decoded
+    fr = decoded(flown.path, topics=["/marsis/sensors/frame"])["/marsis/sensors/frame"]
+    assert [list(f.gyro_stamp_ns) for f in fr] == [[]] + [[int(x)] for x in _ns(gyro)]
+    assert np.array_equal(np.array([list(f.gyro_rate_rad_s) for f in fr[1:]]),
+                          np.column_stack([gyro["angular_velocity.x"], gyro["angular_velocity.y"],
+                                           gyro["angular_velocity.z"]]))
     # star trackers: 2 Hz, each measurement stamped when taken (a multiple of 0.5 s) and in the
     # frame of the first step that ends 0.25 s or more after it (0.3 s later here)
     from marsis_sim.bag.reader import decoded

@@ -22,6 +22,5 @@ adcs:
       orbit: /marsis/orbit
       command: /marsis/wheel_cmd
       status: /marsis/adcs/status
-      gyro: /marsis/sensors/gyro
       sensor_frame: /marsis/sensors/frame
       estimate: /marsis/adcs/estimate

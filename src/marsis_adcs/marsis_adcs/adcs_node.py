@@ -3,9 +3,11 @@
 Inputs (same step index k): its attitude, wheel tachometers (``WheelState``) and the
 navigation solution (``OrbitState``: the LVLH frame, its rate and their derivative). Its
 attitude is, by ``navigation.sensors``, ``ideal``: the plant's true ``AttitudeState`` (the
-paper's perfect sensors), or ``flown``: its own estimate (:mod:`.navigation`) from the gyros'
-``sensor_msgs/Imu`` samples and the star trackers of the step's ``SensorFrame``, published as
-``AttitudeEstimate``. Output: ``WheelTorqueCommand`` for step k and ``AdcsStatus``. An input that is not finite or not
+paper's perfect sensors), or ``flown``: its own estimate (:mod:`.navigation`) from the gyro
+samples and the star trackers of the step's ``SensorFrame``, published as ``AttitudeEstimate``
+after the command. Output: ``WheelTorqueCommand`` for step k and ``AdcsStatus`` (with
+``navigation.commands: false``, the navigation alone: the estimate and the status, no
+command). An input that is not finite or not
 consistent puts the software in FAULT for that step: zero torque is commanded, the reason is
 published in ``AdcsStatus.detail`` and logged; the loop is never left without an answer.
 It shares no code with the simulator: only marsis_msgs and the parameter files.
@@ -21,7 +23,6 @@ import sys
 import numpy as np
 import rclpy
 from geometry_msgs.msg import Quaternion, Vector3
-from sensor_msgs.msg import Imu
 from marsis_msgs.msg import (AdcsStatus, AttitudeEstimate, AttitudeState, OrbitState, SensorFrame, WheelState,
                              WheelTorqueCommand)
 from rclpy.node import Node
@@ -81,9 +82,8 @@ class AdcsNode(Node):
         if not self.commands and self.nav is None:
             raise ConfigError("parameter 'navigation.commands' = false: the navigation alone needs the flown "
                               "sensors (navigation.sensors: flown); with the ideal ones there is nothing to estimate")
-        self.gyro: dict[int, np.ndarray] = {}               # stamp [ns] -> mean rate of a gyro sample
         self.t0_ns: int | None = None                       # the first step's stamp: the software's clock
-        self._est_msg = None                                # this step's estimate, once commanded
+        self._est = None                                    # this step's estimate, until commanded
         inputs = [("wheels", WheelState, "/marsis/wheels"), ("orbit", OrbitState, "/marsis/orbit")]
         inputs.append(("frame", SensorFrame, "/marsis/sensors/frame") if self.nav else
                       ("attitude", AttitudeState, "/marsis/attitude"))
@@ -91,8 +91,7 @@ class AdcsNode(Node):
         for key, typ, default in inputs:
             self.create_subscription(typ, t(key if key != "frame" else "sensor_frame", default),
                                      lambda m, k=key: self.on_input(k, m), QOS)
-        if self.nav:
-            self.create_subscription(Imu, t("gyro", "/marsis/sensors/gyro"), self.on_gyro, QOS)
+        if self.nav:     # (the gyro samples come in the frame; /marsis/sensors/gyro is for other readers)
             self.pub_est = self.create_publisher(AttitudeEstimate, t("estimate", "/marsis/adcs/estimate"), QOS)
         # the start contract: the command publisher last, once every input is subscribed (the
         # plant starts when it sees it; a state sent before a subscription exists is lost)
@@ -107,34 +106,22 @@ class AdcsNode(Node):
         box[key] = msg
         self._answer(msg.step)
 
-    def on_gyro(self, msg: Imu) -> None:
-        self.gyro[_ns(msg.header.stamp)] = _v(msg.angular_velocity)
-        for step in sorted(self.inbox):
-            self._answer(step)
-
-    def _samples(self, frame: SensorFrame) -> list | None:
-        """The gyro samples of a frame's period ``(t_end_s, rate)``, None until all have come."""
+    def _samples(self, frame: SensorFrame) -> list:
+        """The gyro samples of a frame's period ``(t_s, rate)``, on the software's clock."""
         end = _ns(frame.header.stamp)
-        start = end - int(round(self.dt * 1e9))
-        mine = sorted(ns for ns in self.gyro if start < ns <= end)
-        if len(mine) < frame.gyro_samples:
-            return None
         if self.t0_ns is None:
             self.t0_ns = end - int(round(frame.step * self.dt * 1e9))     # the clock of step 0
-        out = [((ns - self.t0_ns) * 1e-9, self.gyro.pop(ns)) for ns in mine]
-        for old in [ns for ns in self.gyro if ns <= start]:           # never claimed: drop
-            del self.gyro[old]
-        return out
+        r = frame.gyro_rate_rad_s
+        if len(frame.gyro_stamp_ns) != frame.gyro_samples or len(r) != 3 * frame.gyro_samples:
+            raise ValueError(f"SensorFrame of step {frame.step}: {frame.gyro_samples} gyro samples, "
+                             f"{len(frame.gyro_stamp_ns)} stamps and {len(r)} rate components")
+        return [((ns - self.t0_ns) * 1e-9, np.array([r[3 * i], r[3 * i + 1], r[3 * i + 2]]))
+                for i, ns in enumerate(frame.gyro_stamp_ns)]
 
     def _answer(self, step: int) -> None:
         box = self.inbox.get(step)
         if box is None or len(box) < self.needed:
             return
-        if self.nav is not None:
-            samples = self._samples(box["frame"])
-            if samples is None:
-                return
-            box["gyro"] = samples
         del self.inbox[step]
         for old in [s for s in self.inbox if s < step]:   # never answered: drop
             del self.inbox[old]
@@ -148,21 +135,30 @@ class AdcsNode(Node):
             a = box["attitude"].q_lvlh_to_body
             return np.array([a.x, a.y, a.z, a.w]), _v(box["attitude"].omega_body_mci_rad_s)
         fr = box["frame"]
+        box["gyro"] = self._samples(fr)
         qo = orb.q_mci_to_lvlh
         trk = [(m.tracker, (_ns(m.header.stamp) - self.t0_ns) * 1e-9,
                 m.valid, np.array([m.q_mci_to_tracker.x, m.q_mci_to_tracker.y, m.q_mci_to_tracker.z,
                                    m.q_mci_to_tracker.w])) for m in fr.star_trackers]
         e = self.nav.step(box["gyro"], trk, np.array([qo.x, qo.y, qo.z, qo.w]))
+        self._est = (step, fr.header.stamp, e)      # published after the command (off the loop's path)
+        return (e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est) if e.valid else None
+
+    def _publish_estimate(self) -> None:
+        """This step's estimate as ``AttitudeEstimate`` (once the step's command is out)."""
+        if self._est is None:
+            return
+        step, stamp, e = self._est
+        self._est = None
         msg = AttitudeEstimate(step=step, valid=e.valid, star_tracker_nis=e.nis)
-        msg.header.stamp, msg.header.frame_id = fr.header.stamp, "body"
+        msg.header.stamp, msg.header.frame_id = stamp, "body"
         if e.valid:
             msg.q_mci_to_body_est = _quat(e.q_mci_to_body_est)
             msg.q_lvlh_to_body_est = _quat(e.q_lvlh_to_body_est)
             msg.omega_body_mci_rad_s_est = _vec(e.omega_body_mci_rad_s_est)
             msg.gyro_bias_rad_s_est = _vec(e.gyro_bias_rad_s_est)
             msg.covariance = [float(x) for x in e.covariance.ravel()]
-        self._est_msg = msg                  # published after the command (off the loop's path)
-        return (e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est) if e.valid else None
+        self.pub_est.publish(msg)
 
     def control(self, step: int, box: dict) -> None:
         whl, orb = box["wheels"], box["orbit"]
@@ -173,8 +169,7 @@ class AdcsNode(Node):
         u = np.zeros(n)
         if not self.commands:                   # the on-board navigation alone
             self._estimate(step, box)
-            self.pub_est.publish(self._est_msg)
-            self._est_msg = None
+            self._publish_estimate()
             st.mode, st.detail = AdcsStatus.MODE_STANDBY, "navigation only (navigation.commands: false)"
             st.torque_limited = [False] * n
             st.momentum_limited = [False] * n
@@ -213,9 +208,7 @@ class AdcsNode(Node):
         cmd.header = hdr
         st.motor_torque_nm = u.tolist()
         self.pub_cmd.publish(cmd)
-        if self.nav is not None and self._est_msg is not None:
-            self.pub_est.publish(self._est_msg)
-            self._est_msg = None
+        self._publish_estimate()
         self.pub_status.publish(st)
 
 

@@ -2,13 +2,13 @@
 (``sensors: flown``; the logic is :class:`marsis_sim.sensors.suite.SensorSuite`, the in-process
 loop's too).
 
-It answers each plant state k (``AttitudeState`` and ``OrbitState`` of the same step) with
-the gyros' samples of the period that ends then (``sensor_msgs/Imu`` on ``/marsis/sensors/gyro``:
-the mean rate over each sample interval in the gyros' axes, stamped at the interval's end; no
-orientation, ``orientation_covariance[0] = -1`` as the message defines) and then one
-``marsis_msgs/SensorFrame`` with the star tracker measurements delivered in that period (each
-stamped with the time it was taken), the sun sensors' measurements taken at its end and the
-number of gyro samples: the flight software answers step k once it has both.
+It answers each plant state k (``AttitudeState`` and ``OrbitState`` of the same step) with one
+``marsis_msgs/SensorFrame``: the gyros' samples of the period that ends then (the mean rate over
+each sample interval in the gyros' axes, stamped at the interval's end), the star tracker
+measurements delivered in that period (each stamped with the time it was taken) and the sun
+sensors' measurements taken at its end; the flight software answers step k from it. Then the
+same gyro samples one by one as ``sensor_msgs/Imu`` on ``/marsis/sensors/gyro`` (no
+orientation, ``orientation_covariance[0] = -1`` as the message defines), for any other reader.
 """
 from __future__ import annotations
 
@@ -70,6 +70,7 @@ class SensorsNode(Node):
         self.prev_step = k
         w = to_array(att.omega_body_mci_rad_s)
         frame = SensorFrame(step=k)
+        imus = []
         frame.header.stamp, frame.header.frame_id = att.header.stamp, "body"
         if k > 0:
             sec, ns = sim_parts(att.header.stamp.sec, att.header.stamp.nanosec, self.epoch)
@@ -85,7 +86,10 @@ class SensorsNode(Node):
                 m.angular_velocity = vec3(np.asarray(dth) / self.suite.gyro.dt)
                 m.angular_velocity_covariance = self.rate_cov
                 m.linear_acceleration_covariance[0] = -1.0               # no accelerometers
-                self.pub_gyro.publish(m)
+                imus.append(m)
+                frame.gyro_stamp_ns.append(m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec)
+                v = m.angular_velocity
+                frame.gyro_rate_rad_s.extend((v.x, v.y, v.z))
             frame.gyro_samples = len(r.gyro)
             for name, meas in r.trackers:
                 st = StarTrackerMeasurement(tracker=name, valid=bool(meas.valid), status=STATUS[meas.why],
@@ -98,7 +102,9 @@ class SensorsNode(Node):
                 ss.header.stamp, ss.header.frame_id = stamp(t_s, self.epoch), name
                 frame.sun_sensors.append(ss)
         self.prev_rate = w
-        self.pub_frame.publish(frame)
+        self.pub_frame.publish(frame)            # the flight software's input first: on the loop's path
+        for m in imus:
+            self.pub_gyro.publish(m)
 
 
 def main(args=None):
