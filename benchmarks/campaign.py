@@ -1,7 +1,7 @@
 """Campaign benchmarks, side by side in one run:
 
 1. the 1109-case campaign of the paper's closed loop (ros_ws/campaigns/paper_closed_loop.yaml,
-   130 s runs) with the default engine (local, one worker per core): wall time (goal 120 s);
+   130 s runs) with the default engine (local, one worker per core): wall time (goal 30 s);
 2. what each kind of dispersion costs a case (CPU ms, from the rows' own timings): the flight
    software's, sensors' and disturbance's (the plant shared), the vehicle's assembly (bus
    inertia, damping: new matrices, no boom eigen-solution) and the booms' (root springs: a
@@ -11,7 +11,8 @@
 4. the Dask LocalCluster against the local engine on the paper's 1109 cases, two runs of each interleaved
    (goal: within 10 %);
 5. the ROS tier: cases per minute with one and two at once;
-6. the worst-case searches of the pitch error and the dipole tip deflection over the paper's
+6. the flown sensors' campaign (flown_closed_loop): cases per second in process;
+7. the worst-case searches of the pitch error and the dipole tip deflection over the paper's
    disturbance limits, with and without zero net momentum, against the linear program's limit.
 """
 from __future__ import annotations
@@ -237,6 +238,15 @@ def main() -> dict:
         print(f"  plant shared, {cb['cases']} cases of 130 s in batches of 256: {e2e:,.0f} simulated s per wall s end "
               f"to end; stepping alone {step_rate:,.0f} x real time in aggregate over {cores} workers (goal 10^4: "
               f"{'met' if step_rate >= 1e4 else 'NOT met'})")
+        # the flown sensors in process: each case its sensors and its MEKF (Python, case by case)
+        flown = ROOT / "ros_ws" / "campaigns" / "flown_closed_loop.yaml"
+        wf = run(flown, tmp / "flown")
+        cf = costs(tmp / "flown")
+        res["flown"] = {"wall_s": wf, "cases_per_s": cf["cases"] / wf, "simulated_x": cf["simulated_s"] / wf, **cf}
+        print(f"  flown sensors (flown_closed_loop: {cf['cases']} cases of 100 s, the sensors and the on-board MEKF "
+              f"in process): {wf:.1f} s, {cf['cases'] / wf:.1f} cases/s, {cf['simulated_s'] / wf:,.0f} simulated s "
+              f"per wall s; per case median prep {cf['prep_s']:.0f} ms, stepping {cf['step_s']:.0f} ms, analysis "
+              f"{cf['analysis_s']:.0f} ms")
         # Dask against local in runs side by side (dask, local, local, dask: a change of the
         # machine's load between them hits both alike), each engine's time the sum of its two
         wds, wls = [], []

@@ -228,6 +228,16 @@ def benchmarks() -> None:
     for x in b["loops"]:
         L.append(f"| {x['hz']} Hz | {x['vehicle']} | {x['layout']} | {x['steps_s']:.0f} | {x['x_real_time']:.1f} | "
                  f"{x['of_pingpong']:.2f} | {x['fixed_s']:.2f} |")
+    fv = b.get("flown_vs_ideal") or {}
+    for layout in ("processes", "composed"):
+        if layout in fv:
+            f = fv[layout]
+            cpu = f.get("cpu_ms_per_step") or {}
+            L += ["", f"With the sensors Mars Express flew (the sensors node, the on-board MEKF), {layout}: "
+                      f"{f['flown_steps_s']:.0f} steps/s against {f['ideal_steps_s']:.0f} on the ideal sensors, "
+                      f"**{f['ratio']:.2f}** of their speed (goal 0.8)"
+                      + ("; CPU per step, " + "; ".join(f"{k}: " + ", ".join(f"{n} {v:.2f} ms" for n, v in sorted(x.items()))
+                                                       for k, x in cpu.items()) if cpu else "") + "."]
     fc = b["fixed_cost_s"]
     L += ["", f"The paper scenario's fixed cost (launch to the first step, and the last step to exit), 5 runs: "
               f"min {fc[0]:.2f} s, median {fc[2]:.2f} s, max {fc[-1]:.2f} s (goal: 1.5 s in every run).", "",
@@ -328,6 +338,12 @@ def benchmarks() -> None:
           f"{100 * (e['ratio'] - 1):+.0f} % (goal within 10 %).",
           "- The ROS tier: " + ", ".join(f"{v:.1f} cases of 130 s per minute with {k} at once" for k, v in cp["ros"].items())
           + "."]
+    if cp.get("flown"):
+        fl = cp["flown"]
+        L += [f"- The flown sensors in process (`flown_closed_loop`, {fl['cases']} cases of 100 s, each case its "
+              f"sensors and its on-board MEKF): {fl['wall_s']:.1f} s, **{fl['cases_per_s']:.1f} cases/s**; per case "
+              f"(median) preparation {fl['prep_s']:.0f} ms, stepping {fl['step_s']:.0f} ms, analysis "
+              f"{fl['analysis_s']:.0f} ms."]
     if cp.get("worst"):
         def frac(v, key):
             return "-" if v.get(key) is None else f"{v[key]:.4f}"
