@@ -131,7 +131,7 @@ def test_a_flown_campaign_reports_its_pointing_in_the_three_interpretations(tmp_
     req.write_text(yaml.safe_dump({"requirements": {"pointing": [
         {"index": "AKE", "axis": "los", "probability": 0.8, "confidence": 0.95, "interpretation": "ensemble",
          "max_arcsec": 60.0},
-        {"index": "AKE", "axis": "los", "probability": 0.99, "confidence": 0.95, "interpretation": "mixed",
+        {"index": "AKE", "axis": "los", "probability": 0.95, "confidence": 0.95, "interpretation": "mixed",
          "max_arcsec": 60.0},
         {"index": "APE", "axis": "los", "probability": 0.997, "confidence": 0.95, "interpretation": "ensemble",
          "max_arcsec": 3600.0}]}}))
@@ -145,6 +145,24 @@ def test_a_flown_campaign_reports_its_pointing_in_the_three_interpretations(tmp_
     run_campaign(CampaignSpec.load(f, None), out, quiet=True)
     df = load(out)
     assert len(df) == 24 and (df["status"] == "ok").all()
+    # the dispersed figures as the sensors' models hold them; each case its own noise seeds
+    for t in ("str_a", "str_b"):
+        col = f"applied.tracker_noise.nodes.sensors.star_trackers.{t}.noise_cross_boresight_rad"
+        np.testing.assert_allclose(df[col], 1.5e-5 * df["draw.tracker_noise"], rtol=1e-15)
+    from marsis_sim.campaign.case import build
+    spec = CampaignSpec.load(f, None)
+    seeds = [build(spec, c).scenario["nodes"]["sensors"]["overrides"] for c in range(3)]
+    paths = [("gyros", "seed"), ("star_trackers", "str_a", "seed"), ("star_trackers", "str_b", "seed"),
+             ("sun_sensors", "css_minus_x", "seed"), ("sun_sensors", "css_plus_x", "seed")]
+
+    def get(d, keys):
+        for k in keys:
+            d = d[k]
+        return d
+    for keys in paths:
+        got = [get(o, keys) for o in seeds]
+        assert len(set(got)) == 3 and all(0 <= x < 2**31 for x in got), keys    # each case its own noise
+    assert seeds[0] == build(spec, 0).scenario["nodes"]["sensors"]["overrides"]  # and the same again
     assert not any("AKE" in c and c.startswith("req.") for c in df.columns)      # never judged per case
     rep = build_report(out)
     ake = next(i for i in rep["pointing"]["indices"] if i["key"] == "AKE_los")
@@ -156,17 +174,17 @@ def test_a_flown_campaign_reports_its_pointing_in_the_three_interpretations(tmp_
     ens = r["AKE, line of sight, 80 % ensemble, 95 % confidence"]
     assert ens["measured_arcsec"] == quantile_bound(largest, 0.8, 0.95)[0] and ens["passed"] == (ens["measured_arcsec"] <= 60)
     ms = [json.loads(s)["pointing"]["indices"]["AKE_los"] for s in df["metrics_json"]]
-    mix = r["AKE, line of sight, 99 % mixed, 95 % confidence"]
+    mix = r["AKE, line of sight, 95 % mixed, 95 % confidence"]
     n, ne = sum(m["samples"] for m in ms), int(sum(m["independent_samples"] for m in ms))
-    assert n > 24 * 300 and ne >= 299                  # enough for 99 % at 95 %, pooled (not for 99.7 %)
+    assert n > 24 * 300 and 59 <= ne < 998              # enough for 95 % at 95 %, pooled (not for 99.7 %)
     from marsis_sim.analysis.pointing_stats import mixed_from_histograms
     assert mix["measured_arcsec"] == mixed_from_histograms([m["histogram"] for m in ms], [m["samples"] for m in ms],
                                                            [m["independent_samples"] for m in ms],
-                                                           [m["largest_arcsec"] for m in ms], 0.99, 0.95).level
+                                                           [m["largest_arcsec"] for m in ms], 0.95, 0.95).level
     assert 0 < mix["measured_arcsec"] <= float(largest.max())
-    assert mix["measured_arcsec"] >= float(np.median(df["m.pointing.AKE_los.level_arcsec"].dropna())) / 1.06 \
-        or df["m.pointing.AKE_los.level_arcsec"].isna().all()
+    per_case = df["m.pointing.AKE_los.level_arcsec"].dropna()
+    assert per_case.empty or mix["measured_arcsec"] >= float(np.median(per_case)) / 1.06
     ape = r["APE, line of sight, 99.7 % ensemble, 95 % confidence"]
     assert ape["measured_arcsec"] is None and not ape["passed"] and "cannot bound" in ape["detail"]
     text = markdown(rep)
-    assert "## Pointing (ECSS-E-ST-60-10C)" in text and "| AKE_los |" in text and "99 % mixed" in text
+    assert "## Pointing (ECSS-E-ST-60-10C)" in text and "| AKE_los |" in text and "95 % mixed" in text

@@ -175,7 +175,7 @@ def run_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None 
         verdicts = evaluate(req, metrics, wheel_capacity_nms(p.sc))
         row = {"case": p.case.id, "status": "ok", "reason": "", "passed": all(v.passed for v in verdicts)}
         row.update({f"draw.{k}": v for k, v in p.case.draws.items()})
-        row.update(applied_values(spec, p.sc, p.model, p.initial, ap, p.profile, p.injector))
+        row.update(applied_values(spec, p.sc, p.model, p.initial, ap, p.profile, p.injector, p.sensing))
         row.update(metric_columns(metrics))
         row.update(verdict_columns(verdicts))
         row["metrics_json"] = json.dumps(metrics, default=_json_default)
@@ -290,6 +290,21 @@ def _plant_readback(path: str, model, initial):
     return None
 
 
+def _sensors_readback(keys: tuple, suite):
+    """A sensor figure as the built model holds it (``gyros.<figure>``, ``star_trackers.<name>.
+    <figure>``, ``sun_sensors.<name>.<figure>``); None where the model keeps it under another
+    name or unit (a field of view in degrees: read as given)."""
+    if keys[0] == "gyros" and len(keys) == 2:
+        p = suite.gyro.p
+    elif keys[0] in ("star_trackers", "sun_sensors") and len(keys) == 3:
+        group = suite.trackers if keys[0] == "star_trackers" else suite.suns
+        p = next((x.p for x in group if x.p.name == keys[1]), None)
+    else:
+        return None
+    v = getattr(p, keys[-1], None) if p is not None else None
+    return v.tolist() if isinstance(v, np.ndarray) else v
+
+
 def _profile_readback(path: str, profile):
     m = re.fullmatch(r"profile\.(amplitude_nm|start_s|pulse_s|frequency_hz|cycles|kind|route|axis_body)", path)
     if not m or profile is None:
@@ -316,9 +331,10 @@ def _fault_readback(path: str, model, injector):
     return x.tolist() if isinstance(x, np.ndarray) else x
 
 
-def applied_values(spec: CampaignSpec, sc, model, initial, ctrl_applied: dict, profile, injector) -> dict:
+def applied_values(spec: CampaignSpec, sc, model, initial, ctrl_applied: dict, profile, injector,
+                   sensing=None) -> dict:
     """``applied.<dispersion>.<path>`` for every dispersed path: the value the model uses (an
-    inertia as its six distinct elements)."""
+    inertia as its six distinct elements; a sensor's figure as its model holds it)."""
     out = {}
     ctrl = controller_node({"nodes": sc.nodes})
     for d in spec.dispersions:
@@ -333,6 +349,8 @@ def applied_values(spec: CampaignSpec, sc, model, initial, ctrl_applied: dict, p
                 v = _profile_readback(rel, profile)
             elif keys[0] == "nodes" and keys[1] == ctrl:
                 v = (ctrl_applied or {}).get(rel)
+            elif keys[0] == "nodes" and keys[1] == "sensors" and sensing is not None:
+                v = _sensors_readback(keys[2:], sensing.suite)
             elif keys[0] == "faults":
                 v = _fault_readback(rel, model, injector)
             else:

@@ -80,7 +80,7 @@ def run_ros(spec: CampaignSpec, case: Case, out_dir: Path, timeout_s: float | No
             from .inprocess import batch_controller
             ctrl_applied = batch_controller(spec, [p], {})[1][0]
         row["passed"] = code == PASS and all(v.passed for v in verdicts)
-        row.update(applied_values(spec, p.sc, p.model, p.initial, ctrl_applied, p.profile, p.injector))
+        row.update(applied_values(spec, p.sc, p.model, p.initial, ctrl_applied, p.profile, p.injector, p.sensing))
         row.update(metric_columns(metrics))
         row.update(verdict_columns(verdicts))
         row["metrics_json"] = json.dumps(metrics, default=_json_default)
