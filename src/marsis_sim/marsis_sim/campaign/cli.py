@@ -114,6 +114,8 @@ def cmd_booms(a) -> int:
     from .spec import CampaignSpec
     if a.cases < 0:
         raise ParameterError(f"--cases = {a.cases}: allowed 0 or more")
+    if a.json and not Path(a.json).resolve().parent.is_dir():
+        raise ParameterError(f"--json {a.json}: its directory {Path(a.json).resolve().parent} does not exist")
     spec = CampaignSpec.load(spec_file(a.spec))
     res = boom_share(spec, a.cases)
     print("\n".join(markdown_lines(res)))
