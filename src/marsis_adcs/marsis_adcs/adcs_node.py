@@ -217,6 +217,7 @@ def main(args=None):
     stop = []
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+    _exit_if_stuck_after_a_stop()
     code = 0
     node = ex = None
     try:
@@ -250,6 +251,37 @@ def main(args=None):
     except (OSError, AttributeError):
         pass
     os._exit(code)
+
+
+#: how long the stop path may take before the process leaves on its own [s]
+STUCK_AFTER_STOP_S = 2.0
+
+
+def _exit_if_stuck_after_a_stop() -> None:
+    """A stop signal ends the process within :data:`STUCK_AFTER_STOP_S` even if the executor
+    never returns to Python: rclpy's C++ EventsExecutor was once seen spinning at full CPU
+    after a SIGINT here, its Python signal handler never run, until the launcher's SIGKILL
+    10 s later. The C-level handler writes to a wakeup pipe whatever the main thread does;
+    a daemon thread reading it gives the normal path its time, then leaves (the flight
+    software holds nothing to save)."""
+    import threading
+    import time
+    r, w = os.pipe()
+    os.set_blocking(w, False)
+    try:
+        signal.set_wakeup_fd(w, warn_on_full_buffer=False)
+    except ValueError:                  # not the main thread (an embedding): no watchdog
+        os.close(r)
+        os.close(w)
+        return
+
+    def watch():
+        os.read(r, 1)
+        time.sleep(STUCK_AFTER_STOP_S)
+        print(f"[WARN] adcs: still stopping {STUCK_AFTER_STOP_S:g} s after the stop signal (the executor did "
+              f"not return): leaving", file=sys.stderr, flush=True)
+        os._exit(0)
+    threading.Thread(target=watch, daemon=True, name="stop-watchdog").start()
 
 
 if __name__ == "__main__":
