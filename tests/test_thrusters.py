@@ -1,0 +1,127 @@
+"""The reaction control thrusters (physics.thrusters) and the flight software's allocation and
+off-loading (marsis_adcs.thrusters), both read from ros_ws/config/thrusters.yaml: analytic
+arms, the layout's torque authority in pairs, the minimum pulse, propellant, and an
+off-loading whose propellant is the pure couple's analytic minimum."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import CONFIG
+
+
+@pytest.fixture(scope="module")
+def params():
+    from marsis_sim.params import node_parameters
+    return node_parameters(CONFIG / "thrusters.yaml", "plant")
+
+
+@pytest.fixture(scope="module")
+def plant_set(params):
+    from marsis_sim.physics.thrusters import ThrusterParams, ThrusterSet
+    return ThrusterSet(ThrusterParams.from_dict(params), com_bus_m=(0.01, -0.05, 0.02))
+
+
+def test_arms_forces_and_the_layouts_authority(params, plant_set):
+    from scipy.optimize import nnls
+    from marsis_sim.physics.thrusters import ThrusterParams, ThrusterSet
+    s = plant_set
+    assert s.n == 8 and s.p.thrust_n == 10.0
+    r = np.array([0.75, -0.7, 0.9]) - np.array([0.01, -0.05, 0.02])
+    np.testing.assert_allclose(s.arm[:, 0], np.cross(r, np.array([-1.0, 0.0, 1.0]) / np.sqrt(2)), rtol=1e-15)
+    centred = ThrusterSet(ThrusterParams.from_dict(params))       # about the layout's own centre: in pairs
+    for axis in range(3):
+        for sign in (1.0, -1.0):
+            tau = np.zeros(3)
+            tau[axis] = sign
+            t, res = nnls(centred.arm, tau)
+            assert res < 1e-12 and np.count_nonzero(t > 1e-12) == 2, (axis, sign, t)   # a pair
+            f = centred.D @ t
+            if axis == 1:                                        # about Y: a pure couple
+                assert np.linalg.norm(f) < 1e-12
+    rng = np.random.default_rng(3)
+    for tau in rng.normal(size=(50, 3)):                         # any direction, by positive pulses
+        assert nnls(s.arm, tau)[1] < 1e-10
+
+
+def test_pulses_propellant_and_the_periods_mean(plant_set):
+    from marsis_sim.physics.thrusters import G0_M_S2, orbit_drift_bound_m
+    s, dt = plant_set, 0.1
+    cmd = np.array([0.005, 0.01, 0.05, 0.2, -0.1, 0.0, 0.0999, 0.1])
+    p = s.pulses(cmd, dt)
+    np.testing.assert_array_equal(p, [0.0, 0.01, 0.05, 0.1, 0.0, 0.0, 0.0999, 0.1])     # MIB 10 ms, at most dt
+    tau, f = s.mean_torque_force(p, dt)
+    np.testing.assert_allclose(tau, 10.0 / dt * s.arm @ p, rtol=1e-15)
+    assert s.propellant_kg(p) == pytest.approx(10.0 * p.sum() / (290.0 * G0_M_S2), rel=1e-15)
+    assert s.propellant_kg(np.full(8, 1.0)) == pytest.approx(0.028131, rel=1e-4)         # 80 N s at 290 s
+    with pytest.raises(ValueError, match="8 finite numbers"):
+        s.pulses([0.1] * 7, dt)
+    # the neglected orbit effect, bounded: 10 N s on 1100 kg near a 9.75 h orbit's mean motion
+    assert 500.0 < orbit_drift_bound_m(10.0, 1100.0, 2 * np.pi / 35096.0) < 1500.0
+
+
+def test_the_flight_softwares_allocation_through_the_plants_thrusters(params, plant_set):
+    """Two readings of one file: the flight software's allocation, fired by the plant's
+    thrusters, gives the torque it asked for (to the bit's rounding where no pulse is cut)."""
+    from marsis_adcs.thrusters import ThrusterConfig, allocate_thrusters
+    cfg = ThrusterConfig.from_dict(params, com_bus_m=(0.01, -0.05, 0.02))
+    assert list(cfg.names) == plant_set.names
+    from scipy.optimize import nnls
+    rng = np.random.default_rng(7)
+    checked = 0
+    for tau in rng.normal(scale=5.0, size=(40, 3)):
+        raw = nnls(cfg.thrust_n * cfg.arm_body_m, tau * 0.1)[0]
+        t = allocate_thrusters(cfg, tau, 0.1)
+        got, _ = plant_set.mean_torque_force(plant_set.pulses(t, 0.1), 0.1)
+        if raw.max() < 0.1 and (raw[raw > 0] >= 0.01).all():        # nothing cut, nothing dropped
+            np.testing.assert_allclose(got, tau, atol=1e-9)
+            checked += 1
+    assert checked >= 10
+    big = allocate_thrusters(cfg, [0.0, 500.0, 0.0], 0.1)                  # beyond authority: capped, same direction
+    got, _ = plant_set.mean_torque_force(plant_set.pulses(big, 0.1), 0.1)
+    assert big.max() == pytest.approx(0.1) and got[1] > 0 and abs(got[0]) + abs(got[2]) < 1e-9
+    assert not allocate_thrusters(cfg, [1e-4, 0.0, 0.0], 0.1).any()       # below the minimum pulse
+
+
+def test_an_off_loading_takes_the_momentum_down_at_the_pure_couples_propellant(params, plant_set):
+    """20 N m s about Y (the wheels holding the attitude: the thrusters' torque goes into them),
+    off-loaded from start_nms down to stop_nms: it ends where it should, no faster than the
+    torque limit allows, and uses the propellant of a pure couple, dH / (arm Isp g0)."""
+    from marsis_adcs.thrusters import ThrusterAllocator, ThrusterConfig, Unloading, UnloadingParams
+    from marsis_sim.physics.thrusters import G0_M_S2
+    cfg = ThrusterConfig.from_dict(params, com_bus_m=(0.0, 0.0, 0.0))
+    from marsis_sim.physics.thrusters import ThrusterParams, ThrusterSet
+    thr = ThrusterSet(ThrusterParams.from_dict(params))
+    law = Unloading(UnloadingParams(start_nms=15.0, stop_nms=1.0, gain_per_s=0.05, max_torque_nm=0.5))
+    alloc = ThrusterAllocator(cfg)
+    h, dt, used, steps = np.array([0.0, 20.0, 0.0]), 0.1, 0.0, 0
+    while steps < 20000:
+        p = thr.pulses(alloc.on_times(law.torque(h), dt), dt)
+        tau, _ = thr.mean_torque_force(p, dt)
+        h = h + tau * dt
+        used += thr.propellant_kg(p)
+        steps += 1
+        if not law.active:
+            break
+    mib = 10.0 * 0.01 * 2 * abs(thr.arm[1]).max()                   # a pair's minimum impulse: 0.22 N m s
+    assert 1.0 - mib < np.linalg.norm(h) < 1.0 and abs(h[0]) + abs(h[2]) < 1e-9
+    assert steps * dt >= (20.0 - 1.0) / 0.5 - dt                              # no faster than the limit
+    arm = abs(thr.arm[1]).max()                                               # 1.096 m: each of the couple
+    assert used == pytest.approx((20.0 - np.linalg.norm(h)) / (arm * 290.0 * G0_M_S2), rel=1e-9)
+    with pytest.raises(ValueError, match="unloading.stop_nms"):
+        UnloadingParams.from_dict({"unloading": {"start_nms": 1.0, "stop_nms": 2.0, "gain_per_s": 0.1,
+                                                 "max_torque_nm": 0.1}})
+
+
+def test_bad_thruster_parameters_name_the_key(params):
+    import copy
+    from marsis_sim.params import ParameterError
+    from marsis_sim.physics.thrusters import ThrusterParams
+    bad = copy.deepcopy(params)
+    bad["thrusters"]["units"]["thr_3"]["direction_body"] = [1.0, 1.0, 0.0]
+    with pytest.raises(ParameterError, match=r"'thrusters.units.thr_3.direction_body' = \[1.0, 1.0, 0.0\]: a unit vector"):
+        ThrusterParams.from_dict(bad)
+    bad = copy.deepcopy(params)
+    bad["thrusters"]["isp_s"] = -5.0
+    with pytest.raises(ParameterError, match="thrusters.isp_s"):
+        ThrusterParams.from_dict(bad)
