@@ -125,3 +125,39 @@ def test_bad_thruster_parameters_name_the_key(params):
     bad["thrusters"]["isp_s"] = -5.0
     with pytest.raises(ParameterError, match="thrusters.isp_s"):
         ThrusterParams.from_dict(bad)
+
+
+def test_an_off_loading_in_the_loop_holds_the_attitude(installed_kernel):
+    """The flexible plant in nadir hold with 8.5 N m s in its pitch wheel, the flight software
+    off-loading it with the thrusters (marsis_adcs.inprocess.unloading_controller): the pulses'
+    torque joins the plant's external torque, the wheels take the momentum out as they hold the
+    attitude, and it ends below the stop, with the attitude held to a few arcseconds and the
+    propellant within 1 % of the pure couple's minimum for the momentum removed (the centre of
+    mass is not the layout's centre, so the allocation mixes a little)."""
+    from marsis_adcs.config import load_params_files
+    from marsis_adcs.inprocess import unloading_controller
+    from marsis_sim.analysis.metrics import ARCSEC_RAD
+    from marsis_sim.params import deep_update, node_parameters, plant_parameters
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.physics.thrusters import G0_M_S2
+    from marsis_sim.simulate import simulate
+    thr = node_parameters(CONFIG / "thrusters.yaml", "plant")
+    pp = deep_update(plant_parameters("calibrated", CONFIG), thr)
+    pp["plant"]["initial"]["wheel_speed_rad_s"] = [0.0, 0.0, 8.5 / 0.2]
+    plant = PlantModel(pp)
+    com = plant.sc.vehicle.com_bus_m.tolist()
+    ap = load_params_files([CONFIG / f for f in ("timing.yaml", "spacecraft.yaml", "adcs_inertia_calibrated.yaml",
+                                                 "adcs.yaml", "thrusters.yaml")])
+    ap["unloading"] = {"start_nms": 8.0, "stop_nms": 1.0, "gain_per_s": 0.02, "max_torque_nm": 0.1, "com_bus_m": com}
+    fsw = unloading_controller(ap, 0.1)
+    tr = simulate(plant, 0.1, 1500, fsw)
+    h = tr.wheel_momentum_nms
+    ended = int(np.argmax(np.linalg.norm(h, axis=1) < 1.0))
+    assert 0 < ended and not fsw.unloading.active
+    assert ended * 0.1 >= (8.5 - 1.0) / 0.1 - 1.0                          # no faster than 0.1 N m
+    assert np.abs(h[-1]).max() < 1.0 and tr.thruster_on_s.shape == (1500, 8)
+    err = np.abs(tr.euler_rad).max(axis=0) / ARCSEC_RAD
+    assert err.max() < 30.0, err                        # held while it is off-loaded (measured 16 arcsec)
+    removed = float(np.linalg.norm(h[0]) - np.linalg.norm(h[ended]))
+    ideal = removed / (abs(plant.thrusters.arm[2]).max() * 290.0 * G0_M_S2)
+    assert ideal <= tr.propellant_kg < 1.01 * ideal, (tr.propellant_kg, ideal)      # measured 1.0005

@@ -42,6 +42,38 @@ def controller(parameters: Mapping, step_s: float):
     return step
 
 
+def unloading_controller(parameters: Mapping, step_s: float):
+    """:func:`controller` with wheel off-loading by the thrusters (``thrusters`` of
+    thrusters.yaml and an ``unloading`` section in ``parameters``; ``unloading.com_bus_m``
+    the centre of mass the software assumes): ``step(outputs) -> (motor torques, thruster
+    on-times)``. The thrusters' torque is fed forward to the wheels, which hold the attitude
+    and so take the momentum as it is removed. ``step.unloading`` is the off-loading's state."""
+    from .config import vector
+    from .thrusters import ThrusterAllocator, ThrusterConfig, Unloading, UnloadingParams
+    law = NadirHoldLaw.from_dict(parameters)
+    wheels = WheelConfig.from_dict(parameters)
+    cfg = ThrusterConfig.from_dict(parameters, vector(parameters, "unloading.com_bus_m", 3))
+    alloc, off = ThrusterAllocator(cfg), Unloading(UnloadingParams.from_dict(parameters))
+    zero_u, zero_t = np.zeros(wheels.axes_body.shape[1]), np.zeros(len(cfg.names))
+
+    def step(out):
+        try:
+            o = law.compute(out.q_lvlh_to_body, out.omega_body_mci_rad_s, out.orbit.lvlh_rate_rad_s,
+                            out.orbit.lvlh_accel_rad_s2)
+            h = np.asarray(out.wheel_momentum_nms, dtype=float)
+            if h.size != zero_u.size:
+                raise ValueError(f"{h.size} wheel momenta, the ADCS is configured for {zero_u.size}")
+        except ValueError:
+            return zero_u, zero_t
+        t = alloc.on_times(off.torque(wheels.axes_body @ h), step_s)
+        thrust = cfg.thrust_n * (cfg.arm_body_m @ t) / step_s          # what the pulses will put on the bus
+        return allocate(wheels, o.torque_body_nm - thrust, h, step_s).motor_torque_nm, t
+
+    step.unloading = off
+    step.applied = applied(law)
+    return step
+
+
 def flown_controller(parameters: Mapping, step_s: float):
     """The ADCS node's flown path as an in-process controller: ``step(inputs) -> motor
     torques``, ``inputs`` one step's sensor readings, navigation solution and wheel momenta

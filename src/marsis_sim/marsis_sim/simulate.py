@@ -41,6 +41,8 @@ class Trajectory:
     wheel_momentum_saturated: np.ndarray  # (n+1) x N
     events: list = field(default_factory=list)   # {"step", "t_s", "severity", "source", "code", "text"}
     stopped: str = ""                     # why the plant stopped the run early ("" if it did not)
+    thruster_on_s: np.ndarray | None = None    # n x thrusters, the pulses fired (a plant with thrusters)
+    propellant_kg: float = 0.0            # what they used
 
 
 def simulate(model: PlantModel, dt: float, n_steps: int, controller: Controller | None = None,
@@ -52,14 +54,25 @@ def simulate(model: PlantModel, dt: float, n_steps: int, controller: Controller 
     ``emit`` left to this loop, which collects their events. ``step_check(k)`` is called before
     each step (a campaign's per-case timeout raises from it). (:func:`simulate_batch`, for a
     batch of one.)"""
-    ctrl = None if controller is None else (lambda bo: np.asarray(controller(bo.case(0)), dtype=float)[None])
-    return simulate_batch([model], dt, n_steps, ctrl, [disturbance], [faults], [gate], step_check)[0]
+    def ctrl(bo):
+        u = controller(bo.case(0))
+        if _commands_thrusters(u):               # (motor torques, thruster on-times)
+            return np.asarray(u[0], dtype=float)[None], np.asarray(u[1], dtype=float)[None]
+        return np.asarray(u, dtype=float)[None]
+    return simulate_batch([model], dt, n_steps, None if controller is None else ctrl, [disturbance], [faults],
+                          [gate], step_check)[0]
+
+
+def _commands_thrusters(u) -> bool:
+    """A controller's answer is ``(motor torques, thruster on-times)``, not torques alone."""
+    return isinstance(u, tuple) and len(u) == 2 and np.ndim(u[0]) >= 1 and np.ndim(u[1]) >= 1
 
 
 def simulate_batch(models: list, dt: float, n_steps: int, controller=None, disturbances=None, faults=None,
                    gates=None, step_check=None) -> list[Trajectory]:
     """:func:`simulate` for B cases at once: ``models`` (their plants), ``controller(outputs) ->
-    motor torques (B, N)`` on :class:`~.batch.BatchOutputs` (the sensed attitude where a case's
+    motor torques (B, N)`` (or ``(torques, thruster on-times (B, thrusters))`` for plants with
+    thrusters: their pulses' mean torque joins the disturbance on the bus) on :class:`~.batch.BatchOutputs` (the sensed attitude where a case's
     faults make one), and per case a disturbance profile, a fault injector and a command gate
     (lists, None entries for none). Each case's trajectory is the one it has alone."""
     from .physics.batch import PlantBatch
@@ -109,6 +122,8 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
     plans = PlanBatch([faults[b].plan for b in sensing]) if sensing else None
     steps_done = [n_steps] * B
     failures = plant.failures
+    thrusting = [b for b in range(B) if getattr(models[b], "thrusters", None) is not None]
+    fired: dict = {b: [] for b in thrusting}
     for k in range(n_steps):
         if step_check is not None:
             step_check(k)
@@ -117,8 +132,13 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
         if k == 0:                        # (the fault node tells its command delay at step 0)
             for b in commanding:
                 faults[b].tell(k)
+        T_on = None
         if controller is not None:
-            U = np.array(controller(_sensed(out, k, plans, sensing) if sensing else out), dtype=float)
+            U = controller(_sensed(out, k, plans, sensing) if sensing else out)
+            if _commands_thrusters(U):                 # (motor torques, thruster on-times)
+                U, T_on = U
+                T_on = np.asarray(T_on, dtype=float)
+            U = np.array(U, dtype=float)
             if faulty_commands:
                 present = np.ones(B, dtype=bool)
                 for b in faulty_commands:                  # delays, drops, corruptions
@@ -141,14 +161,26 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
                 emit(b, "plant")(k, WARN, "wheel_failure", f"wheel {wf.name} failed ({wf.kind}) at t = {wf.from_s:g} s")
         if gate is not None and not live.any():
             break
-        plant.step(dt, U, None if DWs is None else DWs[k], None if DEs is None else DEs[k])
+        DE = None if DEs is None else DEs[k]
+        if thrusting:
+            tau = np.zeros((B, 3))
+            for b in thrusting:
+                p = models[b].thrusters.pulses(np.zeros(models[b].thrusters.n) if T_on is None else T_on[b], dt)
+                fired[b].append(p)
+                tau[b] = models[b].thrusters.mean_torque_force(p, dt)[0]
+            DE = tau if DE is None else DE + tau
+        plant.step(dt, U, None if DWs is None else DWs[k], DE)
         rec.append(plant.outputs())
     plant.sync()
     cols = _columns(rec)
-    return [Trajectory(*(col[:steps_done[b] + 1, b] for col in cols[:7]),
-                       dist[:n_dist[b] if disturbances[b] is not None else steps_done[b], b],
-                       *(col[:steps_done[b] + 1, b] for col in cols[7:]), events[b], stopped[b])
-            for b in range(B)]
+    out = [Trajectory(*(col[:steps_done[b] + 1, b] for col in cols[:7]),
+                      dist[:n_dist[b] if disturbances[b] is not None else steps_done[b], b],
+                      *(col[:steps_done[b] + 1, b] for col in cols[7:]), events[b], stopped[b])
+           for b in range(B)]
+    for b in thrusting:
+        on = np.array(fired[b][:steps_done[b]]).reshape(-1, models[b].thrusters.n)
+        out[b].thruster_on_s, out[b].propellant_kg = on, models[b].thrusters.propellant_kg(on.ravel())
+    return out
 
 
 def _disturbances(profiles: ProfileBatch, t0: np.ndarray, dt: float, n_steps: int) -> np.ndarray:

@@ -86,6 +86,11 @@ class PlantModel:
         self._tau_dist = (0.0, 0.0, 0.0)
         self._no_booms = ((), np.zeros((0, 3)), np.zeros(0), np.zeros(0))
         self.wheel_failure = WheelFailure.from_dict(params, self.wheels.names)
+        self.thrusters = None                   # the reaction control thrusters, where the plant has them
+        if "thrusters" in params:
+            from .thrusters import ThrusterParams, ThrusterSet
+            com = self.sc.vehicle.com_bus_m if self.flexible else np.zeros(3)
+            self.thrusters = ThrusterSet(ThrusterParams.from_dict(params), com_bus_m=com)
         # The compiled step (vehicle.kernel), where it computes this plant's external torque.
         # pragma: no mutate start (tests/test_kernel.py holds this path against the Python
         # reference; `make mutate` imports src/, which has no compiled module, so its tests
