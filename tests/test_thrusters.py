@@ -161,3 +161,46 @@ def test_an_off_loading_in_the_loop_holds_the_attitude(installed_kernel):
     removed = float(np.linalg.norm(h[0]) - np.linalg.norm(h[ended]))
     ideal = removed / (abs(plant.thrusters.arm[2]).max() * 290.0 * G0_M_S2)
     assert ideal <= tr.propellant_kg < 1.01 * ideal, (tr.propellant_kg, ideal)      # measured 1.0005
+
+
+@pytest.mark.integration
+def test_the_off_loading_scenario_through_ros_is_the_in_process_one_to_the_bit(tmp_path, installed_kernel):
+    """nadir_unloading through the nodes (the flight software's thruster on-times in its wheel
+    command, the plant firing them and publishing /marsis/thrusters) and in process (the same
+    parameters, marsis_adcs.inprocess.unloading_controller): every attitude, wheel momentum,
+    pulse and the propellant are the same numbers; the momentum ends below the stop."""
+    from conftest import ROOT
+    from marsis_adcs.inprocess import unloading_controller
+    from marsis_sim.bag.reader import decoded
+    from marsis_sim.launch import Scenario, run_scenario
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.scenario.derived import plant_parameters
+    from marsis_sim.simulate import simulate
+    import yaml
+    d = yaml.safe_load((ROOT / "ros_ws/scenarios/nadir_unloading.yaml").read_text())
+    d.update(duration_s=140.0, params_dir=str(CONFIG))
+    sc = Scenario.from_dict(d, tmp_path / "u.yaml", tmp_path / "bags")
+    res = run_scenario(sc, quiet=True)
+    assert res.code == 0, res.message
+    m = decoded(res.bag_dir, topics=["/marsis/attitude", "/marsis/wheels", "/marsis/thrusters"])
+    n = int(round(sc.duration_s / sc.step_s))
+    tr = simulate(PlantModel(plant_parameters(sc)), sc.step_s, n, unloading_controller(sc.merged["adcs"], sc.step_s))
+    np.testing.assert_array_equal([[a.roll_rad, a.pitch_rad, a.yaw_rad] for a in m["/marsis/attitude"]], tr.euler_rad)
+    np.testing.assert_array_equal([list(w.momentum_nms) for w in m["/marsis/wheels"]], tr.wheel_momentum_nms)
+    thr = m["/marsis/thrusters"]
+    assert len(thr) == n + 1 and list(thr[0].thruster_names) == [f"thr_{i}" for i in range(1, 9)]
+    np.testing.assert_array_equal([list(t.on_time_s) for t in thr[1:]], tr.thruster_on_s)
+    assert thr[-1].propellant_used_kg == tr.propellant_kg > 0.004
+    assert np.linalg.norm(tr.wheel_momentum_nms[-1]) < 1.0
+
+
+def test_thruster_commands_to_a_plant_without_thrusters_are_refused(installed_kernel):
+    from marsis_sim.params import plant_parameters
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.simulate import simulate
+    plant = PlantModel(plant_parameters("calibrated", CONFIG))
+    assert plant.thrusters is None
+    with pytest.raises(ValueError, match="the plant has no thrusters"):
+        simulate(plant, 0.1, 3, lambda out: (np.zeros(3), np.full(8, 0.05)))
+    tr = simulate(PlantModel(plant_parameters("calibrated", CONFIG)), 0.1, 3, lambda out: (np.zeros(3), np.zeros(8)))
+    assert tr.thruster_on_s is None and tr.propellant_kg == 0.0        # nothing asked of them: fine

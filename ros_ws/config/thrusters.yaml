@@ -26,3 +26,14 @@
         thr_6: {position_bus_m: [-0.75, -0.7, 0.9], direction_body: [0.7071067811865476, 0.0, 0.7071067811865476]}
         thr_7: {position_bus_m: [-0.75, -0.7, -0.9], direction_body: [0.7071067811865476, 0.0, -0.7071067811865476]}
         thr_8: {position_bus_m: [-0.75, -0.7, -0.9], direction_body: [-0.7071067811865476, 0.0, 0.7071067811865476]}
+# The flight software's wheel off-loading (marsis_adcs.thrusters), for a flight software given
+# this file: it starts when the wheels' momentum exceeds start_nms and ends below stop_nms.
+adcs:
+  ros__parameters:
+    unloading:
+      start_nms: 8.0                  # [A] 80 % of the wheels' 10 N m s storage (spacecraft.yaml)
+      stop_nms: 1.0                   # [A]
+      gain_per_s: 0.02                # [A] the torque asked per N m s left: a 50 s time constant
+      max_torque_nm: 0.1              # [A] a tenth of a wheel's 1 N m: the wheels keep their margin to hold
+      com_bus_m: [-0.0128, 0.0080, 0.0]   # [A] the centre of mass the software assumes (bus frame): the
+                                          # calibrated vehicle's, to the millimetre

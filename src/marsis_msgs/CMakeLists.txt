@@ -22,6 +22,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SunSensorMeasurement.msg"
   "msg/SensorFrame.msg"
   "msg/AttitudeEstimate.msg"
+  "msg/ThrusterState.msg"
   DEPENDENCIES std_msgs geometry_msgs builtin_interfaces
 )
 

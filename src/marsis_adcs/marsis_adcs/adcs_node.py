@@ -29,6 +29,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .allocation import WheelConfig, allocate
+from .thrusters import Unloader
 from .config import ConfigError, from_ros_parameters, number
 from .control_law import NadirHoldLaw
 from .navigation import AttitudeDetermination, NavigationParams
@@ -68,6 +69,8 @@ class AdcsNode(Node):
                                  for n in self.list_parameters([], 0).names})
         self.law = NadirHoldLaw.from_dict(p)
         self.wheels = WheelConfig.from_dict(p)
+        # wheel off-loading by the thrusters, where the parameters hold them (thrusters.yaml, unloading)
+        self.unloader = Unloader(p) if "unloading" in p else None
         self.dt = number(p, "step_s", 1e-4, 10.0)
         topics = p.get("topics", {})
         t = lambda k, d: str(topics.get(k, d))  # noqa: E731
@@ -167,6 +170,7 @@ class AdcsNode(Node):
         hdr = box["frame"].header if self.nav is not None else box["attitude"].header
         st.header = hdr
         u = np.zeros(n)
+        thrusters: list = []                     # none fired (no off-loading, or no attitude to hold)
         if not self.commands:                   # the on-board navigation alone
             self._estimate(step, box)
             self._publish_estimate()
@@ -186,7 +190,12 @@ class AdcsNode(Node):
                 raise _NotYet("attitude not yet determined: no valid star tracker measurement yet")
             q, w = known
             out = self.law.compute(q, w, orb.lvlh_rate_rad_s, orb.lvlh_accel_rad_s2)
-            alloc = allocate(self.wheels, out.torque_body_nm, h, self.dt)
+            if self.unloader is not None:        # the wheels leave out what the thrusters will put on the bus
+                on_s, thrust = self.unloader.step(self.wheels.axes_body @ h, self.dt)
+                alloc = allocate(self.wheels, out.torque_body_nm - thrust, h, self.dt)
+                thrusters = [float(x) for x in on_s]
+            else:
+                alloc = allocate(self.wheels, out.torque_body_nm, h, self.dt)
             u = alloc.motor_torque_nm
             st.attitude_error_rad = _vec(out.attitude_error_rad)
             st.attitude_error_angle_rad = out.attitude_error_angle_rad
@@ -204,7 +213,7 @@ class AdcsNode(Node):
             st.torque_limited = [False] * n
             st.momentum_limited = [False] * n
             self.get_logger().error(f"step {step}: FAULT, zero torque: {exc}")
-        cmd = WheelTorqueCommand(step=step, motor_torque_nm=u.tolist())
+        cmd = WheelTorqueCommand(step=step, motor_torque_nm=u.tolist(), thruster_on_time_s=thrusters)
         cmd.header = hdr
         st.motor_torque_nm = u.tolist()
         self.pub_cmd.publish(cmd)

@@ -48,13 +48,11 @@ def unloading_controller(parameters: Mapping, step_s: float):
     the centre of mass the software assumes): ``step(outputs) -> (motor torques, thruster
     on-times)``. The thrusters' torque is fed forward to the wheels, which hold the attitude
     and so take the momentum as it is removed. ``step.unloading`` is the off-loading's state."""
-    from .config import vector
-    from .thrusters import ThrusterAllocator, ThrusterConfig, Unloading, UnloadingParams
+    from .thrusters import Unloader
     law = NadirHoldLaw.from_dict(parameters)
     wheels = WheelConfig.from_dict(parameters)
-    cfg = ThrusterConfig.from_dict(parameters, vector(parameters, "unloading.com_bus_m", 3))
-    alloc, off = ThrusterAllocator(cfg), Unloading(UnloadingParams.from_dict(parameters))
-    zero_u, zero_t = np.zeros(wheels.axes_body.shape[1]), np.zeros(len(cfg.names))
+    off = Unloader(parameters)
+    zero_u, zero_t = np.zeros(wheels.axes_body.shape[1]), np.zeros(len(off.cfg.names))
 
     def step(out):
         try:
@@ -65,8 +63,7 @@ def unloading_controller(parameters: Mapping, step_s: float):
                 raise ValueError(f"{h.size} wheel momenta, the ADCS is configured for {zero_u.size}")
         except ValueError:
             return zero_u, zero_t
-        t = alloc.on_times(off.torque(wheels.axes_body @ h), step_s)
-        thrust = cfg.thrust_n * (cfg.arm_body_m @ t) / step_s          # what the pulses will put on the bus
+        t, thrust = off.step(wheels.axes_body @ h, step_s)
         return allocate(wheels, o.torque_body_nm - thrust, h, step_s).motor_torque_nm, t
 
     step.unloading = off

@@ -119,3 +119,23 @@ class Unloading:
         tau = -self.p.gain_per_s * h
         m = float(np.linalg.norm(tau))
         return tau * (self.p.max_torque_nm / m) if m > self.p.max_torque_nm else tau
+
+
+class Unloader:
+    """The off-loading a control period at a time, from the software's parameters
+    (``thrusters``, ``unloading``; ``unloading.com_bus_m`` the centre of mass it assumes):
+    :meth:`step` gives the thrusters' on-times and the torque they will put on the bus, which
+    the wheels' command then leaves out (they hold the attitude, so they take the momentum)."""
+
+    def __init__(self, parameters: Mapping):
+        self.cfg = ThrusterConfig.from_dict(parameters, vector(parameters, "unloading.com_bus_m", 3))
+        self.alloc = ThrusterAllocator(self.cfg)
+        self.law = Unloading(UnloadingParams.from_dict(parameters))
+
+    @property
+    def active(self) -> bool:
+        return self.law.active
+
+    def step(self, wheel_momentum_body_nms, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        t = self.alloc.on_times(self.law.torque(wheel_momentum_body_nms), dt)
+        return t, self.cfg.thrust_n * (self.cfg.arm_body_m @ t) / dt

@@ -124,6 +124,7 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
     failures = plant.failures
     thrusting = [b for b in range(B) if getattr(models[b], "thrusters", None) is not None]
     fired: dict = {b: [] for b in thrusting}
+    used = {b: 0.0 for b in thrusting}
     for k in range(n_steps):
         if step_check is not None:
             step_check(k)
@@ -138,6 +139,10 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
             if _commands_thrusters(U):                 # (motor torques, thruster on-times)
                 U, T_on = U
                 T_on = np.asarray(T_on, dtype=float)
+                for b in range(B):
+                    if b not in thrusting and T_on[b].any():
+                        raise ValueError(f"case {b}: thruster on-times commanded, and the plant has no thrusters "
+                                         f"(thrusters.yaml is not among its parameters)")
             U = np.array(U, dtype=float)
             if faulty_commands:
                 present = np.ones(B, dtype=bool)
@@ -167,6 +172,7 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
             for b in thrusting:
                 p = models[b].thrusters.pulses(np.zeros(models[b].thrusters.n) if T_on is None else T_on[b], dt)
                 fired[b].append(p)
+                used[b] += models[b].thrusters.propellant_kg(p)      # step by step, as the plant node sums it
                 tau[b] = models[b].thrusters.mean_torque_force(p, dt)[0]
             DE = tau if DE is None else DE + tau
         plant.step(dt, U, None if DWs is None else DWs[k], DE)
@@ -179,7 +185,7 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
            for b in range(B)]
     for b in thrusting:
         on = np.array(fired[b][:steps_done[b]]).reshape(-1, models[b].thrusters.n)
-        out[b].thruster_on_s, out[b].propellant_kg = on, models[b].thrusters.propellant_kg(on.ravel())
+        out[b].thruster_on_s, out[b].propellant_kg = on, used[b]
     return out
 
 

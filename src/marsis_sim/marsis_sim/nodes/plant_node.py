@@ -32,7 +32,7 @@ if __name__ == "__main__":      # launched: a stop during the imports below is k
 import time
 
 import numpy as np
-from marsis_msgs.msg import (AttitudeState, BoomState, DisturbanceTorque, Event, OrbitState, StateSample,
+from marsis_msgs.msg import (ThrusterState, AttitudeState, BoomState, DisturbanceTorque, Event, OrbitState, StateSample,
                              RecorderStatus, WheelState, WheelTorqueCommand)
 from geometry_msgs.msg import Point
 from rclpy.node import Node
@@ -86,7 +86,13 @@ class PlantNode(Node):
         self.pub_sample = (self.create_publisher(StateSample, self.topic["sample"], SAMPLE_QOS)
                            if self.sample_every else None)
         self.last_disturbance_nm = None        # over the last step (body axes), None: none
-        self.step_pubs = (self.pub_clock, self.pub_att, self.pub_whl, self.pub_orb, self.pub_boom)   # one per step
+        self.topic["thrusters"] = tp("thrusters", "/marsis/thrusters")
+        self.pub_thr = (self.create_publisher(ThrusterState, self.topic["thrusters"], STATE_QOS)
+                        if self.model.thrusters is not None else None)
+        self.fired = None                       # the last period's pulses and their torque
+        self.propellant_kg = 0.0
+        self.step_pubs = (self.pub_clock, self.pub_att, self.pub_whl, self.pub_orb, self.pub_boom) + (
+            (self.pub_thr,) if self.pub_thr is not None else ())                                       # one per step
         self.commands_gate = CommandGate.from_loop(lp, self.model.n_wheels, self.model.wheels.max_torque_nm,
                                                    self.topic["command"], self.event)
         self.failure_told = False
@@ -193,6 +199,18 @@ class PlantNode(Node):
         dist = self.pending["disturbance"].pop(k, None) if "disturbance" in self.required else None
         if dist is not None:
             d_wheels, d_ext = self.check_disturbance(dist)
+        thr = self.model.thrusters
+        if cmd is not None and len(cmd.thruster_on_time_s):
+            if thr is None:
+                raise ValueError(f"{self.topic['command']} step {cmd.step}: thruster_on_time_s given, and the plant "
+                                 f"has no thrusters (thrusters.yaml is not among its parameter files)")
+            pulses = thr.pulses(np.asarray(cmd.thruster_on_time_s, dtype=float), self.dt)
+        elif thr is not None:
+            pulses = np.zeros(thr.n)
+        if thr is not None:          # the pulses' torque on the bus, as the in-process loop adds it
+            tau = thr.mean_torque_force(pulses, self.dt)[0]
+            d_ext = tau if d_ext is None else d_ext + tau
+            self.fired = (pulses, tau)
         return u, d_wheels, d_ext
 
     def event(self, k: int, severity: int, code: str, text: str) -> None:
@@ -333,6 +351,15 @@ class PlantNode(Node):
                       modal_coordinates=out.modal_coordinates.tolist(), modal_rates=out.modal_rates.tolist())
         b.header.stamp, b.header.frame_id = st, "body"
         self.pub_boom.publish(b)
+        if self.pub_thr is not None:
+            thr = self.model.thrusters
+            pulses, tau = self.fired if self.fired is not None and k > 0 else (np.zeros(thr.n), np.zeros(3))
+            if k > 0:
+                self.propellant_kg += thr.propellant_kg(pulses)
+            ts = ThrusterState(step=k, thruster_names=list(thr.names), on_time_s=pulses.tolist(),
+                               torque_body_nm=tau.tolist(), propellant_used_kg=self.propellant_kg)
+            ts.header.stamp, ts.header.frame_id = st, "body"
+            self.pub_thr.publish(ts)
         if self.pub_sample is not None and k % self.sample_every == 0:
             sm = StateSample(step=k, q_lvlh_to_body=a.q_lvlh_to_body, modal_coordinates=b.modal_coordinates,
                              wheel_applied_torque_nm=w.applied_torque_nm, disturbance_body_nm=vec3(
