@@ -29,17 +29,24 @@ def controller(parameters: Mapping, step_s: float):
 
     def step(out) -> np.ndarray:
         try:
-            o = law.compute(out.q_lvlh_to_body, out.omega_body_mci_rad_s, out.orbit.lvlh_rate_rad_s,
-                            out.orbit.lvlh_accel_rad_s2)
-            h = np.asarray(out.wheel_momentum_nms, dtype=float)
-            if h.size != zero.size:
-                raise ValueError(f"{h.size} wheel momenta, the ADCS is configured for {zero.size}")
+            o, h = _law_on_truth(law, out, zero.size)
         except ValueError:
             return zero
         return allocate(wheels, o.torque_body_nm, h, step_s).motor_torque_nm
 
     step.applied = applied(law)
     return step
+
+
+def _law_on_truth(law: NadirHoldLaw, out, n_wheels: int):
+    """The law's output on a step's plant outputs and the wheels' momenta; ValueError for an
+    input it refuses (the node's FAULT)."""
+    o = law.compute(out.q_lvlh_to_body, out.omega_body_mci_rad_s, out.orbit.lvlh_rate_rad_s,
+                    out.orbit.lvlh_accel_rad_s2)
+    h = np.asarray(out.wheel_momentum_nms, dtype=float)
+    if h.size != n_wheels:
+        raise ValueError(f"{h.size} wheel momenta, the ADCS is configured for {n_wheels}")
+    return o, h
 
 
 def unloading_controller(parameters: Mapping, step_s: float):
@@ -56,11 +63,7 @@ def unloading_controller(parameters: Mapping, step_s: float):
 
     def step(out):
         try:
-            o = law.compute(out.q_lvlh_to_body, out.omega_body_mci_rad_s, out.orbit.lvlh_rate_rad_s,
-                            out.orbit.lvlh_accel_rad_s2)
-            h = np.asarray(out.wheel_momentum_nms, dtype=float)
-            if h.size != zero_u.size:
-                raise ValueError(f"{h.size} wheel momenta, the ADCS is configured for {zero_u.size}")
+            o, h = _law_on_truth(law, out, zero_u.size)
         except ValueError:
             return zero_u, zero_t
         t, thrust = off.step(wheels.axes_body @ h, step_s)
