@@ -24,7 +24,7 @@ import numpy as np
 
 from .attitude import quat_product
 from .config import ConfigError, number, vector
-from .estimation import EstimatorParams, GyroStellarMEKF, _dcm
+from .estimation import EstimatorParams, GyroStellarMEKF, _conj, _dcm
 
 
 def _normals(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -119,10 +119,6 @@ class Estimate:
     gyro_bias_rad_s_est: np.ndarray | None = None
     covariance: np.ndarray | None = None
     nis: float = float("nan")
-
-
-def _conj(q) -> list:
-    return [-q[0], -q[1], -q[2], q[3]]
 
 
 class AttitudeDetermination:

@@ -72,9 +72,10 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
                    gates=None, step_check=None) -> list[Trajectory]:
     """:func:`simulate` for B cases at once: ``models`` (their plants), ``controller(outputs) ->
     motor torques (B, N)`` (or ``(torques, thruster on-times (B, thrusters))`` for plants with
-    thrusters: their pulses' mean torque joins the disturbance on the bus) on :class:`~.batch.BatchOutputs` (the sensed attitude where a case's
-    faults make one), and per case a disturbance profile, a fault injector and a command gate
-    (lists, None entries for none). Each case's trajectory is the one it has alone."""
+    thrusters: their pulses' mean torque joins the disturbance on the bus) on
+    :class:`~.batch.BatchOutputs` (the sensed attitude where a case's faults make one), and per
+    case a disturbance profile, a fault injector and a command gate (lists, None entries for
+    none). Each case's trajectory is the one it has alone."""
     from .physics.batch import PlantBatch
     from .sil.faults import PlanBatch
     B = len(models)
@@ -170,10 +171,10 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
         if thrusting:
             tau = np.zeros((B, 3))
             for b in thrusting:
-                p = models[b].thrusters.pulses(np.zeros(models[b].thrusters.n) if T_on is None else T_on[b], dt)
+                thr = models[b].thrusters
+                p, tau[b] = thr.fire(np.zeros(thr.n) if T_on is None else T_on[b], dt)
                 fired[b].append(p)
-                used[b] += models[b].thrusters.propellant_kg(p)      # step by step, as the plant node sums it
-                tau[b] = models[b].thrusters.mean_torque_force(p, dt)[0]
+                used[b] += thr.propellant_kg(p)      # step by step, as the plant node sums it
             DE = tau if DE is None else DE + tau
         plant.step(dt, U, None if DWs is None else DWs[k], DE)
         rec.append(plant.outputs())

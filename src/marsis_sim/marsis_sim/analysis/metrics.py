@@ -101,16 +101,18 @@ class DampedSineProjection:
         self.Bx[:2] = B[:2] @ self.x
         self._at = (float(p[0]), float(p[1]))
 
-    def _scale(self) -> np.ndarray:
+    def _scaled(self) -> tuple[np.ndarray, np.ndarray]:
+        """The Gram matrix with the rows scaled to one size, and the scales."""
         d = np.sqrt(np.diag(self.G))
-        return np.where(d == 0, 1.0, d)
+        sc = np.where(d == 0, 1.0, d)
+        return self.G / np.outer(sc, sc), sc
 
     def solve(self) -> np.ndarray:
         """The linear coefficients at the filled point by the normal equations (4 x 4; the rows
         scaled to one size first, so that their conditioning stays that of the basis)."""
-        sc = self._scale()
+        Gs, sc = self._scaled()
         try:
-            return np.linalg.solve(self.G / np.outer(sc, sc), self.Bx / sc) / sc
+            return np.linalg.solve(Gs, self.Bx / sc) / sc
         except np.linalg.LinAlgError:
             return np.linalg.lstsq(self.B.T, self.x, rcond=None)[0]
 
@@ -128,8 +130,7 @@ class DampedSineProjection:
         self.fill(p)
         c = self.solve()
         r = c @ B - self.x
-        sc = self._scale()
-        Gs = self.G / np.outer(sc, sc)
+        Gs, sc = self._scaled()
         two_pi = 2 * np.pi * (1.0 if p[0] >= 0 else -1.0)
         J = np.empty((self.n, 2))
         for k, (g, w) in enumerate(((-z * two_pi / np.sqrt(q) * s, two_pi * s),        # d/d frequency

@@ -48,12 +48,22 @@ class PointingSpec:
         sep = "" if self.separation_s is None else f"_{self.separation_s:g}s"
         return f"{self.index}{w}{sep}_{self.axis}"
 
-    def name(self) -> str:
-        """As a requirement reads: ``RPE over 1 s, pitch, 99.7 % temporal, 95 % confidence``."""
+    @property
+    def level_key(self) -> str:
+        """The key of the same index asked at a second level beside :attr:`key`'s
+        (``APE_los_p99_c95``)."""
+        return f"{self.key}_p{100 * self.probability:g}_c{100 * self.confidence:g}"
+
+    def label(self) -> str:
+        """The index, its windows and its axis: ``RPE over 1 s, line of sight``."""
         over = "" if self.window_s is None else f" over {self.window_s:g} s"
         apart = "" if self.separation_s is None else f", windows {self.separation_s:g} s apart"
         ax = "line of sight" if self.axis == "los" else self.axis
-        return (f"{self.index}{over}{apart}, {ax}, {100 * self.probability:g} % {self.interpretation}, "
+        return f"{self.index}{over}{apart}, {ax}"
+
+    def name(self) -> str:
+        """As a requirement reads: ``RPE over 1 s, pitch, 99.7 % temporal, 95 % confidence``."""
+        return (f"{self.label()}, {100 * self.probability:g} % {self.interpretation}, "
                 f"{100 * self.confidence:g} % confidence")
 
 
@@ -134,7 +144,7 @@ def _signal(e: np.ndarray, axis: str, boresight: np.ndarray) -> np.ndarray:
 def lookup(indices: dict, sp: PointingSpec) -> tuple[str, dict] | tuple[None, None]:
     """The key and entry of :func:`evaluate_indices`' result that measured ``sp`` (its index,
     axis, windows, probability and confidence), or ``(None, None)``."""
-    for key in (sp.key, f"{sp.key}_p{100 * sp.probability:g}_c{100 * sp.confidence:g}"):
+    for key in (sp.key, sp.level_key):
         e = indices.get(key)
         if e is not None and (e["index"], e["axis"], e["window_s"], e["separation_s"], e["probability"],
                               e["confidence"]) == (sp.index, sp.axis, sp.window_s, sp.separation_s,
@@ -172,7 +182,7 @@ def evaluate_indices(t_s: np.ndarray, euler_rad: np.ndarray, specs, boresight: n
     for s in specs:
         key = s.key
         if key in out and (out[key]["probability"], out[key]["confidence"]) != (s.probability, s.confidence):
-            key = f"{key}_p{100 * s.probability:g}_c{100 * s.confidence:g}"   # the same index at another level
+            key = s.level_key                                                # the same index at another level
         if key in out:
             continue
         row = {"name": s.name(), "index": s.index, "axis": s.axis, "probability": s.probability,

@@ -51,7 +51,7 @@ def boom_share(spec: CampaignSpec, cases: int = 0) -> dict:
     "of_requirement"}}}]}`` (levels the sample levels; ``share``: the booms' contribution over
     the flexible run's level; ``of_requirement``: over the bound of the spec's requirement on
     that index, where it has one)."""
-    from ..analysis.pointing_run import default_pointing, evaluate_indices, relative_error_rad
+    from ..analysis.pointing_run import PointingSpec, default_pointing, evaluate_indices, relative_error_rad
     base = base_scenario(spec)
     if base.merged.get("plant", {}).get("plant", {}).get("model", "flexible") == "rigid":
         from ..params import ParameterError
@@ -76,10 +76,8 @@ def boom_share(spec: CampaignSpec, cases: int = 0) -> dict:
             if f["sample_level_arcsec"] is None or key.startswith("AKE"):
                 continue                  # (the knowledge error is the estimator's, not the pointing's)
             fl, rl, bl = f["sample_level_arcsec"], ri[key]["sample_level_arcsec"], bi[key]["sample_level_arcsec"]
-            over = "" if f["window_s"] is None else f" over {f['window_s']:g} s"
-            apart = "" if f["separation_s"] is None else f", windows {f['separation_s']:g} s apart"
-            ax = "line of sight" if f["axis"] == "los" else f["axis"]
-            rows[key] = {"name": f"{f['index']}{over}{apart}, {ax}, {100 * f['probability']:g} % of the run's samples",
+            index = PointingSpec(f["index"], f["axis"], window_s=f["window_s"], separation_s=f["separation_s"])
+            rows[key] = {"name": f"{index.label()}, {100 * f['probability']:g} % of the run's samples",
                          "flexible_arcsec": fl, "rigid_arcsec": rl, "booms_arcsec": bl,
                          "requirement_arcsec": bounds.get(key),
                          "of_requirement": bl / bounds[key] if bounds.get(key) else None,

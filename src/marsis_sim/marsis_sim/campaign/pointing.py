@@ -43,8 +43,8 @@ def pointing_over_cases(df) -> dict:
     indices = []
     by_key = {}
     for key in keys:
-        rows = [m["pointing"]["indices"][key] for m in cases if key in (m.get("pointing") or {}).get("indices", {})]
-        ok = _measured(cases, key)
+        rows = _rows(cases, key)
+        ok = _measured(rows)
         first = rows[0]
         p, c = first["probability"], first["confidence"]
         item = {"key": key, "name": first["name"].split(", ")[0], "axis": first["axis"], "probability": p,
@@ -58,7 +58,7 @@ def pointing_over_cases(df) -> dict:
             item["temporal"] = None if n_e else float(max(levels))
             item["temporal_detail"] = (f"not evaluable in {n_e} of {len(ok)} cases (too few independent samples "
                                        f"in one run)" if n_e else f"the worst of {len(ok)} cases")
-            ens, mix = _level(cases, key, "ensemble", p, c), _level(cases, key, "mixed", p, c)
+            ens, mix = _level(ok, "ensemble", p, c), _level(ok, "mixed", p, c)
             item.update(ensemble=ens.level, ensemble_detail=ens.detail, mixed=mix.level, mixed_detail=mix.detail,
                         mixed_independent=round(mix.independent, 1))
             if len(ok) < len(rows):
@@ -74,7 +74,7 @@ def pointing_over_cases(df) -> dict:
                    sp.key)
         item = by_key.get(key, {})
         how = sp.interpretation
-        st = _level(cases, key, how, sp.probability, sp.confidence)
+        st = _level(_measured(_rows(cases, key)), how, sp.probability, sp.confidence)
         level = None if st is None else st.level
         reqs.append({"requirement": sp.name(), "interpretation": how, "measured_arcsec": level,
                      "limit_arcsec": sp.max_arcsec, "passed": level is not None and level <= sp.max_arcsec,
@@ -82,15 +82,19 @@ def pointing_over_cases(df) -> dict:
     return {"indices": indices, "requirements": reqs}
 
 
-def _measured(cases: list[dict], key: str) -> list[dict]:
-    rows = [m["pointing"]["indices"][key] for m in cases if key in (m.get("pointing") or {}).get("indices", {})]
+def _rows(cases: list[dict], key: str) -> list[dict]:
+    """Index ``key``'s entry in each case's metrics that has it."""
+    return [m["pointing"]["indices"][key] for m in cases if key in (m.get("pointing") or {}).get("indices", {})]
+
+
+def _measured(rows: list[dict]) -> list[dict]:
+    """The entries that measured the index (their maximum and histogram are there)."""
     return [r for r in rows if r.get("largest_arcsec") is not None and r.get("histogram") is not None]
 
 
-def _level(cases, key, how, p, c):
-    """The ensemble or mixed :class:`~..analysis.pointing_stats.Statistic` of index ``key`` at
-    ``p`` and ``c`` over the cases that measured it (None when none did)."""
-    ok = _measured(cases, key)
+def _level(ok: list[dict], how: str, p: float, c: float):
+    """The ensemble or mixed :class:`~..analysis.pointing_stats.Statistic` at ``p`` and ``c``
+    of the entries ``ok`` (:func:`_measured`; None when there are none)."""
     if not ok:
         return None
     if how == "ensemble":

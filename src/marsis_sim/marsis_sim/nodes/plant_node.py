@@ -32,8 +32,8 @@ if __name__ == "__main__":      # launched: a stop during the imports below is k
 import time
 
 import numpy as np
-from marsis_msgs.msg import (ThrusterState, AttitudeState, BoomState, DisturbanceTorque, Event, OrbitState, StateSample,
-                             RecorderStatus, WheelState, WheelTorqueCommand)
+from marsis_msgs.msg import (AttitudeState, BoomState, DisturbanceTorque, Event, OrbitState, RecorderStatus,
+                             StateSample, ThrusterState, WheelState, WheelTorqueCommand)
 from geometry_msgs.msg import Point
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -200,17 +200,14 @@ class PlantNode(Node):
         if dist is not None:
             d_wheels, d_ext = self.check_disturbance(dist)
         thr = self.model.thrusters
-        if cmd is not None and len(cmd.thruster_on_time_s):
-            if thr is None:
-                raise ValueError(f"{self.topic['command']} step {cmd.step}: thruster_on_time_s given, and the plant "
-                                 f"has no thrusters (thrusters.yaml is not among its parameter files)")
-            pulses = thr.pulses(np.asarray(cmd.thruster_on_time_s, dtype=float), self.dt)
-        elif thr is not None:
-            pulses = np.zeros(thr.n)
+        on = cmd.thruster_on_time_s if cmd is not None else ()
+        if len(on) and thr is None:
+            raise ValueError(f"{self.topic['command']} step {cmd.step}: thruster_on_time_s given, and the plant "
+                             f"has no thrusters (thrusters.yaml is not among its parameter files)")
         if thr is not None:          # the pulses' torque on the bus, as the in-process loop adds it
-            tau = thr.mean_torque_force(pulses, self.dt)[0]
+            self.fired = thr.fire(np.asarray(on, dtype=float) if len(on) else np.zeros(thr.n), self.dt)
+            tau = self.fired[1]
             d_ext = tau if d_ext is None else d_ext + tau
-            self.fired = (pulses, tau)
         return u, d_wheels, d_ext
 
     def event(self, k: int, severity: int, code: str, text: str) -> None:
@@ -353,8 +350,8 @@ class PlantNode(Node):
         self.pub_boom.publish(b)
         if self.pub_thr is not None:
             thr = self.model.thrusters
-            pulses, tau = self.fired if self.fired is not None and k > 0 else (np.zeros(thr.n), np.zeros(3))
-            if k > 0:
+            pulses, tau = self.fired if self.fired is not None else (np.zeros(thr.n), np.zeros(3))
+            if self.fired is not None:               # (none before step 0's answer)
                 self.propellant_kg += thr.propellant_kg(pulses)
             ts = ThrusterState(step=k, thruster_names=list(thr.names), on_time_s=pulses.tolist(),
                                torque_body_nm=tau.tolist(), propellant_used_kg=self.propellant_kg)

@@ -23,7 +23,7 @@ from sensor_msgs.msg import Imu
 
 from ..params import require
 from ..physics.epoch import epoch_ns, sim_parts
-from ..sensors.suite import SensorSuite, sun_direction_mci
+from ..sensors.suite import SensorSuite
 from .common import STATE_QOS, exit_now, node_params, quat, run, stamp, to_array, vec3
 
 STATUS = {"": StarTrackerMeasurement.STATUS_OK, "sun": StarTrackerMeasurement.STATUS_SUN_EXCLUSION,
@@ -37,9 +37,9 @@ class SensorsNode(Node):
         super().__init__("sensors", automatically_declare_parameters_from_overrides=True, **node_options)
         self.exit_code = None
         p = node_params(self)
-        self.dt = require(p, "step_s", 1e-4, 10.0)
+        self.suite = SensorSuite.from_node_parameters(p)
+        self.dt = self.suite.dt
         self.epoch = epoch_ns(p.get("epoch_utc"))
-        self.suite = SensorSuite(p, self.dt, require(p, "orbit.mars_radius_m", 1e3, 1e8), sun_direction_mci(p))
         t = lambda k, d: require(p, f"topics.{k}", kind=str, default=d)  # noqa: E731
         self.inbox: dict[int, dict] = {}
         self.prev_rate: np.ndarray | None = None

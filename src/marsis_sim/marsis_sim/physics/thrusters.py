@@ -91,6 +91,13 @@ class ThrusterSet:
         k = self.p.thrust_n / dt
         return k * (self.arm @ pulses_s), k * (self.D @ pulses_s)
 
+    def fire(self, on_time_s, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """A period's command fired: ``(pulses [s], mean torque [N m] about the centre of
+        mass, body axes)`` (:meth:`pulses`, :meth:`mean_torque_force`), the plant node's and
+        the in-process loop's one arithmetic."""
+        p = self.pulses(on_time_s, dt)
+        return p, self.mean_torque_force(p, dt)[0]
+
     def propellant_kg(self, pulses_s: np.ndarray) -> float:
         """The propellant the fired pulses use [kg]."""
         return float(self.p.thrust_n * np.sum(pulses_s) / (self.p.isp_s * G0_M_S2))

@@ -71,10 +71,8 @@ def check_node(path: Path, name: str, files: list[Path], overrides: dict, run: d
             from ..visual.scene import SceneParams
             SceneParams.from_dict(merged)
         elif name == "sensors":                  # every model built as the node builds it
-            from ..params import require
-            from ..sensors.suite import SensorSuite, sun_direction_mci
-            SensorSuite(merged, require(merged, "step_s", 1e-4, 10.0),
-                        require(merged, "orbit.mars_radius_m", 1e3, 1e8), sun_direction_mci(merged))
+            from ..sensors.suite import SensorSuite
+            SensorSuite.from_node_parameters(merged)
     except ParameterError as exc:
         raise ParameterError(f"{path}: node '{name}': {exc}") from None
     except (KeyError, TypeError, ValueError) as exc:

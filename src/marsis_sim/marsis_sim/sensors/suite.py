@@ -12,7 +12,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ..params import ParameterError
+from ..params import ParameterError, require
 from .gyro import GyroParams, GyroTriad
 from .star_tracker import Measurement, StarTracker, StarTrackerParams
 from .sun_sensor import SunSensor, SunSensorParams
@@ -31,7 +31,6 @@ def sun_direction_mci(params: Mapping) -> np.ndarray:
     """The unit vector to the Sun in MCI from ``environment.sun_solar_longitude_deg`` (Ls) and
     ``environment.mars_obliquity_deg``: the Sun moves in Mars's orbital plane, tilted by the
     obliquity about MCI X (the vernal equinox, Ls = 0)."""
-    from ..params import require
     ls = math.radians(require(params, "environment.sun_solar_longitude_deg", -360.0, 360.0))
     eps = math.radians(require(params, "environment.mars_obliquity_deg", 0.0, 90.0))
     return np.array([math.cos(ls), math.sin(ls) * math.cos(eps), math.sin(ls) * math.sin(eps)])
@@ -64,6 +63,13 @@ class SensorSuite:
         self._pending: list[tuple[float, str, Measurement]] = []
         self._taken = [0] * len(self.trackers)
         self._sun_taken = [0] * len(self.suns)
+
+    @classmethod
+    def from_node_parameters(cls, p: Mapping) -> "SensorSuite":
+        """The suite the sensors node builds from its parameters (``step_s``, ``orbit``, the
+        sensors' figures), and the scenario's check with it: one line naming a bad figure."""
+        return cls(p, require(p, "step_s", 1e-4, 10.0), require(p, "orbit.mars_radius_m", 1e3, 1e8),
+                   sun_direction_mci(p))
 
     def step(self, k: int, t_end_s: float, omega_start_body, omega_end_body, q_mci_to_body_end,
              r_mci_end_m) -> Readings:

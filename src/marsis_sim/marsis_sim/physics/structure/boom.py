@@ -223,12 +223,18 @@ def plane_models(p: BoomParams, root: str = "spring") -> list[Plane]:
     springs enter each plane's stiffness as in :func:`constrained_model`."""
     if root not in ("spring", "clamped", "free"):
         raise ValueError(f"root must be 'spring', 'clamped' or 'free', got {root!r}")
-    planes = _planes(springless(p), root)
+    planes = springless_planes(p, root)
     if root != "spring":
         return planes
     k = p.root.array()
     return [dataclasses.replace(pl, K_r0=with_root_springs(pl, k[list(pl.root_axes)])) if pl.root_axes
             else pl for pl in planes]
+
+
+def springless_planes(p: BoomParams, root: str = "spring") -> list["Plane"]:
+    """The planes of :func:`plane_models` without the root springs (their stiffness the
+    chain's alone: :func:`with_root_springs` adds them), solved once per boom and shared."""
+    return _planes(springless(p), root)
 
 
 def springless(p: BoomParams) -> BoomParams:

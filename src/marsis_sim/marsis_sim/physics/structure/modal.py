@@ -15,8 +15,8 @@ from functools import lru_cache
 import numpy as np
 
 from .beam import NDOF
-from .boom import (BoomParams, chain_mass, constrained_model, low_modes, plane_models, springless,
-                   with_root_springs)
+from .boom import (BoomParams, chain_mass, constrained_model, low_modes, springless,
+                   springless_planes, with_root_springs)
 
 DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")
 KINDS = ("axial", "bending_y", "bending_z", "torsion")
@@ -80,7 +80,7 @@ def boom_modes(p: BoomParams, n_modes: int = 20, root: str = "spring") -> Modes:
     base = springless(p)
     k = p.root.array()
     lams, cols = [], []
-    for i, pl in enumerate(plane_models(base, root)):
+    for i, pl in enumerate(springless_planes(base, root)):
         springs = tuple(float(k[a]) for a in pl.root_axes) if root == "spring" else ()
         lam, phi = _plane_modes(base, root, i, springs, n_modes)
         lams.append(lam)
@@ -97,7 +97,7 @@ def _plane_modes(base: BoomParams, root: str, index: int, springs: tuple, n_mode
     root springs ``springs`` about its root axes: solved once per process for each, so that the
     planes a dispersion leaves alone (the axial one, and the torsion when only the bending
     springs are dispersed) are shared between a campaign's cases (read-only arrays)."""
-    pl = plane_models(base, root)[index]
+    pl = springless_planes(base, root)[index]
     K = with_root_springs(pl, np.array(springs)) if springs else pl.K_r0
     lam, vr = low_modes(K, pl.M_r, min(n_modes, pl.M_r.shape[0]))
     phi = np.zeros((chain_mass(base, root)[0].shape[0], lam.size))
