@@ -231,6 +231,31 @@ def test_a_stuck_wheel_gives_its_momentum_to_the_bus():
     assert m.outputs().wheel_speed_rad_s[0] == pytest.approx(10.0 + 5 * 0.1 * 0.01 / m.wheels.spin_inertia_kgm2, rel=1e-3)
 
 
+def test_a_rubbing_wheel_slows_as_its_friction_grows_and_never_reverses():
+    """``plant.wheel_failure`` kind ``friction``: a bearing friction against the wheel's spin,
+    growing at g from ``from_s``: with no motor torque the relative momentum falls as the
+    integral of g t, h0 - g t^2 / 2 (sampled at the step's start: the step's mean friction is
+    g (t + dt / 2)), the wheel stops and stays stopped (the friction at most stops it within a
+    step), and the total angular momentum is unchanged (an internal torque)."""
+    g, h0, dt = 0.5, 2.0, 0.1
+    p = plant_params(plant={"gravity_gradient": False, "initial": {"wheel_speed_rad_s": [0.0, 0.0, h0 / 0.2]},
+                            "wheel_failure": {"wheel": "pitch", "from_s": 0.0, "kind": "friction",
+                                              "growth_nm_per_s": g}})
+    m = PlantModel(p)
+    H0 = m.sc.angular_momentum_mci(m.x)
+    h = [m.outputs().wheel_momentum_nms[2]]
+    for _ in range(40):
+        m.step(dt, np.zeros(3))
+        h.append(m.outputs().wheel_momentum_nms[2])
+    h = np.array(h)
+    t = np.arange(41) * dt
+    expect = h0 - g * dt * dt * np.cumsum(np.r_[0.0, np.arange(40)])    # sum of g t_k dt over the steps
+    stop = int(np.argmax(expect <= 0.0))
+    np.testing.assert_allclose(h[:stop], expect[:stop], rtol=0, atol=2e-3 * h0)   # the bus's rate inside it
+    assert 2.7 < t[stop] < 3.0 and np.abs(h[stop + 1:]).max() < 1e-3 * h0 and h.min() > -1e-3 * h0
+    np.testing.assert_allclose(m.sc.angular_momentum_mci(m.x), H0, rtol=0, atol=1e-10 * np.linalg.norm(H0))
+
+
 def test_the_trajectory_carries_the_boom_tips_and_modes_of_every_sample():
     """The in-process trajectory (used by the audit, the report and the tests) holds each
     sample's modal coordinates and the boom tip deflections they give, and the booms move

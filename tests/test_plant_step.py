@@ -2,7 +2,7 @@
 ``physics.batch.PlantBatch``) against its Python reference (the same class with
 ``reference = True``: the array arithmetic of ``physics/batch.py`` around the compiled ETDRK4
 step): every output of every step equal, bit for bit, for one case and for batches, one
-vehicle or several, through torque and momentum saturation, a stuck and a dead wheel,
+vehicle or several, through torque and momentum saturation, a stuck, a dead and a rubbing wheel,
 disturbances through the wheels and on the bus, and two integration substeps."""
 import numpy as np
 import pytest
@@ -26,6 +26,9 @@ PLANTS = {
     "stuck yaw wheel": {"plant": {"wheel_failure": {"wheel": "yaw", "from_s": 0.3, "kind": "stuck"}}},
     "dead roll wheel": {"plant": {"wheel_failure": {"wheel": "roll", "from_s": 0.0, "kind": "no_torque"}}},
     "damped 5 %": {"vehicle": {"damping_ratio": 0.05}},
+    "pitch bearing friction": {"plant": {"initial": {"wheel_speed_rad_s": [0.0, 0.0, 40.0]},
+                                         "wheel_failure": {"wheel": "pitch", "from_s": 0.25, "kind": "friction",
+                                                           "growth_nm_per_s": 3.0}}},
     "two substeps": {"plant": {"substeps": 2}},
 }
 
@@ -60,8 +63,8 @@ def assert_same(ref, got):
 
 @pytest.mark.integration
 @pytest.mark.parametrize("names", [["nominal"], ["nominal"] * 6, list(PLANTS)[:5], ["two substeps"] * 2,
-                                   ["tumbling, spinning wheels"]], ids=["one", "six of one vehicle",
-                                                                        "five plants", "substeps", "tumbling"])
+                                   ["tumbling, spinning wheels"], ["pitch bearing friction"] * 2],
+                         ids=["one", "six of one vehicle", "five plants", "substeps", "tumbling", "friction"])
 def test_the_compiled_plant_step_equals_its_reference_to_the_bit(installed_kernel, names):
     if installed_kernel is None:
         pytest.skip("no ros_ws/install: nothing compiled")

@@ -24,3 +24,4 @@ adcs:
       status: /marsis/adcs/status
       sensor_frame: /marsis/sensors/frame
       estimate: /marsis/adcs/estimate
+      events: /marsis/events         # the software's events (an FDIR isolation), beside the plant's

@@ -23,6 +23,9 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SensorFrame.msg"
   "msg/AttitudeEstimate.msg"
   "msg/ThrusterState.msg"
+  "msg/Housekeeping.msg"
+  "srv/Telecommand.srv"
+  "action/Slew.action"
   DEPENDENCIES std_msgs geometry_msgs builtin_interfaces
 )
 

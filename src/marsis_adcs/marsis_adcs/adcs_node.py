@@ -7,7 +7,9 @@ paper's perfect sensors), or ``flown``: its own estimate (:mod:`.navigation`) fr
 samples and the star trackers of the step's ``SensorFrame``, published as ``AttitudeEstimate``
 after the command. Output: ``WheelTorqueCommand`` for step k and ``AdcsStatus`` (with
 ``navigation.commands: false``, the navigation alone: the estimate and the status, no
-command). An input that is not finite or not
+command). With ``fdir`` in its parameters (fdir.yaml) it watches its wheels' tachometers
+against its commands and isolates a failed wheel (:mod:`.fdir`), an ``Event`` on the run's
+events topic saying so. An input that is not finite or not
 consistent puts the software in FAULT for that step: zero torque is commanded, the reason is
 published in ``AdcsStatus.detail`` and logged; the loop is never left without an answer.
 It shares no code with the simulator: only marsis_msgs and the parameter files.
@@ -23,16 +25,17 @@ import sys
 import numpy as np
 import rclpy
 from geometry_msgs.msg import Quaternion, Vector3
-from marsis_msgs.msg import (AdcsStatus, AttitudeEstimate, AttitudeState, OrbitState, SensorFrame, WheelState,
-                             WheelTorqueCommand)
+from marsis_msgs.msg import (AdcsStatus, AttitudeEstimate, AttitudeState, Event, Housekeeping, OrbitState,
+                             SensorFrame, WheelState, WheelTorqueCommand)
+from marsis_msgs.srv import Telecommand
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from .allocation import WheelConfig, allocate
-from .thrusters import Unloader
 from .config import ConfigError, from_ros_parameters, number
-from .control_law import NadirHoldLaw
 from .navigation import AttitudeDetermination, NavigationParams
+from .inprocess import attitude_sigma
+from .software import AttitudeSoftware
+from .telecommand_node import SlewActions, telecommand_from_request
 
 # reliable, keep-last 1000, transient-local: the states of a step published before this node
 # was matched to their writer still reach it (docs/reference/controller-interface.md, "Starting")
@@ -57,6 +60,12 @@ def _quat(q) -> Quaternion:
     return Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
 
 
+#: AdcsStatus.mode of each of the software's modes
+MODE_CODES = {"standby": AdcsStatus.MODE_STANDBY, "nadir": AdcsStatus.MODE_NADIR_HOLD,
+              "fault": AdcsStatus.MODE_FAULT, "safe": AdcsStatus.MODE_SAFE, "inertial": AdcsStatus.MODE_INERTIAL,
+              "slew": AdcsStatus.MODE_SLEW}
+
+
 class _NotYet(Exception):
     """No attitude to control yet (flown sensors before the first star tracker solution)."""
 
@@ -67,10 +76,6 @@ class AdcsNode(Node):
         self.exit_code = None
         p = from_ros_parameters({n: self.get_parameter(n).value
                                  for n in self.list_parameters([], 0).names})
-        self.law = NadirHoldLaw.from_dict(p)
-        self.wheels = WheelConfig.from_dict(p)
-        # wheel off-loading by the thrusters, where the parameters hold them (thrusters.yaml, unloading)
-        self.unloader = Unloader(p) if "unloading" in p else None
         self.dt = number(p, "step_s", 1e-4, 10.0)
         topics = p.get("topics", {})
         t = lambda k, d: str(topics.get(k, d))  # noqa: E731
@@ -79,6 +84,15 @@ class AdcsNode(Node):
         if mode not in ("ideal", "flown"):
             raise ConfigError(f"parameter 'navigation.sensors' = {mode!r}: allowed ideal, flown")
         self.nav = AttitudeDetermination(NavigationParams.from_dict(p)) if mode == "flown" else None
+        # the control step: the law, the wheels' FDIR (fdir.yaml), the off-loading by the
+        # thrusters (thrusters.yaml's unloading) and the modes (modes.yaml), where the parameters
+        # hold them; the timeline is checked here as before the run
+        self.sw = AttitudeSoftware(p, self.dt, sun_sensors=self.nav is not None)
+        from .modes import timeline
+        timeline(p, (p.get("duration_s") if isinstance(p.get("duration_s"), (int, float)) else None))
+        self.last_h = None                                  # the last tachometers (an unload's check)
+        self.hk_every = max(1, int(round(1.0 / self.dt)))   # housekeeping at 1 Hz
+        self.tc_refused = 0                                 # by hand, refused at once
         self.commands = (p.get("navigation") or {}).get("commands", True)
         if not isinstance(self.commands, bool):
             raise ConfigError(f"parameter 'navigation.commands' = {self.commands!r}: allowed true, false")
@@ -87,6 +101,7 @@ class AdcsNode(Node):
                               "sensors (navigation.sensors: flown); with the ideal ones there is nothing to estimate")
         self.t0_ns: int | None = None                       # the first step's stamp: the software's clock
         self._est = None                                    # this step's estimate, until commanded
+        self._last_estimate = None                          # the last one published (housekeeping)
         inputs = [("wheels", WheelState, "/marsis/wheels"), ("orbit", OrbitState, "/marsis/orbit")]
         inputs.append(("frame", SensorFrame, "/marsis/sensors/frame") if self.nav else
                       ("attitude", AttitudeState, "/marsis/attitude"))
@@ -99,10 +114,15 @@ class AdcsNode(Node):
         # the start contract: the command publisher last, once every input is subscribed (the
         # plant starts when it sees it; a state sent before a subscription exists is lost)
         self.pub_status = self.create_publisher(AdcsStatus, t("status", "/marsis/adcs/status"), QOS)
+        self.pub_event = self.create_publisher(Event, t("events", "/marsis/events"), QOS)
+        self.pub_hk = self.create_publisher(Housekeeping, t("housekeeping", "/marsis/adcs/housekeeping"), QOS)
+        self.create_service(Telecommand, t("telecommand", "/marsis/adcs/telecommand"), self.on_telecommand)
+        self.slews = SlewActions(self, t("slew_action", "/marsis/adcs/slew")) if self.sw.modes is not None else None
         # (the navigation alone publishes no command: the controller that commands does)
         self.pub_cmd = (self.create_publisher(WheelTorqueCommand, t("command", "/marsis/wheel_cmd"), QOS)
                         if self.commands else None)
-        self.get_logger().info(f"adcs ready: dt={self.dt} s, {self.wheels.axes_body.shape[1]} wheels")
+        self.get_logger().info(f"adcs ready: dt={self.dt} s, {self.sw.n_wheels} wheels"
+                               + (", wheel FDIR" if self.sw.fdir is not None else ""))
 
     def on_input(self, key: str, msg) -> None:
         box = self.inbox.setdefault(msg.step, {})
@@ -131,12 +151,13 @@ class AdcsNode(Node):
         self.control(step, box)
 
     def _estimate(self, step: int, box: dict):
-        """``(q_lvlh_to_body, omega_body_mci)`` the law works on: the truth's (ideal) or this
-        software's estimate (flown; None before its first star tracker solution)."""
+        """``(q_lvlh_to_body, omega_body_mci, sun readings, attitude sigma)`` the law works on:
+        the truth's (ideal: no sun sensors, no covariance) or this software's estimate (flown;
+        None before its first star tracker solution)."""
         orb = box["orbit"]
         if self.nav is None:
             a = box["attitude"].q_lvlh_to_body
-            return np.array([a.x, a.y, a.z, a.w]), _v(box["attitude"].omega_body_mci_rad_s)
+            return np.array([a.x, a.y, a.z, a.w]), _v(box["attitude"].omega_body_mci_rad_s), [], float("nan")
         fr = box["frame"]
         box["gyro"] = self._samples(fr)
         qo = orb.q_mci_to_lvlh
@@ -145,7 +166,12 @@ class AdcsNode(Node):
                                    m.q_mci_to_tracker.w])) for m in fr.star_trackers]
         e = self.nav.step(box["gyro"], trk, np.array([qo.x, qo.y, qo.z, qo.w]))
         self._est = (step, fr.header.stamp, e)      # published after the command (off the loop's path)
-        return (e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est) if e.valid else None
+        if not e.valid:
+            return None
+        sun = [(m.sensor, (_ns(m.header.stamp) - self.t0_ns) * 1e-9, m.valid,
+                np.array([m.sun_body.x, m.sun_body.y, m.sun_body.z]) if m.valid else np.zeros(3))
+               for m in fr.sun_sensors]
+        return e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est, sun, attitude_sigma(e.covariance)
 
     def _publish_estimate(self) -> None:
         """This step's estimate as ``AttitudeEstimate`` (once the step's command is out)."""
@@ -153,6 +179,7 @@ class AdcsNode(Node):
             return
         step, stamp, e = self._est
         self._est = None
+        self._last_estimate = e
         msg = AttitudeEstimate(step=step, valid=e.valid, star_tracker_nis=e.nis)
         msg.header.stamp, msg.header.frame_id = stamp, "body"
         if e.valid:
@@ -165,38 +192,37 @@ class AdcsNode(Node):
 
     def control(self, step: int, box: dict) -> None:
         whl, orb = box["wheels"], box["orbit"]
-        n = self.wheels.axes_body.shape[1]
-        st = AdcsStatus(step=step, mode=AdcsStatus.MODE_NADIR_HOLD)
+        sw = self.sw
+        n = sw.n_wheels
+        st = AdcsStatus(step=step, mode=MODE_CODES[sw.mode])
         hdr = box["frame"].header if self.nav is not None else box["attitude"].header
         st.header = hdr
         u = np.zeros(n)
         thrusters: list = []                     # none fired (no off-loading, or no attitude to hold)
+        st.torque_limited = [False] * n
+        st.momentum_limited = [False] * n
         if not self.commands:                   # the on-board navigation alone
             self._estimate(step, box)
             self._publish_estimate()
             st.mode, st.detail = AdcsStatus.MODE_STANDBY, "navigation only (navigation.commands: false)"
-            st.torque_limited = [False] * n
-            st.momentum_limited = [False] * n
             st.motor_torque_nm = u.tolist()
             self.pub_status.publish(st)
             return
+        events = []
         try:
             known = self._estimate(step, box)
-            h = np.asarray(whl.momentum_nms, dtype=float)
-            if h.size != n:
-                raise ValueError(f"WheelState.momentum_nms has {h.size} wheels, the ADCS is "
-                                 f"configured for {n}")
             if known is None:
+                sw.idle()
                 raise _NotYet("attitude not yet determined: no valid star tracker measurement yet")
-            q, w = known
-            out = self.law.compute(q, w, orb.lvlh_rate_rad_s, orb.lvlh_accel_rad_s2)
-            if self.unloader is not None:        # the wheels leave out what the thrusters will put on the bus
-                on_s, thrust = self.unloader.step(self.wheels.axes_body @ h, self.dt)
-                alloc = allocate(self.wheels, out.torque_body_nm - thrust, h, self.dt)
-                thrusters = [float(x) for x in on_s]
-            else:
-                alloc = allocate(self.wheels, out.torque_body_nm, h, self.dt)
-            u = alloc.motor_torque_nm
+            q, w, sun, sigma = known
+            qo = orb.q_mci_to_lvlh
+            self.last_h = list(whl.momentum_nms)
+            c = sw.step(step, q, w, orb.lvlh_rate_rad_s, orb.lvlh_accel_rad_s2, whl.momentum_nms,
+                        (qo.x, qo.y, qo.z, qo.w), sun, sigma)
+            events = c.events
+            u, out, alloc = c.motor_torque_nm, c.law, c.allocation
+            if c.thruster_on_time_s is not None:
+                thrusters = [float(x) for x in c.thruster_on_time_s]
             st.attitude_error_rad = _vec(out.attitude_error_rad)
             st.attitude_error_angle_rad = out.attitude_error_angle_rad
             st.rate_error_rad_s = _vec(out.rate_error_rad_s)
@@ -206,19 +232,71 @@ class AdcsNode(Node):
             st.momentum_limited = [bool(b) for b in alloc.momentum_limited]
         except _NotYet as exc:
             st.mode, st.detail = AdcsStatus.MODE_STANDBY, str(exc)
-            st.torque_limited = [False] * n
-            st.momentum_limited = [False] * n
         except ValueError as exc:
             st.mode, st.detail = AdcsStatus.MODE_FAULT, str(exc)
-            st.torque_limited = [False] * n
-            st.momentum_limited = [False] * n
             self.get_logger().error(f"step {step}: FAULT, zero torque: {exc}")
         cmd = WheelTorqueCommand(step=step, motor_torque_nm=u.tolist(), thruster_on_time_s=thrusters)
         cmd.header = hdr
         st.motor_torque_nm = u.tolist()
+        st.wheel_in_use = sw.wheels_in_use
+        if sw.fdir is not None:
+            st.wheel_residual_nms = [float(r) for r in sw.fdir.residual_nms]
         self.pub_cmd.publish(cmd)
         self._publish_estimate()
         self.pub_status.publish(st)
+        for e in events:
+            self._event(e, hdr)
+        changed = any(e.code in ("mode_change", "fdir_wheel_isolated") for e in events)
+        if step % self.hk_every == 0 or changed:
+            self._housekeeping(step, hdr, whl, st)
+        if self.slews is not None:
+            self.slews.step(step, hdr, st)
+
+    def _housekeeping(self, step: int, header, whl, st) -> None:
+        """The housekeeping of the step (:class:`~marsis_msgs.msg.Housekeeping`)."""
+        sw = self.sw
+        hk = Housekeeping(step=step, mode=sw.mode, detail=st.detail, wheel_names=list(whl.wheel_names),
+                          wheel_speed_rad_s=list(whl.speed_rad_s), wheel_momentum_nms=list(whl.momentum_nms),
+                          wheel_in_use=sw.wheels_in_use, fdir_wheels_enabled=bool(sw.fdir and sw.fdir.enabled),
+                          fdir_wheel_residual_nms=[float(r) for r in sw.fdir.residual_nms] if sw.fdir else [],
+                          attitude_sigma_rad=float("nan"), unloading=bool(sw.unloader and sw.unloader.active),
+                          propellant_used_kg=float(sw.propellant_kg),
+                          telecommands_accepted=sw.modes.counts[0] if sw.modes else 0,
+                          telecommands_refused=self.tc_refused + (sw.modes.counts[1] if sw.modes else 0))
+        hk.header = header
+        e = self._last_estimate
+        if e is not None and e.valid:
+            hk.attitude_sigma_rad = attitude_sigma(e.covariance)
+            hk.covariance = [float(x) for x in e.covariance.ravel()]
+        self.pub_hk.publish(hk)
+
+    def on_telecommand(self, req, res):
+        """A telecommand sent by hand: answered at once (the mode's rules), run at the next step."""
+        sw = self.sw
+        res.mode = sw.mode
+        if sw.modes is None:
+            res.accepted, res.reason = False, "this flight software has no modes (modes.yaml is not among its parameters)"
+        else:
+            try:
+                tc = telecommand_from_request(req)
+            except ValueError as exc:
+                res.accepted, res.reason = False, str(exc)
+            else:
+                why = sw.unload_reason(self.last_h) if tc.command == "unload" and self.last_h is not None else ""
+                a = sw.modes.submit(tc, why)
+                res.accepted, res.reason = a.accepted, a.reason
+        self.tc_refused += 0 if res.accepted else 1
+        (self.get_logger().info if res.accepted else self.get_logger().warn)(
+            f"telecommand {req.command}: {'accepted' if res.accepted else res.reason}")
+        return res
+
+    def _event(self, e, header) -> None:
+        """A software event on the run's events topic (recorded), and in the log."""
+        msg = Event(step=e.step, severity=getattr(Event, e.severity), source="adcs", code=e.code, text=e.text)
+        msg.header = header
+        self.pub_event.publish(msg)
+        (self.get_logger().warn if e.severity == "WARN" else
+         self.get_logger().error if e.severity == "ERROR" else self.get_logger().info)(f"step {e.step}: {e.text}")
 
 
 def main(args=None):

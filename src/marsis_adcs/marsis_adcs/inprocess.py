@@ -10,68 +10,66 @@ from typing import Mapping
 
 import numpy as np
 
-from .allocation import AllocationBatch, WheelConfig, allocate
+from .allocation import AllocationBatch, WheelConfig
 from .control_law import LawBatch, NadirHoldLaw
 from .navigation import AttitudeDetermination, NavigationParams
+from .software import AttitudeSoftware
 
 AXES = ("roll", "yaw", "pitch")
 
 
 def controller(parameters: Mapping, step_s: float):
     """``step(outputs) -> motor torques [N m]`` of the ADCS with the node's ``parameters``
-    (its params files and overrides, as a nested mapping) at the control period ``step_s``.
-    ``outputs``: the plant's outputs of a step (attitude, rates, orbit, wheel momenta). An
-    input the law refuses (not finite) gets zero torque, as the node's FAULT mode does.
-    ``step.applied`` holds the parameters as the law applies them (gains, inertia)."""
-    law = NadirHoldLaw.from_dict(parameters)
-    wheels = WheelConfig.from_dict(parameters)
-    zero = np.zeros(wheels.axes_body.shape[1])
-
-    def step(out) -> np.ndarray:
-        try:
-            o, h = _law_on_truth(law, out, zero.size)
-        except ValueError:
-            return zero
-        return allocate(wheels, o.torque_body_nm, h, step_s).motor_torque_nm
-
-    step.applied = applied(law)
-    return step
-
-
-def _law_on_truth(law: NadirHoldLaw, out, n_wheels: int):
-    """The law's output on a step's plant outputs and the wheels' momenta; ValueError for an
-    input it refuses (the node's FAULT)."""
-    o = law.compute(out.q_lvlh_to_body, out.omega_body_mci_rad_s, out.orbit.lvlh_rate_rad_s,
-                    out.orbit.lvlh_accel_rad_s2)
-    h = np.asarray(out.wheel_momentum_nms, dtype=float)
-    if h.size != n_wheels:
-        raise ValueError(f"{h.size} wheel momenta, the ADCS is configured for {n_wheels}")
-    return o, h
-
-
-def unloading_controller(parameters: Mapping, step_s: float):
-    """:func:`controller` with wheel off-loading by the thrusters (``thrusters`` of
-    thrusters.yaml and an ``unloading`` section in ``parameters``; ``unloading.com_bus_m``
-    the centre of mass the software assumes): ``step(outputs) -> (motor torques, thruster
-    on-times)``. The thrusters' torque is fed forward to the wheels, which hold the attitude
-    and so take the momentum as it is removed. ``step.unloading`` is the off-loading's state."""
-    from .thrusters import Unloader
-    law = NadirHoldLaw.from_dict(parameters)
-    wheels = WheelConfig.from_dict(parameters)
-    off = Unloader(parameters)
-    zero_u, zero_t = np.zeros(wheels.axes_body.shape[1]), np.zeros(len(off.cfg.names))
+    (its params files and overrides, as a nested mapping) at the control period ``step_s``:
+    the node's step (:class:`.software.AttitudeSoftware`: the wheels' FDIR where the
+    parameters hold ``fdir``, the off-loading where they hold ``unloading``) on the plant's
+    outputs of a step (attitude, rates, orbit, wheel momenta). With thrusters the answer is
+    ``(motor torques, thruster on-times)``. An input the law refuses (not finite) gets zero
+    torque, as the node's FAULT mode does. ``step.applied`` holds the parameters as the law
+    applies them (gains, inertia); ``step.software`` the software (its FDIR's isolations);
+    ``step.events`` what it reported; ``step.unloading`` the off-loading's state (or None)."""
+    sw = AttitudeSoftware(parameters, step_s)
 
     def step(out):
+        k = step.k
+        step.k += 1
         try:
-            o, h = _law_on_truth(law, out, zero_u.size)
+            c = sw.step(k, out.q_lvlh_to_body, out.omega_body_mci_rad_s, out.orbit.lvlh_rate_rad_s,
+                        out.orbit.lvlh_accel_rad_s2, out.wheel_momentum_nms, out.orbit.q_mci_to_lvlh)
         except ValueError:
-            return zero_u, zero_t
-        t, thrust = off.step(wheels.axes_body @ h, step_s)
-        return allocate(wheels, o.torque_body_nm - thrust, h, step_s).motor_torque_nm, t
+            return _zero(sw)
+        step.events.extend(c.events)
+        return _answer(sw, c)
 
-    step.unloading = off
-    step.applied = applied(law)
+    return _attach(step, sw)
+
+
+def attitude_sigma(covariance) -> float:
+    """The estimate's largest 1-sigma attitude error [rad]: the square root of the largest
+    eigenvalue of its attitude block (the node's and the in-process loop's alike)."""
+    P = np.asarray(covariance, dtype=float).reshape(6, 6)[:3, :3]
+    return float(np.sqrt(max(np.linalg.eigvalsh(0.5 * (P + P.T)).max(), 0.0)))
+
+
+def _zero(sw: AttitudeSoftware):
+    """Zero torque (and no pulse): the node's FAULT and STANDBY answer."""
+    u = np.zeros(sw.n_wheels)
+    return u if sw.unloader is None else (u, np.zeros(sw.n_thrusters))
+
+
+def _answer(sw: AttitudeSoftware, c):
+    return c.motor_torque_nm if sw.unloader is None else (c.motor_torque_nm, c.thruster_on_time_s)
+
+
+def _attach(step, sw: AttitudeSoftware):
+    step.k, step.events, step.software, step.unloading = 0, [], sw, sw.unloader
+    step.applied = applied(sw.law)
     return step
+
+
+#: the off-loading in process: :func:`controller` answers with the thrusters' on-times
+#: whenever its parameters hold ``unloading`` (thrusters.yaml)
+unloading_controller = controller
 
 
 def flown_controller(parameters: Mapping, step_s: float):
@@ -79,27 +77,28 @@ def flown_controller(parameters: Mapping, step_s: float):
     torques``, ``inputs`` one step's sensor readings, navigation solution and wheel momenta
     (the fields of the simulator's ``FlightInputs``: what the node's messages carry). The
     estimate of the step is ``step.estimate``; nothing is commanded before the first star
-    tracker solution, as the node's STANDBY."""
-    law = NadirHoldLaw.from_dict(parameters)
-    wheels = WheelConfig.from_dict(parameters)
+    tracker solution, as the node's STANDBY. The control step is :func:`controller`'s."""
+    sw = AttitudeSoftware(parameters, step_s, sun_sensors=True)
     nav = AttitudeDetermination(NavigationParams.from_dict(parameters))
-    zero = np.zeros(wheels.axes_body.shape[1])
 
-    def step(inputs) -> np.ndarray:
+    def step(inputs):
+        k = step.k
+        step.k += 1
         e = step.estimate = nav.step(inputs.gyro, inputs.trackers, inputs.q_mci_to_lvlh)
-        h = np.asarray(inputs.wheel_momentum_nms, dtype=float)
-        if not e.valid or h.size != zero.size:
-            return zero
+        if not e.valid:
+            sw.idle()
+            return _zero(sw)
         try:
-            o = law.compute(e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est, inputs.lvlh_rate_rad_s,
-                            inputs.lvlh_accel_rad_s2)
+            c = sw.step(k, e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est, inputs.lvlh_rate_rad_s,
+                        inputs.lvlh_accel_rad_s2, inputs.wheel_momentum_nms, inputs.q_mci_to_lvlh, inputs.sun,
+                        attitude_sigma(e.covariance))
         except ValueError:
-            return zero
-        return allocate(wheels, o.torque_body_nm, h, step_s).motor_torque_nm
+            return _zero(sw)
+        step.events.extend(c.events)
+        return _answer(sw, c)
 
     step.estimate = None
-    step.applied = applied(law)
-    return step
+    return _attach(step, sw)
 
 
 def applied(law: NadirHoldLaw) -> dict:
@@ -115,6 +114,8 @@ def batch(parameters: list, step_s: float):
     torques (B, N)`` on a batch of the plant's outputs (arrays with a case axis). Case b's
     torques are those ``controller(parameters[b], step_s)`` gives, bit for bit.
     ``step.applied``: each case's parameters as its law applies them."""
+    if any("fdir" in p or "unloading" in p for p in parameters):
+        return _singles([controller(p, step_s) for p in parameters])
     laws = [NadirHoldLaw.from_dict(p) for p in parameters]
     wheels = [WheelConfig.from_dict(p) for p in parameters]
     lb = LawBatch(laws)
@@ -132,6 +133,25 @@ def batch(parameters: list, step_s: float):
         return u
 
     step.applied = [applied(law) for law in laws]
+    return step
+
+
+def _singles(steps: list):
+    """B single controllers as one batch controller (a software with state of its own per
+    case: FDIR, off-loading); all with thrusters or none."""
+    thr = {s.software.unloader is not None for s in steps}
+    if len(thr) > 1:
+        raise ValueError("a batch of cases some with thrusters (unloading) and some without: "
+                         "run them as two campaigns")
+
+    def step(out):
+        res = [s(out.case(b)) for b, s in enumerate(steps)]
+        if steps[0].software.unloader is None:
+            return np.stack(res)
+        return np.stack([r[0] for r in res]), np.stack([r[1] for r in res])
+
+    step.applied = [s.applied for s in steps]
+    step.singles = steps
     return step
 
 

@@ -4,6 +4,9 @@
 uint8 MODE_STANDBY=0            # no command issued (inputs incomplete)
 uint8 MODE_NADIR_HOLD=1         # PD + feedforward holding the nominal LVLH attitude
 uint8 MODE_FAULT=2              # an input was invalid; zero torque commanded
+uint8 MODE_SAFE=3               # Sun acquisition on the thrusters (marsis_adcs.safe_mode)
+uint8 MODE_INERTIAL=4           # holding an inertial attitude
+uint8 MODE_SLEW=5               # an eigenaxis slew (to an inertial target, or back to nadir)
 
 std_msgs/Header header          # stamp = simulation time of the state answered
 uint64 step                     # lock-step index k answered
@@ -18,3 +21,6 @@ geometry_msgs/Vector3 torque_allocated_body_nm  # torque the limited wheel comma
 float64[] motor_torque_nm                       # the command sent, per wheel [N m]
 bool[] torque_limited                           # wheel command clipped by the torque limit
 bool[] momentum_limited                         # wheel command cut by the momentum limit
+bool[] wheel_in_use                             # false: isolated by the wheels' FDIR, commanded no more
+float64[] wheel_residual_nms                    # the FDIR's tachometer residual over its window [N m s]
+                                                # (empty: no wheel FDIR in the parameters)

@@ -59,8 +59,20 @@ def simulate(model: PlantModel, dt: float, n_steps: int, controller: Controller 
         if _commands_thrusters(u):               # (motor torques, thruster on-times)
             return np.asarray(u[0], dtype=float)[None], np.asarray(u[1], dtype=float)[None]
         return np.asarray(u, dtype=float)[None]
+    ctrl.case_events = lambda b: getattr(controller, "events", [])
     return simulate_batch([model], dt, n_steps, None if controller is None else ctrl, [disturbance], [faults],
                           [gate], step_check)[0]
+
+
+def add_controller_events(tr: Trajectory, events, source: str = "adcs") -> None:
+    """The controller's events (``step``, ``severity``, ``code``, ``text``: as
+    marsis_adcs.software.Event) among the trajectory's, as the flight software's node publishes
+    them on the events topic: at the time of the step it answered, in step order."""
+    add = [{"step": int(e.step), "t_s": float(round(tr.t_s[e.step] - tr.t_s[0], 9)),
+            "severity": str(e.severity).lower(), "source": source, "code": e.code, "text": e.text}
+           for e in events if e.step < len(tr.t_s)]
+    if add:
+        tr.events[:] = sorted(tr.events + add, key=lambda d: d["step"])
 
 
 def _commands_thrusters(u) -> bool:
@@ -184,6 +196,9 @@ def simulate_batch(models: list, dt: float, n_steps: int, controller=None, distu
                       dist[:n_dist[b] if disturbances[b] is not None else steps_done[b], b],
                       *(col[:steps_done[b] + 1, b] for col in cols[7:]), events[b], stopped[b])
            for b in range(B)]
+    events_of = getattr(controller, "case_events", None)
+    for b in range(B) if events_of is not None else ():
+        add_controller_events(out[b], events_of(b))
     for b in thrusting:
         on = np.array(fired[b][:steps_done[b]]).reshape(-1, models[b].thrusters.n)
         out[b].thruster_on_s, out[b].propellant_kg = on, used[b]

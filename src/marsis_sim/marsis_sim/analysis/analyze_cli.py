@@ -61,6 +61,14 @@ def metrics_text(bag: str, m: dict) -> str:
                 f"  (n/e: {ix['detail']})" if lvl is None and own is None else
                 f"  (the run's own level {own:.3f} arcsec, not claimable: {ix['detail']})" if lvl is None
                 else f"  ({ix['independent_samples']:g} independent samples)"))
+    f = m.get("fdir") or {}
+    if f.get("failure") or f.get("isolations"):
+        fl = f.get("failure")
+        said = (f"wheel {fl['wheel']} failed ({fl['kind']}) at {fl['t_s']:g} s; " if fl else "no wheel failure; ")
+        iso = ", ".join(f"{i['wheel']} at {i['t_s']:g} s" for i in f["isolations"]) or "none"
+        lines.append(f"  fdir: {said}isolated: {iso}"
+                     + (f"; detected after {f['detection_s']:g} s" if f.get("detection_s") is not None else "")
+                     + (f"; {f['false_alarms']} false alarm(s)" if f.get("false_alarms") else ""))
     reasons: dict[str, list[str]] = {}
     for path, why in m["not_evaluable"].items():
         reasons.setdefault(why, []).append(path)

@@ -21,6 +21,9 @@ analysis. :func:`analyze` returns a plain dict (the JSON layout of ``marsis anal
      "pointing": {"boresight_body", "indices": {"RPE_1s_pitch": {"name", "index", "axis",
                   "level_arcsec", "sample_level_arcsec", "probability", "confidence", "window_s", "separation_s",
                   "samples", "independent_samples", "detail"}, ...}},
+     "fdir": {"failure": {"wheel", "t_s", "step", "kind"} | None,
+              "isolations": [{"wheel", "t_s", "step", "code"}], "detected": bool | None,
+              "detection_s": float | None, "false_alarms": int},
      "not_evaluable": {"axes.pitch.settling_band_s": "the run ended at 20.1 s, before ...", ...},
      "thresholds": {...}}
 
@@ -206,7 +209,9 @@ def series_from_trajectory(tr, wheel_names, boom_names=(), run: dict | None = No
     return RunSeries(t, tr.euler_rad, tuple(wheel_names), tr.wheel_speed_rad_s,
                      tr.wheel_momentum_nms, tr.wheel_torque_saturated, tr.wheel_momentum_saturated,
                      tuple(boom_names), tr.tip_deflection_body_m, t[:tr.disturbance_nm.shape[0]],
-                     tr.disturbance_nm, run=dict(run or {}))
+                     tr.disturbance_nm, run=dict(run or {}),
+                     events=[{**e, "t_s": float(t[e["step"]])} if e["step"] < t.size else dict(e)
+                             for e in getattr(tr, "events", [])])
 
 
 def saturation_events(t: np.ndarray, flag: np.ndarray, kind: str) -> list[dict]:
@@ -370,8 +375,28 @@ def analyze(s: RunSeries, th: Thresholds = Thresholds()) -> dict:
             "disturbance": {"start_s": cov.start, "end_s": d1, "peak_nm": cov.peak_nm,
                             "planned_end_s": cov.planned_end, "recorded_end_s": cov.recorded_end},
             "axes": axes, "wheels": wheels, "booms": booms, "realtime": rt, "events": s.events,
-            "pointing": pointing_metrics(s, th), "not_evaluable": cov.missing,
+            "pointing": pointing_metrics(s, th), "fdir": fdir_metrics(s.events), "not_evaluable": cov.missing,
             "thresholds": {**asdict(th), "pointing": [asdict(x) for x in th.pointing]}}   # (as JSON gives it back)
+
+
+def fdir_metrics(events: list) -> dict:
+    """The wheels' FDIR judged from the run's events: the wheel failure the plant reported
+    (``wheel_failure``: its wheel, time and kind), the flight software's isolations
+    (``fdir_wheel_isolated`` or ``fdir_wheel_unrecoverable``), whether the failed wheel was
+    isolated (``detected``; None without a failure), after how long (``detection_s``, from the
+    failure's step to the isolation's), and the ``false_alarms``: isolations of a wheel that had
+    not failed, or before it did."""
+    import re
+    name = lambda e: (re.match(r"wheel (\S+)", e["text"]) or [None, None])[1]     # noqa: E731
+    fail = next(({"wheel": name(e), "t_s": e["t_s"], "step": e["step"],
+                  "kind": (re.search(r"\((\w+)\)", e["text"]) or [None, None])[1]}
+                 for e in events if e["code"] == "wheel_failure"), None)
+    iso = [{"wheel": name(e), "t_s": e["t_s"], "step": e["step"], "code": e["code"]}
+           for e in events if e["code"] in ("fdir_wheel_isolated", "fdir_wheel_unrecoverable")]
+    hit = [i for i in iso if fail is not None and i["wheel"] == fail["wheel"] and i["step"] >= fail["step"]]
+    return {"failure": fail, "isolations": iso, "detected": None if fail is None else bool(hit),
+            "detection_s": _r(hit[0]["t_s"] - fail["t_s"]) if hit else None,
+            "false_alarms": len(iso) - len(hit[:1])}
 
 
 def pointing_metrics(s: RunSeries, th: Thresholds) -> dict:

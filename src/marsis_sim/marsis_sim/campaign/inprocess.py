@@ -76,11 +76,14 @@ def prepare(spec: CampaignSpec, case: Case) -> Prepared:
     gate = CommandGate.from_loop(LoopParams.from_dict(sc.merged["plant"]), model.n_wheels,
                                  model.wheels.max_torque_nm, plant_command_topic(sc)) if node is not None else None
     params, sensing = (sc.merged[node] if node else None), None
-    if sc.sensors == "flown":
-        from ..scenario.derived import flight_software_flown
-        from ..sensors.loop import FlownSensing
+    if node == "adcs":
+        from ..scenario.derived import flight_software_additions
         from ..params import _copy, deep_update
-        params = deep_update(_copy(params), flight_software_flown(sc))
+        more = flight_software_additions(sc)
+        if more:
+            params = deep_update(_copy(params), more)
+    if sc.sensors == "flown":
+        from ..sensors.loop import FlownSensing
         sp = sc.merged["sensors"]
         sensing = FlownSensing(sp, dt, sp["orbit"]["mars_radius_m"], sc.epoch_ns())
     return Prepared(case, sc, model, dt, n, node, params, profile, injector, gate,
@@ -104,20 +107,34 @@ def batch_controller(spec: CampaignSpec, cases: list[Prepared], factories: dict)
         steps = [factory.flown(p.params, dt) for p in cases]
 
         def flown(bo):
-            u = []
+            u, on = [], []
             for b, (s, p) in enumerate(zip(steps, cases)):
-                u.append(np.asarray(s(p.sensing.inputs(bo.case(b))), dtype=float))
+                a = s(p.sensing.inputs(bo.case(b)))
+                if isinstance(a, tuple):                  # (motor torques, thruster on-times)
+                    a, t = a
+                    on.append(np.asarray(t, dtype=float))
+                u.append(np.asarray(a, dtype=float))
                 e = getattr(s, "estimate", None)          # the estimate, as the node publishes it
                 ok = e is not None and e.valid
                 p.estimates.append((True, e.q_lvlh_to_body_est) if ok else (False, np.zeros(4)))
-            return np.stack(u)
+            if on and len(on) != len(u):
+                raise ParameterError("a batch of flown cases some with thrusters and some without: "
+                                     "run them as two campaigns")
+            return (np.stack(u), np.stack(on)) if on else np.stack(u)
+        flown.case_events = lambda b: getattr(steps[b], "events", [])
         return flown, [getattr(s, "applied", {}) for s in steps]
     if hasattr(factory, "batch"):
         step = factory.batch([p.params for p in cases], dt)
+        singles = getattr(step, "singles", None)        # (a software with state of its own per case)
+        if singles is not None:
+            step.case_events = lambda b: getattr(singles[b], "events", [])
         return step, list(getattr(step, "applied", [{}] * len(cases)))
     steps = [factory(p.params, dt) for p in cases]
-    return (lambda bo: np.stack([np.asarray(s(bo.case(b)), dtype=float) for b, s in enumerate(steps)]),
-            [getattr(s, "applied", {}) for s in steps])
+
+    def each(bo):
+        return np.stack([np.asarray(s(bo.case(b)), dtype=float) for b, s in enumerate(steps)])
+    each.case_events = lambda b: getattr(steps[b], "events", [])
+    return each, [getattr(s, "applied", {}) for s in steps]
 
 
 def step_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None = None,

@@ -131,6 +131,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--markdown", help="also write the audit as Markdown here (the documentation's page)")
     from ..campaign.cli import add_parsers as add_campaign      # (argparse only: no heavy import)
     add_campaign(sub)
+    from .telecommand import add_parser as add_tc
+    add_tc(sub, _command)
     p = _command(sub, "budget", "marsis_sim.physics.vehicle.bus_sets:cmd_budget",
                  "the bus's mass budget, the predictive and calibrated buses built from it")
     p.add_argument("--write", action="store_true",

@@ -20,6 +20,16 @@ class DomainLock:
     def __init__(self, domain_id: int, path: Path, fh):
         self.domain_id, self.path, self._fh = domain_id, path, fh
 
+    def describe(self, info: dict) -> None:
+        """What holds this id, for ``marsis tc`` to find the run: JSON in the lock file."""
+        import json
+        if self._fh is None:
+            return
+        self._fh.seek(0)
+        self._fh.truncate()
+        self._fh.write(json.dumps({"domain_id": self.domain_id, "pid": os.getpid(), **info}))
+        self._fh.flush()
+
     def close(self) -> None:
         if self._fh is None:
             return
@@ -69,3 +79,27 @@ def acquire_domain_id(preferred: int | None = None):
                              f"or leave it unset for a free one")
     raise ParameterError("no free ROS_DOMAIN_ID in 1..100: another marsis run holds each")
 
+
+def live_runs() -> list[dict]:
+    """The runs of this machine now: each held lock's description (its ``domain_id``,
+    ``pid``, ``scenario``, ``bag``, ``mode``), by domain id. A lock no process holds is a
+    run that ended (or died): left out."""
+    import json
+    out = []
+    lock_dir = Path(tempfile.gettempdir())
+    for path in sorted(lock_dir.glob("marsis_ros_domain_*.lock")):
+        try:
+            fh = open(path)
+        except OSError:
+            continue
+        with fh:
+            try:
+                fcntl.flock(fh, fcntl.LOCK_SH | fcntl.LOCK_NB)
+            except OSError:                     # held: a live run
+                try:
+                    out.append(json.loads(path.read_text() or "{}"))
+                except (OSError, ValueError):
+                    out.append({"domain_id": int(path.stem.rsplit("_", 1)[1])})
+                continue
+            fcntl.flock(fh, fcntl.LOCK_UN)
+    return sorted(out, key=lambda d: d.get("domain_id", 0))

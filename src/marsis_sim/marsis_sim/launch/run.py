@@ -18,7 +18,7 @@ from .processes import (ForkServer, _Interrupted, _check_interrupted, _exit_word
                         _raise_interrupted, _set_stop_handlers, _start, _start_container, _stop, _stop_all, node_environment)
 from .progress import Progress
 from ..scenario.derived import (PLANT_COMMAND, PLANT_PARAMS_FILE, TRUTH_ATTITUDE, plant_parameters,  # noqa: F401
-                                run_plan, scene_parameters, flight_software_flown)
+                                run_plan, scene_parameters, flight_software_additions)
 from ..scenario.model import MODULES, NodeSpec, Scenario, check_run_name, default_command
 
 # the scene before the flight software, whose command publisher opens the loop: it then sees
@@ -90,7 +90,8 @@ def _node_parameters(sc: Scenario, nodes: dict, bag_dir: Path, required: list[st
     }
     if sc.sensors == "flown":     # the flight software's datasheet: the sensors node's parameters
         node_run["sensors"] = {"use_sim_time": False}
-        node_run["adcs"].update(flight_software_flown(sc))
+    if "adcs" in sc.nodes:        # (and its timeline)
+        node_run["adcs"].update(flight_software_additions(sc))
     # one message per step beside the plant's own topics: the run ends once the bag has them all
     step_topics = ["/marsis/adcs/status"] if "adcs" in sc.nodes else []
     if sc.faults:
@@ -126,6 +127,7 @@ def run_scenario(sc: Scenario, domain_id: int | None = None, quiet: bool = False
     try:                     # nothing is written before the id is ours
         dom, lock = acquire_domain_id(domain_id if domain_id is not None else sc.domain_id)
         bag_dir = _bag_dir(sc, bag_name)
+        lock.describe({"scenario": sc.name, "bag": str(bag_dir), "mode": sc.mode})
         launch_dir = bag_dir / "launch"
         write_plant_parameters(sc, launch_dir)
         required = sc.required_inputs if sc.required_inputs is not None else [

@@ -337,7 +337,7 @@ def advance(models, dt: float, U: np.ndarray, DW: np.ndarray | None = None, DE: 
     for b, m in enumerate(models):
         wf = m.wheel_failure
         if wf is not None and wf.active(m.t):
-            applied[b] = wf.torques(applied[b], h_rel[b], dt)
+            applied[b] = wf.torques(applied[b], h_rel[b], dt, m.t)
     TAU = np.zeros((len(models), 3)) if DE is None else np.asarray(DE, dtype=float)
     if batch_step is not None:                # pragma: no mutate (the compiled path: tests/test_batch.py)
         Xn = X
@@ -452,7 +452,7 @@ class PlantBatch:
         applied, t_sat, m_sat = wheel_limits(h_rel, ureq, self.t_max, self.h_max, dt)
         for b, wf in self.failures:
             if wf.active(float(self.t[b])):
-                applied[b] = wf.torques(applied[b], h_rel[b], dt)
+                applied[b] = wf.torques(applied[b], h_rel[b], dt, float(self.t[b]))
         TAU = np.zeros((self.B, 3)) if DE is None else np.asarray(DE, dtype=float)
         bs = self._batch_step(dt)
         h = dt / self.models[0].substeps

@@ -4,10 +4,13 @@ capacity. The launcher, the SIL harness and the campaigns all read a scenario th
 from __future__ import annotations
 
 import copy
+from typing import TYPE_CHECKING
 
 from ..bag import run_record
 from ..params import merged_parameters
-from .model import Scenario
+
+if TYPE_CHECKING:                # (the model checks a scenario with what follows from it: no circle)
+    from .model import Scenario
 
 #: with faults, the plant's truth and command topics move and the fault node bridges them
 TRUTH_ATTITUDE, PLANT_COMMAND = "/marsis/truth/attitude", "/marsis/faults/wheel_cmd"
@@ -59,6 +62,21 @@ def wheel_capacity_nms(sc) -> float:
     from ..physics.spacecraft import WheelParams
     p = merged_parameters(sc.nodes["plant"].params, "plant", overrides=sc.nodes["plant"].overrides)
     return WheelParams.from_dict(p).max_momentum_nms
+
+
+def flight_software_additions(sc: Scenario) -> dict:
+    """Everything the launcher adds to the flight software's parameters from the scenario (the
+    ROS tier and the in-process one alike): the flown sensors' datasheet, the timeline."""
+    out = flight_software_flown(sc) if sc.sensors == "flown" else {}
+    if sc.telecommands:
+        out["timeline"] = timeline_parameters(sc.telecommands)
+    return out
+
+
+def timeline_parameters(telecommands: list) -> dict:
+    """The scenario's ``telecommands`` list as the flight software's ``timeline`` parameter: a
+    name-keyed mapping (ROS parameters hold no list of mappings), ``tc_000``, ``tc_001``, ..."""
+    return {f"tc_{i:03d}": dict(tc) if isinstance(tc, dict) else tc for i, tc in enumerate(telecommands)}
 
 
 def flight_software_flown(sc: Scenario) -> dict:

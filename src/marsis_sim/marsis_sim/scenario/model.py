@@ -54,8 +54,14 @@ SCENARIO_SCHEMA = {
                 "and rates (the paper's perfect sensors); `flown`, the sensors of `sensors.yaml` as the "
                 "`sensors` node models them (gyros, star trackers), the software estimating its attitude on "
                 "board (its datasheet is that node's parameters)", "`ideal`"),
+    "telecommands": ("the flight software's on-board timeline: a list of `{at_s: T, command: ...}` in time "
+                     "order within the run (set_mode, slew, unload, fdir: docs/reference/telecommands.md); the "
+                     "`adcs` node needs modes.yaml", "none"),
 }
 SCENARIO_KEYS = tuple(SCENARIO_SCHEMA)
+#: the flight software's own check of its parameters, called by name before a run (it is not
+#: imported otherwise: the simulator and the flight software meet through topics and files)
+FSW_CHECK = "marsis_adcs.check:check_parameters"
 SENSOR_MODES = ("ideal", "flown")
 LAYOUTS = ("processes", "composed")
 NODE_STARTS = ("fork", "exec")
@@ -104,6 +110,7 @@ class Scenario:
     node_start: str = "fork"                   # or exec: each shipped node its own interpreter
     merged: dict = field(default_factory=dict)  # node -> the parameters it gets (checked)
     sensors: str = "ideal"                     # or flown: the sensors node, on-board estimation
+    telecommands: list = field(default_factory=list)   # the flight software's timeline (as written)
 
     @classmethod
     def load(cls, path: str | Path, out_dir: str | Path | None = None) -> "Scenario":
@@ -193,11 +200,20 @@ class Scenario:
         if sensors == "flown" and (faults or {}).get("sensor"):
             raise ParameterError(f"{path}: 'faults.sensor' turns the ideal sensors' truth; with 'sensors: flown' the "
                                  f"sensors node's own figures are the sensor errors (nodes.sensors.overrides)")
-        return cls(require(d, "name", kind=str), duration,
-                   step, mode, out.resolve(), nodes,
-                   require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
-                   None if dom is None else int(require(d, "domain_id", *DOMAIN_IDS, kind=int)), req,
-                   faults or None, epoch, layout, start, merged, sensors)
+        tcs = d.get("telecommands") or []
+        if not isinstance(tcs, list):
+            raise ParameterError(f"{path}: 'telecommands' = {tcs!r}: allowed a list of "
+                                 f"{{at_s: T, command: ...}} in time order")
+        if tcs and "adcs" not in nodes:
+            raise ParameterError(f"{path}: 'telecommands' go to the flight software: the scenario has no 'adcs' node")
+        sc = cls(require(d, "name", kind=str), duration,
+                 step, mode, out.resolve(), nodes,
+                 require(d, "wall_timeout_s", 1.0, 1e6, default=3600.0),
+                 None if dom is None else int(require(d, "domain_id", *DOMAIN_IDS, kind=int)), req,
+                 faults or None, epoch, layout, start, merged, sensors, list(tcs))
+        if "adcs" in nodes and nodes["adcs"].command == default_command("adcs"):
+            _check_flight_software(path, sc)
+        return sc
 
     def epoch_ns(self) -> int:
         """The mission epoch the plant stamps its steps from [ns since 1970]."""
@@ -254,6 +270,28 @@ def _node(path: Path, pdir: Path, name, nd) -> NodeSpec:
 
 #: ``spacecraft.model_set`` of a flight software whose inertia is stated on purpose (a knowledge error)
 ASSUMED_MODEL = "assumed"
+
+
+def _check_flight_software(path: Path, sc: "Scenario") -> None:
+    """The shipped flight software's parameters as its node will get them (the files, the
+    overrides and what the launcher adds), checked by its own validator (:data:`FSW_CHECK`):
+    a bad one is one line naming the key before any process starts. A timeline's key
+    ``timeline.tc_003`` is the scenario's ``telecommands[3]``."""
+    import importlib
+    import re
+    from ..params import deep_update
+    from .derived import flight_software_additions
+    mod, fn = FSW_CHECK.split(":")
+    try:
+        check = getattr(importlib.import_module(mod), fn)
+    except ImportError:                     # (a tree without the flight software: nothing to check)
+        return
+    p = deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
+    try:
+        check(p, sc.duration_s)
+    except ValueError as exc:
+        msg = re.sub(r"parameter 'timeline\.tc_(\d+)", lambda m: f"'telecommands[{int(m.group(1))}]", str(exc))
+        raise ParameterError(f"{path}: node 'adcs': {msg}") from None
 
 
 def _check_fsw_model(path: Path, merged: dict) -> None:

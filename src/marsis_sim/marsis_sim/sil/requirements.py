@@ -16,7 +16,10 @@ from ..params import ParameterError, check_number, config_dir, load_yaml
 
 KEYS = ("max_pointing_error_deg", "settling", "min_oscillation_damping", "min_wheel_momentum_margin",
         "no_torque_saturation",
-        "no_momentum_saturation", "max_boom_tip_deflection_m", "realtime", "pointing")
+        "no_momentum_saturation", "max_boom_tip_deflection_m", "realtime", "pointing", "fdir")
+#: ``fdir:`` keys: the injected wheel failure isolated within max_detection_s (a run with no
+#: failure cannot show it: not evaluable), and no isolation of a wheel that had not failed
+FDIR_KEYS = ("max_detection_s", "no_false_alarm")
 AXES = ("roll", "pitch", "yaw")
 DEFAULT = "paper_closed_loop.yaml"
 #: the two settling definitions, by the key that gives the size: the metric each is judged by
@@ -110,6 +113,13 @@ def load_requirements(path: str | Path | None = None) -> dict:
         _check_keys(path, r["realtime"], ("max_command_latency_s", "max_missed_steps"), ("requirements", "realtime"))
         for k in r["realtime"]:
             _number(path, r["realtime"], k, "realtime.", 0.0, 1e9)
+    if "fdir" in r:
+        _check_keys(path, r["fdir"], FDIR_KEYS, ("requirements", "fdir"))
+        if "max_detection_s" in r["fdir"]:
+            _number(path, r["fdir"], "max_detection_s", "fdir.", 0.0, 1e7)
+        if not isinstance(r["fdir"].get("no_false_alarm", True), bool):
+            raise ParameterError(f"{path}: requirements.fdir.no_false_alarm = {r['fdir']['no_false_alarm']!r}: "
+                                 f"allowed true or false")
     if "pointing" in r:
         r = dict(r, pointing=pointing_specs(path, r["pointing"]))
     return r
@@ -251,6 +261,7 @@ def evaluate(req: dict, m: dict, wheel_capacity_nms: float) -> list[Verdict]:
         out.append(_judge(m, sp.name(), path, ix["level_arcsec"], sp.max_arcsec, "arcsec",
                           lambda v, lim=sp.max_arcsec: v <= lim,
                           f"{ix['independent_samples']:g} independent of {ix['samples']} samples"))
+    out.extend(fdir_verdicts(req.get("fdir") or {}, m))
     out.append(completed_verdict(m))
     bad = [e for e in m.get("events", []) if e["code"] == "invalid_command"]
     out.append(Verdict("commands valid (none rejected by the plant)", len(bad), 0, "", not bad,
@@ -271,3 +282,27 @@ def completed_verdict(m: dict) -> Verdict:
         detail = f"the bag holds {detail}"
     return Verdict("run completed as planned", m["duration_s"], planned if planned is not None else float("nan"),
                    "s", end == "completed" and whole, detail)
+
+
+def fdir_verdicts(r: dict, m: dict) -> list[Verdict]:
+    """``requirements.fdir`` on the run's ``fdir`` metrics (from its events)."""
+    out = []
+    f = m.get("fdir") or {}
+    if "max_detection_s" in r:
+        lim, fail = r["max_detection_s"], f.get("failure")
+        name = f"wheel failure isolated within {lim:g} s"
+        if fail is None:
+            m.setdefault("not_evaluable", {})["fdir.detection_s"] = "the run has no wheel failure to detect"
+            out.append(_judge(m, name, "fdir.detection_s", None, lim, "s", None))
+        elif not f["detected"]:
+            out.append(Verdict(name, math.inf, lim, "s", False, f"wheel {fail['wheel']} failed ({fail['kind']}) at "
+                               f"{fail['t_s']:g} s and was never isolated"))
+        else:
+            out.append(Verdict(name, f["detection_s"], lim, "s", f["detection_s"] <= lim,
+                               f"wheel {fail['wheel']} ({fail['kind']}) from {fail['t_s']:g} s"))
+    if r.get("no_false_alarm"):
+        bad = [i for i in f.get("isolations", []) if not (f.get("failure") and i["wheel"] == f["failure"]["wheel"]
+                                                            and i["step"] >= f["failure"]["step"])]
+        out.append(Verdict("no false wheel isolation", f.get("false_alarms", 0), 0, "", not f.get("false_alarms"),
+                           f"first: wheel {bad[0]['wheel']} at {bad[0]['t_s']:g} s" if bad else ""))
+    return out

@@ -114,9 +114,12 @@ SAMPLE = 16                  # the orbit sample in a plant output row (plant_ste
 def wheel_constants(model) -> np.ndarray:
     """The ``wc`` row of ``_etdrk4.plant_step`` for a plant: its wheel axes (3 x N) and their
     pseudo-inverse (N x 3), row-major, the spin inertia, the torque and momentum limits, and its
-    failed wheel (index or -1, kind 1 stuck / 0 no torque, from [s])."""
+    failed wheel (index or -1, its kind's code (wheel_failure.KIND_CODES), from [s], the
+    friction's growth [N m / s])."""
+    from ..wheel_failure import KIND_CODES
     w, f = model.wheels, model.wheel_failure
-    fail = (-1.0, 0.0, 0.0) if f is None else (float(f.wheel), 1.0 if f.kind == "stuck" else 0.0, float(f.from_s))
+    fail = ((-1.0, 0.0, 0.0, 0.0) if f is None else
+            (float(f.wheel), KIND_CODES[f.kind], float(f.from_s), float(f.growth_nm_per_s)))
     return np.concatenate([np.ravel(w.axes_body), np.ravel(model.A_pinv),
                            [w.spin_inertia_kgm2, w.max_torque_nm, w.max_momentum_nms, *fail]]).astype(float)
 

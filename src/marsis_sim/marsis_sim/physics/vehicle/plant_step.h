@@ -9,8 +9,9 @@
  * same order: the results equal the Python reference's bit for bit (tests/test_plant_step.py).
  *
  * Per case b (all float64 C-contiguous unless said):
- *   wc (6 N + 6): A (3 x N, the wheel axes, row-major), P (N x 3, pinv(A), row-major), Js,
- *      t_max, h_max, the failed wheel's index (-1: none), its kind (0 no torque, 1 stuck), from [s]
+ *   wc (6 N + 7): A (3 x N, the wheel axes, row-major), P (N x 3, pinv(A), row-major), Js,
+ *      t_max, h_max, the failed wheel's index (-1: none), its kind (0 no torque, 1 stuck,
+ *      2 friction), from [s], the friction's growth [N m / s]
  *   T (nt x n): the booms' tip matrix (n modes; one for all cases when shared)
  *   Y (WO + 2 N + nt): q_lvlh_to_body (4), euler (3), omega_body_lvlh (3), wheel speed (N),
  *      wheel momentum (N), the wheels' momentum in body axes (3), tips (nt), the orbit sample
@@ -78,8 +79,19 @@ static void wheels_one(const double *x, double t, const double *wc, const double
         if (j == fw)
             hrel_fw = hrel;
     }
-    if (fw >= 0 && t >= wc[6 * N + 5] - 1e-9)
-        applied[fw] = wc[6 * N + 4] != 0.0 ? -hrel_fw / dt : 0.0;
+    if (fw >= 0 && t >= wc[6 * N + 5] - 1e-9) {
+        double kind = wc[6 * N + 4];
+        if (kind == 0.0)
+            applied[fw] = 0.0;
+        else if (kind == 1.0)
+            applied[fw] = -hrel_fw / dt;
+        else {                       /* friction against the relative spin, at most stopping it */
+            double el = t - wc[6 * N + 5];
+            el = el > 0.0 ? el : 0.0;
+            double fr = wc[6 * N + 6] * el, lim = fabs(hrel_fw) / dt;
+            applied[fw] = applied[fw] - copysign(lim < fr ? lim : fr, hrel_fw);
+        }
+    }
 }
 
 /* What one case publishes in the state x, with the orbit sample at its time */
@@ -128,7 +140,7 @@ static void outputs_one(const double *x, const double *wc, const double *T, Py_s
 static void outputs_all(Py_ssize_t B, Py_ssize_t N, Py_ssize_t n, Py_ssize_t nt, int shared, const double *ob,
                         const double *wc, const double *T, const double *X, const double *tt, double *Y)
 {
-    Py_ssize_t nx = 7 + N + 2 * n, nw = 6 * N + 6, ny = WO + 2 * N + nt;
+    Py_ssize_t nx = 7 + N + 2 * n, nw = 6 * N + 7, ny = WO + 2 * N + nt;
     double sample[NSAMPLE];
     for (Py_ssize_t b = 0; b < B; b++) {
         if (b == 0 || tt[b] != tt[b - 1] || memcmp(ob + b * NORB, ob + (b - 1) * NORB, NORB * sizeof(double)))
@@ -172,7 +184,7 @@ static PyObject *plant_step(PyObject *self, PyObject *args)
     }
     Py_ssize_t n = (m - 3) / 2, nx = 7 + N + m - 3, Bm = shared ? 1 : B;
     const Py_ssize_t len[NBUF] = {Bm * 18 * m, Bm * (m + 9) * m, Bm * 18, Bm * 18, Bm * 3 * N, B * NORB,
-                                  B * (6 * N + 6), Bm * nt * n, B * nx, B, B * N, B * 3, B * 3, B * nx, B, B * N,
+                                  B * (6 * N + 7), Bm * nt * n, B * nx, B, B * N, B * 3, B * 3, B * nx, B, B * N,
                                   B * (WO + 2 * N + nt)};
     static const char *names[NBUF] = {"S", "EPT", "RQ", "RE2Q", "A", "orb", "wc", "T", "X", "t", "U", "DW", "DE",
                                       "Xn", "tn", "applied", "Y"};
@@ -193,7 +205,7 @@ static PyObject *plant_step(PyObject *self, PyObject *args)
         double *Xn = b[P_XN].buf, *tn = b[P_TN].buf, *ap = b[P_AP].buf;
         unsigned char *F = bF.buf;
         for (Py_ssize_t k = 0; k < B; k++)
-            wheels_one(X + k * nx, t[k], wc + k * (6 * N + 6), U + k * N, has_dw ? DW + 3 * k : NULL, dt, N,
+            wheels_one(X + k * nx, t[k], wc + k * (6 * N + 7), U + k * N, has_dw ? DW + 3 * k : NULL, dt, N,
                        ap + k * N, F + k * 2 * N, F + k * 2 * N + N);
         double h = dt / (double)substeps, *tmp = tt + B;
         int fail = 0;
@@ -235,7 +247,7 @@ static PyObject *plant_outputs(PyObject *self, PyObject *args)
         return NULL;
     }
     Py_ssize_t nx = 7 + N + 2 * n;
-    const Py_ssize_t len[6] = {B * NORB, B * (6 * N + 6), (shared ? 1 : B) * nt * n, B * nx, B, B * (WO + 2 * N + nt)};
+    const Py_ssize_t len[6] = {B * NORB, B * (6 * N + 7), (shared ? 1 : B) * nt * n, B * nx, B, B * (WO + 2 * N + nt)};
     static const char *names[6] = {"orb", "wc", "T", "X", "t", "Y"};
     Py_buffer b[6];
     int got = 0;

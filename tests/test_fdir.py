@@ -1,0 +1,180 @@
+"""The wheels' FDIR (marsis_adcs.fdir, marsis_adcs.software): its residual against an analytic
+wheel, each failure kind on each of the four wheels at the periapsis doublet (detected in the
+stated time, the right wheel isolated, the pointing kept on three wheels), no isolation in the
+nominal run, the same numbers through ROS as in process, and bad parameters named."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import CONFIG, ROOT
+
+SCENARIO = ROOT / "ros_ws/scenarios/fdir_wheel_failure.yaml"
+#: the stated detection times at the doublet, from the failure [s]: a seized wheel shows its lost
+#: momentum at once, a dead drive the impulse it did not take, a friction growing at 0.05 N m/s
+#: its impulse ~0.7 s later; each then needs the persistence (0.3 s) and a step
+DETECTION_S = {"stuck": 0.5, "no_torque": 0.6, "friction": 1.2}
+KINDS = {"stuck": {}, "no_torque": {}, "friction": {"growth_nm_per_s": 0.05}}
+
+
+def monitor(**over):
+    from marsis_adcs.allocation import WheelConfig
+    from marsis_adcs.config import load_params_files
+    from marsis_adcs.fdir import WheelFdirParams, WheelMonitor
+    p = load_params_files([CONFIG / f for f in ("spacecraft.yaml", "wheels_four.yaml", "fdir.yaml")])
+    p["fdir"]["wheels"].update(over)
+    return WheelMonitor(WheelFdirParams.from_dict(p), WheelConfig.from_dict(p), 0.2, 0.1), p
+
+
+def test_a_healthy_wheels_residual_is_zero_whatever_the_bus_does_and_a_dead_one_is_isolated():
+    """The absolute spin momentum changes by exactly u dt: a wheel integrated so, under a
+    tumbling bus and random commands, leaves residuals at round-off (1e-15 N m s) for 200
+    steps; then wheel 2's drive dies (its momentum no longer follows the commands): isolated
+    after the persistence, the others untouched, and the residual is the impulse it missed."""
+    mon, _ = monitor()
+    rng = np.random.default_rng(3)
+    A = mon.wheels.axes_body
+    H = rng.normal(0.0, 2.0, 4)                       # absolute spin momenta [N m s]
+    worst, iso, k_dead = 0.0, None, 200
+    for k in range(260):
+        w = rng.normal(0.0, 0.01, 3)                  # the bus's rate, anything
+        h_rel = H - 0.2 * (A.T @ w)
+        got = mon.observe(k, h_rel, w)
+        if got is not None:
+            iso = got
+            break
+        worst = max(worst, max(abs(r) for r in mon.residual_nms)) if k < k_dead else worst
+        u = rng.normal(0.0, 0.2, 4)
+        if k >= k_dead:
+            u[2] = 0.2                                # asked of the dead wheel: 0.02 N m s a step missed
+        mon.commanded(u)
+        applied = u.copy()
+        if k >= k_dead:
+            applied[2] = 0.0
+        H = H + applied * 0.1
+    assert worst < 1e-13
+    assert iso is not None and iso.wheel == 2 and iso.reconfigured
+    assert iso.step - k_dead <= mon.persist + 2          # the first step the missed impulse shows, plus 3
+    assert abs(iso.residual_nms[2]) > 0.01 and max(abs(iso.residual_nms[i]) for i in (0, 1, 3)) < 1e-13
+
+
+def test_bad_fdir_parameters_name_the_key():
+    from marsis_adcs.config import ConfigError
+    with pytest.raises(ConfigError, match=r"'fdir.wheels.persistence_s' = 1.0 must be below 'fdir.wheels.window_s'"):
+        monitor(persistence_s=1.0)
+    with pytest.raises(ConfigError, match=r"'fdir.wheels.threshold_nms' = -1"):
+        monitor(threshold_nms=-1)
+    with pytest.raises(ConfigError, match=r"'fdir.wheels.enabled' = 'yes'"):
+        monitor(enabled="yes")
+
+
+def scenario(tmp_path, failure: dict | None, name: str = "f"):
+    from marsis_sim.launch import Scenario
+    d = yaml.safe_load(SCENARIO.read_text())
+    d["params_dir"] = str(CONFIG)
+    d["name"] = name
+    d["faults"] = {"wheel_failure": failure} if failure else {}
+    return Scenario.from_dict(d, SCENARIO, tmp_path / "bags")
+
+
+def in_process(sc):
+    from marsis_adcs.inprocess import controller
+    from marsis_sim.physics.disturbance import TorqueProfile
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.scenario.derived import plant_parameters
+    from marsis_sim.simulate import simulate
+    fsw = controller(sc.merged["adcs"], sc.step_s)
+    tr = simulate(PlantModel(plant_parameters(sc)), sc.step_s, int(round(sc.duration_s / sc.step_s)), fsw,
+                  TorqueProfile.from_dict(sc.merged["disturbance"]))
+    return tr, fsw
+
+
+def verdicts(sc, tr):
+    """The run's verdicts on fdir_wheel_failure.yaml's requirements, by name."""
+    from marsis_sim.analysis.run_metrics import analyze, series_from_trajectory
+    from marsis_sim.bag.run_record import completed
+    from marsis_sim.scenario.derived import run_plan
+    from marsis_sim.sil.requirements import evaluate, load_requirements, thresholds
+    req = load_requirements(ROOT / "ros_ws/requirements/fdir_wheel_failure.yaml")
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.scenario.derived import plant_parameters
+    names = PlantModel(plant_parameters(sc)).wheel_names
+    m = analyze(series_from_trajectory(tr, names, (), completed(run_plan(sc))), thresholds(req))
+    return {v.requirement: v for v in evaluate(req, m, 10.0)}, m
+
+
+_NOMINAL: dict = {}
+
+
+@pytest.fixture
+def nominal(tmp_path, installed_kernel):
+    """The run without a failure (made once; the compiled kernel plugged as for every run here)."""
+    if "run" not in _NOMINAL:
+        _NOMINAL["run"] = in_process(scenario(tmp_path, None))
+    return _NOMINAL["run"]
+
+
+@pytest.mark.parametrize("kind", list(KINDS))
+@pytest.mark.parametrize("wheel", ["rw_1", "rw_2", "rw_3", "rw_4"])
+def test_each_failure_on_each_wheel_is_isolated_in_time_and_the_pointing_kept(tmp_path, nominal, installed_kernel,
+                                                                              kind, wheel):
+    """At t = 12 s, in the doublet's first pulse: the failed wheel, and it alone, is isolated
+    within DETECTION_S[kind]; the run then meets fdir_wheel_failure.yaml's pointing bounds on
+    three wheels; and before the failure the run is the nominal one, bit for bit (the monitor
+    changes nothing while it sees nothing)."""
+    sc = scenario(tmp_path, {"wheel": wheel, "from_s": 12.0, "kind": kind, **KINDS[kind]})
+    tr, fsw = in_process(sc)
+    iso = fsw.software.fdir.isolations
+    assert [(i.wheel, i.reconfigured) for i in iso] == [(int(wheel[-1]) - 1, True)]
+    delay = iso[0].step * 0.1 - 12.0
+    assert 0.0 < delay <= DETECTION_S[kind] + 1e-9, delay
+    v, m = verdicts(sc, tr)
+    assert m["fdir"]["detected"] and m["fdir"]["false_alarms"] == 0
+    assert m["fdir"]["detection_s"] == pytest.approx(delay)
+    for name in ("peak pointing error, roll", "peak pointing error, pitch", "peak pointing error, yaw",
+                 "wheel failure isolated within 2 s", "no false wheel isolation"):
+        assert v[name].passed, v[name].line()
+    np.testing.assert_array_equal(tr.euler_rad[:121], nominal[0].euler_rad[:121])
+    assert fsw.software.wheels_in_use == [i != int(wheel[-1]) - 1 for i in range(4)]
+
+
+def test_the_nominal_run_isolates_nothing_and_its_residuals_are_round_off(nominal):
+    tr, fsw = nominal
+    assert fsw.software.fdir.isolations == [] and not fsw.events
+    assert max(abs(r) for r in fsw.software.fdir.residual_nms) < 1e-12
+    assert np.abs(tr.euler_rad[:, 1]).max() > 1e-3          # the doublet moved it (0.1 deg)
+
+
+def test_the_fdir_requirements_on_a_run_without_a_failure():
+    """Detection needs a failure to detect: not evaluable, so it fails; a false alarm is named."""
+    from marsis_sim.sil.requirements import fdir_verdicts
+    m = {"fdir": {"failure": None, "isolations": [{"wheel": "rw_2", "t_s": 3.0, "step": 30, "code": "x"}],
+                  "detected": None, "detection_s": None, "false_alarms": 1}}
+    det, fa = fdir_verdicts({"max_detection_s": 2.0, "no_false_alarm": True}, m)
+    assert not det.passed and det.measured is None and "no wheel failure" in det.detail
+    assert not fa.passed and fa.measured == 1 and "rw_2 at 3 s" in fa.detail
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize("kind, wheel", [("stuck", "rw_1"), ("no_torque", "rw_2"), ("friction", "rw_3")])
+def test_through_ros_the_same_isolation_and_the_same_numbers(tmp_path, installed_kernel, kind, wheel):
+    """The scenario through the nodes: the flight software's node isolates the same wheel at
+    the same step (its Event on /marsis/events, recorded; its status marks the wheel out of
+    use), and every attitude and wheel momentum is the in-process run's, bit for bit."""
+    from marsis_sim.bag.reader import decoded
+    from marsis_sim.launch import run_scenario
+    sc = scenario(tmp_path, {"wheel": wheel, "from_s": 12.0, "kind": kind, **KINDS[kind]}, f"fdir_{kind}")
+    res = run_scenario(sc, quiet=True)
+    assert res.code == 0, res.message
+    m = decoded(res.bag_dir, topics=["/marsis/attitude", "/marsis/wheels", "/marsis/events", "/marsis/adcs/status"])
+    tr, fsw = in_process(sc)
+    np.testing.assert_array_equal([[a.roll_rad, a.pitch_rad, a.yaw_rad] for a in m["/marsis/attitude"]], tr.euler_rad)
+    np.testing.assert_array_equal([list(w.momentum_nms) for w in m["/marsis/wheels"]], tr.wheel_momentum_nms)
+    ev = [(e.step, e.source, e.code) for e in m["/marsis/events"] if e.source == "adcs"]
+    assert ev == [(i.step, "adcs", "fdir_wheel_isolated") for i in fsw.software.fdir.isolations]
+    st = {s.step: s for s in m["/marsis/adcs/status"]}
+    k = fsw.software.fdir.isolations[0].step
+    j = int(wheel[-1]) - 1
+    assert list(st[k - 1].wheel_in_use) == [True] * 4 and not st[k].wheel_in_use[j]
+    assert abs(st[k].wheel_residual_nms[j]) > 0.01

@@ -1,0 +1,133 @@
+"""The flight software's modes (marsis_adcs.modes, .guidance, .safe_mode): the slew profile
+against its closed form, the mode table's refusals, the telecommands' validation, and the
+timeline's order."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import CONFIG
+
+
+def params(**over):
+    from marsis_adcs.config import load_params_files
+    p = load_params_files([CONFIG / f for f in ("timing.yaml", "spacecraft.yaml", "adcs_inertia_calibrated.yaml",
+                                                "adcs.yaml", "modes.yaml")])
+    p.update(over)
+    return p
+
+
+def test_an_eigenaxis_slew_follows_its_trapezoid_and_ends_on_the_target():
+    """A 30 deg slew about a skew axis at 0.002 rad/s and 5e-5 rad/s^2: 40 s to the rate, the
+    rate held, 40 s down: (0.5236 - 0.08) / 0.002 + 80 = 301.8 s. The commanded attitude turns
+    about one fixed axis, its angle from the start is the profile's (the integral of the rate,
+    by the trapezoid rule, within 1e-12), and the end is the target to round-off."""
+    from marsis_adcs.attitude import eigenaxis_error
+    from marsis_adcs.guidance import Slew, SlewLimits
+    lim = SlewLimits(0.002, 5e-5)
+    q0 = (0.1, -0.2, 0.3, math.sqrt(1 - 0.14))
+    ax = np.array([1.0, 2.0, -2.0]) / 3.0
+    th = math.radians(30.0)
+    from marsis_adcs.attitude import quat_product
+    q1 = quat_product(q0, (*(ax * math.sin(th / 2)), math.cos(th / 2)))
+    s = Slew.plan("mci", 100.0, q0, q1, lim)
+    np.testing.assert_allclose(s.axis, ax, atol=1e-12)
+    assert s.angle_rad == pytest.approx(th, rel=1e-12)
+    assert s.duration_s == pytest.approx((th - 0.08) / 0.002 + 80.0, rel=1e-12)
+    ts = np.linspace(100.0, 100.0 + s.duration_s, 3019)
+    prof = np.array([s.profile(t) for t in ts])
+    assert prof[:, 1].max() == pytest.approx(0.002) and np.abs(prof[:, 2]).max() == pytest.approx(5e-5)
+    integral = np.concatenate([[0.0], np.cumsum(0.5 * (prof[1:, 1] + prof[:-1, 1]) * np.diff(ts))])
+    np.testing.assert_allclose(prof[:, 0], integral, atol=2e-6)         # the trapezoid rule's own error
+    for t in (150.0, 250.0, 380.0):
+        q, w, _ = s.command(t)
+        e, a = eigenaxis_error(q0, q)
+        assert a == pytest.approx(s.profile(t)[0], abs=1e-12)
+        np.testing.assert_allclose(np.array(e) / a, ax, atol=1e-9)
+        np.testing.assert_allclose(w, ax * s.profile(t)[1], atol=1e-15)
+    q_end, w_end, _ = s.command(100.0 + s.duration_s + 1.0)
+    assert eigenaxis_error(q_end, q1)[1] < 1e-12 and w_end == (0.0, 0.0, 0.0)
+    short = Slew.plan("mci", 0.0, q0, quat_product(q0, (*(ax * math.sin(0.01)), math.cos(0.01))), lim)
+    assert short.duration_s == pytest.approx(2 * math.sqrt(0.02 / 5e-5), rel=1e-12)   # a triangle
+
+
+def test_the_mode_table_refuses_with_the_reason_and_changes_nothing():
+    from marsis_adcs.modes import ModeManager, Telecommand
+    m = ModeManager(params(), can_safe="", can_unload="no thrusters (thrusters.yaml)")
+    slew = Telecommand.from_dict({"command": "slew", "target_q_mci_to_body": [0, 0, 0, 1]})
+    assert m.submit(slew).accepted and m.queue == [slew]
+    again = m.submit(Telecommand.from_dict({"command": "set_mode", "mode": "inertial"}))
+    assert not again.accepted and "already waiting" in again.reason
+    m.queue.clear()
+    m.state.mode = "slew"
+    r = m.submit(Telecommand.from_dict({"command": "unload"}))
+    assert not r.accepted and r.reason.startswith("refused in mode slew: it accepts fdir, set_mode:safe")
+    assert r.mode == "slew" and m.queue == []
+    m.state.mode = "safe"
+    r = m.submit(Telecommand.from_dict({"command": "set_mode", "mode": "nadir"}))
+    assert not r.accepted and "the Sun is not acquired yet" in r.reason
+    m.state.sun_acquired = True
+    assert m.submit(Telecommand.from_dict({"command": "set_mode", "mode": "nadir"})).accepted
+    m.queue.clear()
+    m.state.mode = "nadir"
+    r = m.submit(Telecommand.from_dict({"command": "unload"}))
+    assert not r.accepted and r.reason == "refused: no thrusters (thrusters.yaml)"
+
+
+@pytest.mark.parametrize("d, msg", [
+    ({"command": "warp"}, r"telecommand.command = 'warp': allowed set_mode, slew, unload, fdir"),
+    ({"command": "set_mode", "mode": "sport"}, r"telecommand.mode = 'sport': allowed nadir, inertial, safe"),
+    ({"command": "slew", "target_q_mci_to_body": [0, 0, 1, 1]}, r"norm 1.41421, not a rotation"),
+    ({"command": "slew", "target_q_mci_to_body": [0, 0, 1]}, r"allowed four numbers x, y, z, w of norm 1"),
+    ({"command": "slew"}, r"telecommand.target_q_mci_to_body: required by command slew"),
+    ({"command": "unload", "mode": "nadir"}, r"unknown key 'mode' for command unload"),
+    ({"command": "fdir", "function": "wheels", "enable": "no"}, r"telecommand.enable = 'no': allowed true, false"),
+])
+def test_a_bad_telecommand_is_named(d, msg):
+    from marsis_adcs.config import ConfigError
+    from marsis_adcs.modes import Telecommand
+    with pytest.raises(ConfigError, match=msg):
+        Telecommand.from_dict(d, "telecommand")
+
+
+def test_the_timeline_runs_in_order_and_refuses_disorder_and_the_runs_end():
+    from marsis_adcs.config import ConfigError
+    from marsis_adcs.modes import ModeManager, timeline
+    tl = {"tc_000": {"at_s": 5.0, "command": "set_mode", "mode": "inertial"},
+          "tc_001": {"at_s": 5.0, "command": "unload"}, "tc_002": {"at_s": 9.0, "command": "set_mode", "mode": "nadir"}}
+    m = ModeManager(params(timeline=tl))
+    assert [tc.command for tc in m.due(4.9)] == [] and [tc.command for tc in m.due(5.0)] == ["set_mode", "unload"]
+    assert m.due(8.0) == [] and [tc.mode for tc in m.due(9.05)] == ["nadir"] and m.due(100.0) == []
+    with pytest.raises(ConfigError, match=r"'timeline.tc_001.at_s' = 3: before the command before it \(5 s\)"):
+        timeline({"timeline": {**tl, "tc_001": {"at_s": 3.0, "command": "unload"}}})
+    with pytest.raises(ConfigError, match=r"'timeline.tc_002.at_s' = 9: beyond the run's 8 s"):
+        timeline({"timeline": tl}, 8.0)
+
+
+def test_safe_mode_turns_the_axis_onto_the_sun_and_damps_the_rates():
+    """The law alone on a rigid body (J = diag 1400): from a 1 deg/s tumble with the Sun 120 deg
+    off the axis, torque-limited, it ends with the Sun within the acquisition angle, the rates
+    below their bound, acquired (a closed-form rigid body, Euler's equations stepped at 0.1 s)."""
+    from marsis_adcs.safe_mode import SafeParams, SunAcquisition
+    sp = SafeParams.from_dict(params())
+    law = SunAcquisition(sp, 0.1)
+    J = np.diag([1400.0, 1300.0, 1450.0])
+    w = np.radians([0.6, -0.5, 0.6])
+    sun_i = np.array([-0.5, math.sqrt(3) / 2, 0.0])          # 120 deg from +X at the start
+    R = np.eye(3)                                            # body to inertial
+    peak = 0.0
+    for _ in range(6000):
+        tau = law.torque(w, R.T @ sun_i)
+        peak = max(peak, float(np.linalg.norm(tau)))
+        for _sub in range(10):
+            wd = np.linalg.solve(J, tau - np.cross(w, J @ w))
+            w = w + wd * 0.01
+            wx = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+            R = R @ (np.eye(3) + wx * 0.01 + wx @ wx * 5e-5)
+            u, _, vt = np.linalg.svd(R)
+            R = u @ vt
+    ang = math.degrees(math.acos(np.clip(sp.sun_axis_body @ (R.T @ sun_i), -1, 1)))
+    assert law.acquired and ang < math.degrees(sp.acquired_rad) and np.linalg.norm(w) < sp.acquired_rad_s
+    assert peak == pytest.approx(sp.max_torque_nm)
