@@ -5,10 +5,12 @@ from __future__ import annotations
 
 import math
 
+import yaml
+
 import numpy as np
 import pytest
 
-from conftest import CONFIG
+from conftest import CONFIG, ROOT
 
 
 def params(**over):
@@ -131,3 +133,108 @@ def test_safe_mode_turns_the_axis_onto_the_sun_and_damps_the_rates():
     ang = math.degrees(math.acos(np.clip(sp.sun_axis_body @ (R.T @ sun_i), -1, 1)))
     assert law.acquired and ang < math.degrees(sp.acquired_rad) and np.linalg.norm(w) < sp.acquired_rad_s
     assert peak == pytest.approx(sp.max_torque_nm)
+
+
+SLEW = ROOT / "ros_ws/scenarios/slew_and_back.yaml"
+
+
+def slew_scenario(tmp_path, **change):
+    from marsis_sim.launch import Scenario
+    d = yaml.safe_load(SLEW.read_text())
+    d.update(params_dir=str(CONFIG), **change)
+    return Scenario.from_dict(d, SLEW, tmp_path / "bags")
+
+
+def slew_in_process(sc):
+    from marsis_adcs.inprocess import controller
+    from marsis_sim.params import deep_update
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
+    from marsis_sim.simulate import simulate
+    fsw = controller(deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc)), sc.step_s)
+    errors = []
+
+    def ctrl(out):
+        u = fsw(out)
+        errors.append((fsw.software.mode, fsw.last.law.attitude_error_angle_rad if fsw.last else 0.0))
+        return u
+    ctrl.events = fsw.events
+    tr = simulate(PlantModel(plant_parameters(sc)), sc.step_s, int(round(sc.duration_s / sc.step_s)), ctrl)
+    return tr, fsw, errors
+
+
+def test_the_timeline_slews_out_and_back_with_every_transition_an_event(tmp_path, installed_kernel):
+    """slew_and_back in process: nadir -> the nadir attitude brought to rest (10 s; the orbit
+    rate 1.22e-3 rad/s at 5e-5 rad/s^2: 24.3 s) -> inertial -> a 20 deg slew (40 s: 214.5 s at
+    modes.yaml's limits) -> the off-loading refused in the slew (60 s) -> inertial -> back to
+    nadir (300 s: a slew and the spin-up to the orbit rate) -> nadir. The commanded motion is
+    continuous, so the attitude follows it to 0.01 deg through every segment (measured 0.0064)
+    and holds the inertial target to 0.002 deg; nadir (the LVLH frame predicted by Kepler's
+    equation 533 s ahead) is reached to 0.005 deg (measured 18 arcsec from LVLH), within 20
+    arcsec after it and under one at the end; the wheels stay under 6 of their 10 N m s."""
+    from marsis_sim.analysis.metrics import ARCSEC_RAD
+    sc = slew_scenario(tmp_path)
+    tr, fsw, errors = slew_in_process(sc)
+    ev = [(e["step"], e["code"]) for e in tr.events]
+    assert ev == [(100, "mode_change"), (344, "mode_change"), (400, "mode_change"), (600, "telecommand_refused"),
+                  (2546, "mode_change"), (3000, "mode_change"), (8333, "mode_change")]
+    texts = [e["text"] for e in tr.events]
+    assert texts[0].startswith("mode nadir -> slew (set_mode inertial): the nadir attitude brought to rest in 24.3 s")
+    assert texts[2].startswith("mode inertial -> slew (slew to") and "a slew of 20.001 deg, 214.5 s" in texts[2]
+    assert texts[3] == "unload: refused in mode slew: it accepts fdir, set_mode:safe"
+    assert texts[6].startswith("mode slew -> nadir: the slew ended")
+    slewing = [a for m, a in errors if m == "slew"]
+    assert len(slewing) > 7000 and max(slewing) < np.radians(0.01), np.degrees(max(slewing))
+    assert max(a for m, a in errors if m == "inertial") < np.radians(0.002)
+    assert errors[8333][1] < np.radians(0.005) and fsw.software.mode == "nadir"
+    assert np.abs(tr.euler_rad[8333:]).max() < 20.0 * ARCSEC_RAD and np.abs(tr.euler_rad[-1]).max() < ARCSEC_RAD
+    assert np.abs(tr.wheel_momentum_nms).max() < 6.0
+    assert np.abs(tr.euler_rad[:100]).max() < 1.0 * ARCSEC_RAD          # nadir held before the first command
+
+
+@pytest.mark.parametrize("tcs, msg", [
+    ([{"at_s": 10.0, "command": "warp"}], r"telecommands\[0\].command = 'warp': allowed set_mode, slew"),
+    ([{"at_s": 10.0, "command": "slew", "target_q_mci_to_body": [0, 0, 1, 1]}], r"telecommands\[0\].target_q_mci_to_body"
+                                                                                 r" = \[0.0, 0.0, 1.0, 1.0\]: norm 1.41421"),
+    ([{"at_s": 10.0, "command": "unload"}, {"at_s": 5.0, "command": "unload"}],
+     r"telecommands\[1\].at_s' = 5: before the command before it"),
+    ([{"at_s": 950.0, "command": "unload"}], r"telecommands\[0\].at_s' = 950: beyond the run's 900 s"),
+])
+def test_a_bad_timeline_is_one_line_exit_2_and_nothing_written(tmp_path, tcs, msg):
+    import re
+    import subprocess
+    import sys
+    d = yaml.safe_load(SLEW.read_text())
+    d.update(params_dir=str(CONFIG), telecommands=tcs, out_dir=str(tmp_path / "bags"))
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump(d))
+    r = subprocess.run([sys.executable, "-m", "marsis_sim.cli", "launch", str(f)], capture_output=True, text=True,
+                       cwd=tmp_path)
+    assert r.returncode == 2 and r.stdout == "" and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert re.search(msg, r.stderr), r.stderr
+    assert not (tmp_path / "bags").exists()
+
+
+@pytest.mark.integration
+def test_through_ros_the_same_modes_and_the_same_numbers(tmp_path, installed_kernel):
+    """The timeline through the node: the same events at the same steps, its status's modes,
+    its housekeeping at 1 Hz and at each change, and every attitude and wheel momentum the
+    in-process run's, bit for bit."""
+    from marsis_sim.bag.reader import decoded
+    from marsis_sim.launch import run_scenario
+    sc = slew_scenario(tmp_path)
+    res = run_scenario(sc, quiet=True)
+    assert res.code == 0, res.message
+    m = decoded(res.bag_dir, topics=["/marsis/attitude", "/marsis/wheels", "/marsis/events", "/marsis/adcs/status",
+                                     "/marsis/adcs/housekeeping"])
+    tr, fsw, _ = slew_in_process(sc)
+    np.testing.assert_array_equal([[a.roll_rad, a.pitch_rad, a.yaw_rad] for a in m["/marsis/attitude"]], tr.euler_rad)
+    np.testing.assert_array_equal([list(w.momentum_nms) for w in m["/marsis/wheels"]], tr.wheel_momentum_nms)
+    assert [(e.step, e.code, e.text) for e in m["/marsis/events"]] == [(e["step"], e["code"], e["text"])
+                                                                        for e in tr.events]
+    modes = {s.step: s.mode for s in m["/marsis/adcs/status"]}
+    assert [modes[k] for k in (50, 200, 380, 1000, 2700, 4000, 8500)] == [1, 5, 4, 5, 4, 5, 1]
+    hk = m["/marsis/adcs/housekeeping"]
+    assert [h.step for h in hk[:3]] == [0, 10, 20] and hk[10].mode == "slew" and hk[40].mode == "inertial"
+    assert {h.mode for h in hk} == {"nadir", "inertial", "slew"} and hk[-1].telecommands_refused == 1
+    assert hk[-1].telecommands_accepted == 3 and list(hk[-1].wheel_in_use) == [True] * 4

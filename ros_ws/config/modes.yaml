@@ -1,5 +1,6 @@
 # The flight software's modes (marsis_adcs.modes, .guidance, .safe_mode). Version 1. SI units.
-# Given to the ADCS after adcs.yaml: a flight software without this file has the nadir hold
+# Given to the ADCS after adcs.yaml (and orbit.yaml: its GM predicts the LVLH frame on the way
+# back to nadir); a flight software without this file has the nadir hold
 # alone (the paper's scenarios). [A]: an assumption of this project, its reason stated.
 adcs:
   ros__parameters:

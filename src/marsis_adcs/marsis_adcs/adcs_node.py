@@ -217,8 +217,9 @@ class AdcsNode(Node):
             q, w, sun, sigma = known
             qo = orb.q_mci_to_lvlh
             self.last_h = list(whl.momentum_nms)
+            r, v = orb.position_mci_m, orb.velocity_mci_m_s
             c = sw.step(step, q, w, orb.lvlh_rate_rad_s, orb.lvlh_accel_rad_s2, whl.momentum_nms,
-                        (qo.x, qo.y, qo.z, qo.w), sun, sigma)
+                        (qo.x, qo.y, qo.z, qo.w), sun, sigma, (r.x, r.y, r.z), (v.x, v.y, v.z))
             events = c.events
             u, out, alloc = c.motor_torque_nm, c.law, c.allocation
             if c.thruster_on_time_s is not None:
@@ -286,8 +287,10 @@ class AdcsNode(Node):
                 a = sw.modes.submit(tc, why)
                 res.accepted, res.reason = a.accepted, a.reason
         self.tc_refused += 0 if res.accepted else 1
-        (self.get_logger().info if res.accepted else self.get_logger().warn)(
-            f"telecommand {req.command}: {'accepted' if res.accepted else res.reason}")
+        if res.accepted:
+            self.get_logger().info(f"telecommand {req.command}: accepted")
+        else:
+            self.get_logger().warn(f"telecommand {req.command}: {res.reason}")
         return res
 
     def _event(self, e, header) -> None:
@@ -295,8 +298,13 @@ class AdcsNode(Node):
         msg = Event(step=e.step, severity=getattr(Event, e.severity), source="adcs", code=e.code, text=e.text)
         msg.header = header
         self.pub_event.publish(msg)
-        (self.get_logger().warn if e.severity == "WARN" else
-         self.get_logger().error if e.severity == "ERROR" else self.get_logger().info)(f"step {e.step}: {e.text}")
+        log, text = self.get_logger(), f"step {e.step}: {e.text}"     # (one call site per severity: rclpy)
+        if e.severity == "ERROR":
+            log.error(text)
+        elif e.severity == "WARN":
+            log.warn(text)
+        else:
+            log.info(text)
 
 
 def main(args=None):

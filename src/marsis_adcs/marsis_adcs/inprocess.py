@@ -27,7 +27,8 @@ def controller(parameters: Mapping, step_s: float):
     ``(motor torques, thruster on-times)``. An input the law refuses (not finite) gets zero
     torque, as the node's FAULT mode does. ``step.applied`` holds the parameters as the law
     applies them (gains, inertia); ``step.software`` the software (its FDIR's isolations);
-    ``step.events`` what it reported; ``step.unloading`` the off-loading's state (or None)."""
+    ``step.events`` what it reported; ``step.unloading`` the off-loading's state (or None);
+    ``step.last`` the last step's command with the law's output (:class:`.software.StepCommand`)."""
     sw = AttitudeSoftware(parameters, step_s)
 
     def step(out):
@@ -35,10 +36,12 @@ def controller(parameters: Mapping, step_s: float):
         step.k += 1
         try:
             c = sw.step(k, out.q_lvlh_to_body, out.omega_body_mci_rad_s, out.orbit.lvlh_rate_rad_s,
-                        out.orbit.lvlh_accel_rad_s2, out.wheel_momentum_nms, out.orbit.q_mci_to_lvlh)
+                        out.orbit.lvlh_accel_rad_s2, out.wheel_momentum_nms, out.orbit.q_mci_to_lvlh,
+                        r_mci_m=out.orbit.r_mci_m, v_mci_m_s=out.orbit.v_mci_m_s)
         except ValueError:
             return _zero(sw)
         step.events.extend(c.events)
+        step.last = c
         return _answer(sw, c)
 
     return _attach(step, sw)
@@ -62,7 +65,7 @@ def _answer(sw: AttitudeSoftware, c):
 
 
 def _attach(step, sw: AttitudeSoftware):
-    step.k, step.events, step.software, step.unloading = 0, [], sw, sw.unloader
+    step.k, step.events, step.software, step.unloading, step.last = 0, [], sw, sw.unloader, None
     step.applied = applied(sw.law)
     return step
 
@@ -91,10 +94,11 @@ def flown_controller(parameters: Mapping, step_s: float):
         try:
             c = sw.step(k, e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est, inputs.lvlh_rate_rad_s,
                         inputs.lvlh_accel_rad_s2, inputs.wheel_momentum_nms, inputs.q_mci_to_lvlh, inputs.sun,
-                        attitude_sigma(e.covariance))
+                        attitude_sigma(e.covariance), inputs.r_mci_m, inputs.v_mci_m_s)
         except ValueError:
             return _zero(sw)
         step.events.extend(c.events)
+        step.last = c
         return _answer(sw, c)
 
     step.estimate = None

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 from .config import ConfigError
-from .guidance import Slew, SlewLimits, unit_quaternion
+from .guidance import SlewLimits, unit_quaternion
 
 MODES = ("standby", "nadir", "fault", "safe", "inertial", "slew")     # AdcsStatus.MODE_* by index
 COMMANDS = {"set_mode": ("mode",), "slew": ("target_q_mci_to_body",), "unload": (), "fdir": ("function", "enable")}
@@ -109,7 +109,7 @@ def timeline(p: Mapping, duration_s: float | None = None) -> list[Telecommand]:
         raise ConfigError(f"parameter 'timeline' = {items!r}: allowed a mapping of named telecommands")
     out = []
     for name in sorted(items):
-        tc = Telecommand.from_dict(items[name], f"parameter 'timeline.{name}'")
+        tc = Telecommand.from_dict(items[name], f"timeline.{name}")
         if tc.at_s is None:
             raise ConfigError(f"parameter 'timeline.{name}.at_s': required (when it runs) [s]")
         if out and tc.at_s < out[-1].at_s:
@@ -134,7 +134,7 @@ class Answer:
 @dataclass
 class ModeState:
     mode: str = "nadir"
-    slew: Slew | None = None
+    segments: list = field(default_factory=list)   # a slew's: guidance.Slew and guidance.Spin, in turn
     after: str = ""                       # the mode a slew ends in: inertial | nadir
     target_q_mci_to_body: tuple = ()      # inertial: the attitude held
     sun_acquired: bool = False            # safe mode: the Sun on its axis and the rates low

@@ -56,6 +56,7 @@ class Knowledge:
     q_mci_to_lvlh: tuple | None = None
     sun: list = field(default_factory=list)
     attitude_sigma_rad: float = float("nan")
+    orbit: object = None                 # guidance.KeplerOrbit of the navigation solution (modes only)
 
     @property
     def q_mci_to_body(self) -> tuple:
@@ -92,6 +93,7 @@ class AttitudeSoftware:
                    "it needs the sun sensors (sensors: flown)" if not sun_sensors else
                    "it needs the thrusters (thrusters.yaml)")
             self.modes = ModeManager(p, can_safe=why, can_unload="" if self.unloader else "no thrusters (thrusters.yaml)")
+            self.mu_m3_s2 = number(p, "orbit.mu_m3_s2", 1e5, 1e21)      # (orbit.yaml: the way back to nadir)
             self.safe = None
             if not why:
                 from .safe_mode import SafeParams, SunAcquisition
@@ -134,7 +136,7 @@ class AttitudeSoftware:
 
     def step(self, k: int, q_lvlh_to_body, omega_body_mci_rad_s, lvlh_rate_rad_s: float,
              lvlh_accel_rad_s2: float, wheel_momentum_nms, q_mci_to_lvlh=None, sun=(),
-             attitude_sigma_rad: float = float("nan")) -> StepCommand:
+             attitude_sigma_rad: float = float("nan"), r_mci_m=None, v_mci_m_s=None) -> StepCommand:
         """Step ``k``'s command. ValueError for an input the law refuses (the caller sends zero
         torque; the wheels' monitor is told so)."""
         h = np.asarray(wheel_momentum_nms, dtype=float)
@@ -144,6 +146,9 @@ class AttitudeSoftware:
         kn = Knowledge(q_lvlh_to_body, omega_body_mci_rad_s, lvlh_rate_rad_s, lvlh_accel_rad_s2,
                        None if q_mci_to_lvlh is None else tuple(float(x) for x in q_mci_to_lvlh), list(sun),
                        attitude_sigma_rad)
+        if self.modes is not None and r_mci_m is not None:
+            from .guidance import KeplerOrbit
+            kn.orbit = KeplerOrbit(tuple(r_mci_m), tuple(v_mci_m_s), self.mu_m3_s2)
         events = []
         if self.fdir is not None:
             iso = self.fdir.observe(k, h.tolist(), omega_body_mci_rad_s)
@@ -181,7 +186,7 @@ class AttitudeSoftware:
 
     # ---- the modes ----
     def _law(self, k: int, kn: Knowledge, events: list) -> ControlOutput:
-        """The pointing law of the mode: nadir (the paper's), inertial or a slew."""
+        """The pointing law of the mode: nadir (the paper's), inertial or a slew's segments."""
         mode = self.mode
         if mode == "nadir":
             return self.law.compute(kn.q_lvlh_to_body, kn.omega_body_mci_rad_s, kn.lvlh_rate_rad_s,
@@ -193,31 +198,33 @@ class AttitudeSoftware:
             raise ValueError(f"mode {mode}: no navigation solution (q_mci_to_lvlh)")
         t = k * self.dt
         if mode == "inertial":
-            q_cmd, w_cmd, a_cmd, ref, n, ndot = st.target_q_mci_to_body, (0.0,) * 3, (0.0,) * 3, "mci", 0.0, 0.0
+            q_cmd, w_cmd, a_cmd = st.target_q_mci_to_body, (0.0,) * 3, (0.0,) * 3
         else:
-            q_cmd, w_cmd, a_cmd = st.slew.command(t)
-            ref = st.slew.ref
-            n, ndot = (kn.lvlh_rate_rad_s, kn.lvlh_accel_rad_s2) if ref == "lvlh" else (0.0, 0.0)
-        q = kn.q_lvlh_to_body if ref == "lvlh" else kn.q_mci_to_body
-        tau, e, ang, rate = track(q, kn.omega_body_mci_rad_s, q_cmd, w_cmd, a_cmd, n, ndot, kp, kd, J)
+            while len(st.segments) > 1 and st.segments[0].done(t):
+                st.segments.pop(0)
+            q_cmd, w_cmd, a_cmd = st.segments[0].command(t)
+        tau, e, ang, rate = track(kn.q_mci_to_body, kn.omega_body_mci_rad_s, q_cmd, w_cmd, a_cmd, 0.0, 0.0, kp, kd, J)
         out = ControlOutput(np.array(tau), np.array(e), ang, np.array(rate))
-        if mode == "slew" and st.slew.done(t):
-            after = st.after
-            st.mode, st.slew = after, None
-            events.append(Event(k, "INFO", "mode_change", f"mode slew -> {after}: the slew ended "
+        if mode == "slew" and len(st.segments) == 1 and st.segments[0].done(t):
+            st.mode = st.after
+            if st.after == "inertial":
+                st.target_q_mci_to_body = tuple(q_cmd)
+            st.segments = []
+            events.append(Event(k, "INFO", "mode_change", f"mode slew -> {st.mode}: the slew ended "
                                 f"({np.degrees(ang):.4f} deg from the target)"))
         return out
 
     def _run(self, k: int, tc, kn: Knowledge, h) -> list:
         """A telecommand at step ``k``: its effect, and the events that say so."""
-        from .guidance import IDENTITY, Slew
+        from .guidance import Slew, join_nadir, leave_nadir
         m = self.modes
         st = m.state
         why = m.check(tc, self.unload_reason(h) if tc.command == "unload" else "")
         if not why and tc.command == "fdir" and self.fdir is None:
             why = "refused: no wheel FDIR (fdir.yaml)"
-        if not why and tc.command not in ("fdir", "unload") and tc.key != "set_mode:safe" and kn.q_mci_to_lvlh is None:
-            why = "refused: no navigation solution"
+        if not why and tc.command not in ("fdir", "unload") and tc.key != "set_mode:safe" and (
+                kn.q_mci_to_lvlh is None or kn.orbit is None):
+            why = "refused: no navigation solution (the orbit's position and velocity)"
         m.counts[1 if why else 0] += 1
         if why:
             return [Event(k, "WARN", "telecommand_refused", f"{tc.text()}: {why}")]
@@ -234,18 +241,30 @@ class AttitudeSoftware:
             return [Event(k, "INFO", "unloading_started", "wheel off-loading started by telecommand")]
         if tc.key == "set_mode:safe":
             return self._to_safe(k, "telecommand set_mode safe")
+        # where the commanded attitude is now, at rest (inertial) or turning with LVLH (nadir)
+        lim, n = m.limits, kn.lvlh_rate_rad_s
+        if was == "nadir":
+            stop = leave_nadir(t, kn.q_mci_to_lvlh, n, lim)
+            segs, start, t_start = [stop], stop.end, t + stop.duration_s
+        else:                    # inertial: its target; safe: the attitude now (its rates are low)
+            segs, t_start = [], t
+            start = st.target_q_mci_to_body if was == "inertial" else tuple(kn.q_mci_to_body)
         if tc.key == "set_mode:inertial":
-            st.mode, st.target_q_mci_to_body = "inertial", tuple(kn.q_mci_to_body)
-            detail = "holding the attitude of the command's step"
+            st.after, detail = "inertial", f"the nadir attitude brought to rest in {segs[0].duration_s:.1f} s"
         elif tc.key == "set_mode:nadir":
-            st.slew = Slew.plan("lvlh", t, kn.q_lvlh_to_body, IDENTITY, m.limits)
-            st.mode, st.after = "slew", "nadir"
-            detail = f"a slew of {np.degrees(st.slew.angle_rad):.3f} deg back to nadir, {st.slew.duration_s:.1f} s"
+            back = join_nadir(t, t_start, start, kn.q_mci_to_lvlh, kn.orbit, lim)
+            segs += back
+            st.after = "nadir"
+            detail = (f"a slew of {np.degrees(back[0].angle_rad):.3f} deg back to nadir and the orbit rate's "
+                      f"spin-up, {back[0].duration_s + back[1].duration_s:.1f} s")
         else:                                                     # slew to an inertial target
-            st.slew = Slew.plan("mci", t, kn.q_mci_to_body, tc.target_q_mci_to_body, m.limits)
-            st.mode, st.after, st.target_q_mci_to_body = "slew", "inertial", tc.target_q_mci_to_body
-            detail = f"a slew of {np.degrees(st.slew.angle_rad):.3f} deg, {st.slew.duration_s:.1f} s"
-        return [Event(k, "INFO", "mode_change", f"mode {was} -> {st.mode} ({tc.text()}): {detail}")]
+            sl = Slew.plan("mci", t_start, start, tc.target_q_mci_to_body, lim)
+            segs.append(sl)
+            st.after = "inertial"
+            detail = f"a slew of {np.degrees(sl.angle_rad):.3f} deg, {sl.duration_s:.1f} s" + (
+                f" after the nadir attitude's {segs[0].duration_s:.1f} s to rest" if was == "nadir" else "")
+        st.mode, st.segments = "slew", segs
+        return [Event(k, "INFO", "mode_change", f"mode {was} -> slew ({tc.text()}): {detail}")]
 
     def _to_safe(self, k: int, why: str) -> list:
         if self.modes is None or self.modes.mode == "safe":
@@ -253,7 +272,7 @@ class AttitudeSoftware:
         if self.modes.can_safe:
             return [Event(k, "ERROR", "safe_mode_unavailable", f"{why}: no safe mode ({self.modes.can_safe})")]
         st = self.modes.state
-        was, st.mode, st.slew = st.mode, "safe", None
+        was, st.mode, st.segments = st.mode, "safe", []
         self.safe.reset()
         self.unloader.law.active = False
         return [Event(k, "WARN", "mode_change", f"mode {was} -> safe: {why}")]

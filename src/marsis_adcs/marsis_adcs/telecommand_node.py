@@ -81,9 +81,9 @@ class SlewActions:
             return
         if st.mode == "slew":
             t = step * sw.dt
-            th, _, _ = st.slew.profile(t)
-            handle.publish_feedback(Slew.Feedback(angle_to_go_rad=st.slew.angle_rad - th,
-                                                  time_to_go_s=max(st.slew.duration_s - (t - st.slew.t0_s), 0.0),
+            go = [(s.angle_rad - s.profile(t)[0], s.duration_s - max(t - s.t0_s, 0.0)) for s in st.segments]
+            handle.publish_feedback(Slew.Feedback(angle_to_go_rad=float(sum(a for a, _ in go)),
+                                                  time_to_go_s=float(max(sum(d for _, d in go), 0.0)),
                                                   error_rad=status.attitude_error_angle_rad))
             return
         reached = st.mode == "inertial"

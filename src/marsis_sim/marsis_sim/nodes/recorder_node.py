@@ -101,6 +101,9 @@ class RecorderNode(Node):
         for topic, types in self.get_topic_names_and_types():
             if topic in self.subs or topic in self.excluded:
                 continue
+            if any(part.startswith("_") for part in topic.split("/")):
+                self.excluded.add(topic)      # hidden (an action's own topics): not recorded, as rosbag2
+                continue
             if self.exclude and self.exclude.search(topic):
                 self.excluded.add(topic)
                 changed = True

@@ -290,7 +290,7 @@ def _check_flight_software(path: Path, sc: "Scenario") -> None:
     try:
         check(p, sc.duration_s)
     except ValueError as exc:
-        msg = re.sub(r"parameter 'timeline\.tc_(\d+)", lambda m: f"'telecommands[{int(m.group(1))}]", str(exc))
+        msg = re.sub(r"timeline\.tc_(\d+)", lambda m: f"telecommands[{int(m.group(1))}]", str(exc))
         raise ParameterError(f"{path}: node 'adcs': {msg}") from None
 
 

@@ -27,6 +27,8 @@ class FlightInputs:
     lvlh_rate_rad_s: float = 0.0
     lvlh_accel_rad_s2: float = 0.0
     wheel_momentum_nms: np.ndarray | None = None
+    r_mci_m: np.ndarray | None = None                  # the navigation solution's orbit, as OrbitState
+    v_mci_m_s: np.ndarray | None = None
 
 
 def _ns(t_s: float, epoch: int) -> int:
@@ -53,7 +55,9 @@ class FlownSensing:
             self.t0_ns = frame_ns - int(round(k * self.dt * 1e9))
         fi = FlightInputs(q_mci_to_lvlh=np.asarray(out.orbit.q_mci_to_lvlh, dtype=float),
                           lvlh_rate_rad_s=out.orbit.lvlh_rate_rad_s, lvlh_accel_rad_s2=out.orbit.lvlh_accel_rad_s2,
-                          wheel_momentum_nms=np.asarray(out.wheel_momentum_nms, dtype=float))
+                          wheel_momentum_nms=np.asarray(out.wheel_momentum_nms, dtype=float),
+                          r_mci_m=np.asarray(out.orbit.r_mci_m, dtype=float),
+                          v_mci_m_s=np.asarray(out.orbit.v_mci_m_s, dtype=float))
         w = np.asarray(out.omega_body_mci_rad_s, dtype=float)
         if k > 0:
             sec, ns = sim_parts(*divmod(frame_ns, 1_000_000_000), self.epoch)
