@@ -2,7 +2,7 @@
 
 The attitude knowledge is not trusted: the law reads the body rate (the gyros, bias removed
 when the estimator has a bias) and the Sun direction the coarse sun sensors give (the mean of
-the valid heads). It turns the safe-mode axis ``sun_axis_body`` onto the Sun and damps the
+the valid heads; between their samples, the last one turned by the measured rate). It turns the safe-mode axis ``sun_axis_body`` onto the Sun and damps the
 rates,
 
     tau = kp theta e - kd omega,    e = (a x s) / |a x s|,  theta = angle(a, s)
@@ -62,10 +62,25 @@ class SunAcquisition:
         self.t_good = 0.0                # time within the acquisition bounds
         self.acquired = False
         self.angle_rad = math.nan        # the Sun's angle from the axis (NaN: not seen)
+        self.sun_body = None             # the Sun's direction as last seen, carried along
 
     def reset(self) -> None:
         self.t_search = self.t_good = 0.0
         self.acquired = False
+        self.sun_body = None
+
+    def observe(self, sun: list, omega_body_rad_s) -> np.ndarray | None:
+        """The Sun's direction in body axes now, from the step's readings ``(name, t_s, valid,
+        sun_body)``: their mean when one is valid; None when they all say the Sun is out of
+        view; with no reading this step (the heads sample slower than the loop), the last one
+        carried along by the gyros' rate (a fixed direction seen from a turning body)."""
+        if sun:
+            self.sun_body = self.sun_direction(sun)
+        elif self.sun_body is not None:
+            w = np.asarray(omega_body_rad_s, dtype=float)
+            s = self.sun_body - np.cross(w, self.sun_body) * self.dt
+            self.sun_body = s / float(np.linalg.norm(s))
+        return self.sun_body
 
     @staticmethod
     def sun_direction(sun: list) -> np.ndarray | None:

@@ -279,9 +279,8 @@ class AttitudeSoftware:
 
     def _safe_step(self, k: int, kn: Knowledge, events: list) -> StepCommand:
         """Sun acquisition on the thrusters; the wheels commanded nothing."""
-        from .safe_mode import SunAcquisition
         was = self.safe.acquired
-        tau = self.safe.torque(kn.omega_body_mci_rad_s, SunAcquisition.sun_direction(kn.sun))
+        tau = self.safe.torque(kn.omega_body_mci_rad_s, self.safe.observe(kn.sun, kn.omega_body_mci_rad_s))
         if self.safe.acquired and not was:
             self.modes.state.sun_acquired = True
             events.append(Event(k, "INFO", "sun_acquired", f"safe mode: the Sun acquired, "
