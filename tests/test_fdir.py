@@ -178,3 +178,66 @@ def test_through_ros_the_same_isolation_and_the_same_numbers(tmp_path, installed
     j = int(wheel[-1]) - 1
     assert list(st[k - 1].wheel_in_use) == [True] * 4 and not st[k].wheel_in_use[j]
     assert abs(st[k].wheel_residual_nms[j]) > 0.01
+
+
+BLINDED = ROOT / "ros_ws/scenarios/flown_blinded_tracker.yaml"
+
+
+def blinded(tmp_path, **over):
+    from marsis_sim.launch import Scenario
+    d = yaml.safe_load(BLINDED.read_text())
+    d["params_dir"] = str(CONFIG)
+    d["nodes"]["adcs"]["params"].append("fdir.yaml")
+    if over:
+        d["nodes"]["adcs"]["overrides"] = over
+    return Scenario.from_dict(d, BLINDED, tmp_path / "bags")
+
+
+def blinded_in_process(sc):
+    from marsis_adcs.inprocess import controller
+    from marsis_sim.params import deep_update
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
+    from marsis_sim.sensors.loop import FlownSensing
+    from marsis_sim.simulate import simulate
+    p = deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
+    sp = sc.merged["sensors"]
+    sensing = FlownSensing(sp, sc.step_s, sp["orbit"]["mars_radius_m"], sc.epoch_ns())
+    fsw = controller.flown(p, sc.step_s)
+
+    def ctrl(out):
+        return fsw(sensing.inputs(out))
+    ctrl.events = fsw.events
+    return simulate(PlantModel(plant_parameters(sc)), sc.step_s, int(round(sc.duration_s / sc.step_s)), ctrl)
+
+
+def test_a_blinded_tracker_is_dropped_and_taken_back_and_a_lost_attitude_is_safe_mode(tmp_path, installed_kernel):
+    """flown_blinded_tracker with fdir.yaml: str_a blinded at 120 s is dropped 2 s after its last
+    valid measurement (navigating on str_b), str_b at 240 s leaves the gyros alone, and each is
+    taken back at its first valid measurement after its blinding; nothing else (the estimate's
+    1-sigma, 2.7e-5 rad at most, stays under its 1e-3 bound). With the bound at 1.5e-5 the two
+    minutes on the gyros trip it after its 60 s (the estimate too uncertain: safe mode, here
+    none to go to, which is said)."""
+    tr = blinded_in_process(blinded(tmp_path))
+    ev = [(round(e["t_s"], 1), e["code"], e["text"].split(":")[0]) for e in tr.events]
+    assert ev == [(121.5, "fdir_tracker_lost", "star tracker str_a dropped"),
+                  (241.5, "fdir_tracker_lost", "star tracker str_b dropped"),
+                  (360.3, "fdir_tracker_recovered", "star tracker str_b taken back"),
+                  (480.3, "fdir_tracker_recovered", "star tracker str_a taken back")]
+    assert "no tracker left: the attitude on the gyros alone" in tr.events[1]["text"]
+    tr = blinded_in_process(blinded(tmp_path, fdir={"estimate": {"max_sigma_rad": 1.5e-5}}))
+    codes = [(round(e["t_s"], 1), e["code"]) for e in tr.events]
+    assert codes[2:4] == [(318.0, "fdir_estimate_uncertain"), (318.0, "safe_mode_unavailable")], codes
+
+
+@pytest.mark.integration
+def test_the_tracker_fdir_through_ros(tmp_path, installed_kernel):
+    """Its first 250 s through the nodes: the same two drops at the same steps."""
+    from marsis_sim.bag.reader import decoded
+    from marsis_sim.launch import run_scenario
+    sc = blinded(tmp_path)
+    sc.duration_s = 250.0
+    res = run_scenario(sc, quiet=True)
+    assert res.code == 0, res.message
+    ev = [(e.step, e.code) for e in decoded(res.bag_dir, topics=["/marsis/events"])["/marsis/events"]]
+    assert ev == [(1215, "fdir_tracker_lost"), (2415, "fdir_tracker_lost")]

@@ -12,3 +12,9 @@ adcs:
         threshold_nms: 0.01
         window_s: 1.0                # [A] the residual's window: ten control periods at 10 Hz
         persistence_s: 0.3           # [A] three periods beyond the threshold confirm a failure
+      trackers:                      # each star tracker's measurements (sensors: flown)
+        persistence_s: 2.0           # [A] no valid one for 2 s (8 of str_a's 4 Hz updates): dropped
+      estimate:                      # the on-board estimate's own covariance (sensors: flown)
+        max_sigma_rad: 1.0e-3        # [A] 0.057 deg, 1 sigma: half the 0.1 deg APE budget (pointing.yaml);
+                                     # two minutes on the gyros alone (flown_blinded_tracker) reach 2.7e-5
+        persistence_s: 60.0          # [A] that long above it: the attitude is lost, safe mode

@@ -171,6 +171,7 @@ class AdcsNode(Node):
         sun = [(m.sensor, (_ns(m.header.stamp) - self.t0_ns) * 1e-9, m.valid,
                 np.array([m.sun_body.x, m.sun_body.y, m.sun_body.z]) if m.valid else np.zeros(3))
                for m in fr.sun_sensors]
+        box["trackers"] = trk
         return e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est, sun, attitude_sigma(e.covariance)
 
     def _publish_estimate(self) -> None:
@@ -219,7 +220,8 @@ class AdcsNode(Node):
             self.last_h = list(whl.momentum_nms)
             r, v = orb.position_mci_m, orb.velocity_mci_m_s
             c = sw.step(step, q, w, orb.lvlh_rate_rad_s, orb.lvlh_accel_rad_s2, whl.momentum_nms,
-                        (qo.x, qo.y, qo.z, qo.w), sun, sigma, (r.x, r.y, r.z), (v.x, v.y, v.z))
+                        (qo.x, qo.y, qo.z, qo.w), sun, sigma, (r.x, r.y, r.z), (v.x, v.y, v.z),
+                        box.get("trackers", ()))
             events = c.events
             u, out, alloc = c.motor_torque_nm, c.law, c.allocation
             if c.thruster_on_time_s is not None:

@@ -138,3 +138,42 @@ def without(cfg: WheelConfig, failed) -> WheelConfig:
     A = cfg.axes_body.copy()
     A[:, list(failed)] = 0.0
     return WheelConfig(A, cfg.max_torque_nm, cfg.max_momentum_nms)
+
+
+class TrackerWatch:
+    """``fdir.trackers``: a star tracker with no valid measurement for ``persistence_s`` is
+    dropped (the navigation goes on with the other; both lost: on the gyros alone), and taken
+    back at its next valid one. :meth:`step` gives each step's events as ``(severity, code,
+    text)``."""
+
+    def __init__(self, names, persistence_s: float):
+        self.names = list(names)
+        self.persistence_s = float(persistence_s)
+        self.last_valid = {n: None for n in self.names}     # the time of each one's last valid measurement
+        self.dropped: set = set()
+
+    @classmethod
+    def from_dict(cls, p: Mapping) -> "TrackerWatch":
+        names = sorted(((p.get("sensors") or {}).get("star_trackers") or {}))
+        return cls(names, number(p, "fdir.trackers.persistence_s", 0.0, 1e5))
+
+    def step(self, t_s: float, trackers: list) -> list:
+        """``trackers``: the measurements delivered this step ``(name, t_tag_s, valid, q)``."""
+        out = []
+        for name, t_tag, valid, _ in trackers:
+            if valid and name in self.last_valid:
+                self.last_valid[name] = max(float(t_tag), self.last_valid[name] or float(t_tag))
+                if name in self.dropped:
+                    self.dropped.discard(name)
+                    out.append(("INFO", "fdir_tracker_recovered", f"star tracker {name} taken back: a valid "
+                                f"measurement again"))
+        for name in self.names:
+            last = self.last_valid[name]
+            if name in self.dropped or last is None or t_s - last < self.persistence_s - 1e-9:
+                continue
+            self.dropped.add(name)
+            left = [n for n in self.names if n not in self.dropped]
+            out.append(("WARN", "fdir_tracker_lost", f"star tracker {name} dropped: no valid measurement for "
+                        f"{self.persistence_s:g} s; " + (f"navigating on {', '.join(left)}" if left else
+                                                         "no tracker left: the attitude on the gyros alone")))
+        return out

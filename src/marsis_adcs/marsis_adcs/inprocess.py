@@ -94,7 +94,7 @@ def flown_controller(parameters: Mapping, step_s: float):
         try:
             c = sw.step(k, e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est, inputs.lvlh_rate_rad_s,
                         inputs.lvlh_accel_rad_s2, inputs.wheel_momentum_nms, inputs.q_mci_to_lvlh, inputs.sun,
-                        attitude_sigma(e.covariance), inputs.r_mci_m, inputs.v_mci_m_s)
+                        attitude_sigma(e.covariance), inputs.r_mci_m, inputs.v_mci_m_s, inputs.trackers)
         except ValueError:
             return _zero(sw)
         step.events.extend(c.events)

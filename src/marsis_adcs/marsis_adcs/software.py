@@ -86,6 +86,10 @@ class AttitudeSoftware:
             self.fdir = WheelMonitor(WheelFdirParams.from_dict(p), self.wheels_all,
                                      number(p, "wheels.spin_inertia_kgm2", 1e-6, 100.0), self.dt)
         self.estimate_watch = EstimateWatch.from_dict(p, self.dt) if "estimate" in (p.get("fdir") or {}) else None
+        self.tracker_watch = None
+        if "trackers" in (p.get("fdir") or {}) and sun_sensors:        # (the flown sensors only)
+            from .fdir import TrackerWatch
+            self.tracker_watch = TrackerWatch.from_dict(p)
         self.modes = None
         if "modes" in p:
             from .modes import ModeManager
@@ -136,7 +140,7 @@ class AttitudeSoftware:
 
     def step(self, k: int, q_lvlh_to_body, omega_body_mci_rad_s, lvlh_rate_rad_s: float,
              lvlh_accel_rad_s2: float, wheel_momentum_nms, q_mci_to_lvlh=None, sun=(),
-             attitude_sigma_rad: float = float("nan"), r_mci_m=None, v_mci_m_s=None) -> StepCommand:
+             attitude_sigma_rad: float = float("nan"), r_mci_m=None, v_mci_m_s=None, trackers=()) -> StepCommand:
         """Step ``k``'s command. ValueError for an input the law refuses (the caller sends zero
         torque; the wheels' monitor is told so)."""
         h = np.asarray(wheel_momentum_nms, dtype=float)
@@ -156,6 +160,8 @@ class AttitudeSoftware:
                 events.append(self._isolated(iso))
                 if not iso.reconfigured:
                     events += self._to_safe(k, "the wheels cannot hold the attitude")
+        if self.tracker_watch is not None:
+            events += [Event(k, *e) for e in self.tracker_watch.step(k * self.dt, trackers)]
         if self.estimate_watch is not None and self.estimate_watch.step(attitude_sigma_rad):
             events.append(Event(k, "ERROR", "fdir_estimate_uncertain",
                                 f"the attitude estimate's 1-sigma error, {attitude_sigma_rad:.3g} rad, above "
@@ -267,7 +273,9 @@ class AttitudeSoftware:
         return [Event(k, "INFO", "mode_change", f"mode {was} -> slew ({tc.text()}): {detail}")]
 
     def _to_safe(self, k: int, why: str) -> list:
-        if self.modes is None or self.modes.mode == "safe":
+        if self.modes is None:
+            return [Event(k, "ERROR", "safe_mode_unavailable", f"{why}: no safe mode (no modes: modes.yaml)")]
+        if self.modes.mode == "safe":
             return []
         if self.modes.can_safe:
             return [Event(k, "ERROR", "safe_mode_unavailable", f"{why}: no safe mode ({self.modes.can_safe})")]
