@@ -57,6 +57,7 @@ nav:
       - Command line: reference/cli.md
       - Topics and messages: reference/topics.md
       - The controller interface: reference/controller-interface.md
+      - "Flight software: modes, FDIR, telecommands": reference/flight-software.md
       - Exit codes: reference/exit-codes.md
       - Bags: reference/bags.md
       - Campaign specs: reference/campaign-specs.md

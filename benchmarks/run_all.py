@@ -117,7 +117,7 @@ def flown_vs_ideal(pairs: int = 3) -> dict:
 
 def main():
     import json
-    from benchmarks import bags, campaign, cli, convergence, scene, sil, structure, vehicle
+    from benchmarks import bags, campaign, cli, convergence, fdir, scene, sil, structure, vehicle
     res = {"machine": machine()}
     print("MARSIS benchmarks (one run, side by side; machine load affects all alike)")
     print("Command line:")
@@ -180,6 +180,8 @@ def main():
     res["sil"] = sil.main()
     print("Campaigns:")
     res["campaigns"] = campaign.main()
+    print("FDIR:")
+    res["fdir"] = fdir.main()
     print("Report:")
     res["report_s"] = cli.report()
     out = ROOT / "benchmarks" / "results"

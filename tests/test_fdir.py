@@ -241,3 +241,36 @@ def test_the_tracker_fdir_through_ros(tmp_path, installed_kernel):
     assert res.code == 0, res.message
     ev = [(e.step, e.code) for e in decoded(res.bag_dir, topics=["/marsis/events"])["/marsis/events"]]
     assert ev == [(1215, "fdir_tracker_lost"), (2415, "fdir_tracker_lost")]
+
+
+def test_on_the_flown_sensors_the_residual_is_a_thousandth_of_the_threshold(tmp_path, installed_kernel):
+    """fdir_flown_nominal (the doublet on the bus, nothing failing, the flown sensors): the
+    residual reads the body rate through the estimate, so its noise is 0.2 kg m^2 times the rate
+    estimate's error: under a thousandth of fdir.yaml's 0.01 N m s (measured 5.9e-6 at most),
+    and no wheel is isolated."""
+    from marsis_adcs.inprocess import controller
+    from marsis_sim.launch import Scenario
+    from marsis_sim.params import deep_update
+    from marsis_sim.physics.disturbance import TorqueProfile
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
+    from marsis_sim.sensors.loop import FlownSensing
+    from marsis_sim.simulate import simulate
+    path = ROOT / "ros_ws/scenarios/fdir_flown_nominal.yaml"
+    d = yaml.safe_load(path.read_text())
+    d["params_dir"] = str(CONFIG)
+    sc = Scenario.from_dict(d, path, tmp_path / "bags")
+    p = deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
+    sp = sc.merged["sensors"]
+    sensing = FlownSensing(sp, sc.step_s, sp["orbit"]["mars_radius_m"], sc.epoch_ns())
+    fsw = controller.flown(p, sc.step_s)
+    res = []
+
+    def ctrl(out):
+        u = fsw(sensing.inputs(out))
+        res.append(list(fsw.software.fdir.residual_nms))
+        return u
+    simulate(PlantModel(plant_parameters(sc)), sc.step_s, 1000, ctrl, TorqueProfile.from_dict(sc.merged["disturbance"]))
+    r = np.abs(np.array(res[20:]))
+    assert r.max() < 1e-3 * fsw.software.fdir.params.threshold_nms and r.max() > 0.0
+    assert fsw.software.fdir.isolations == []

@@ -393,6 +393,32 @@ def campaign_findings() -> None:
     write("campaign_findings.md", "\n".join(L))
 
 
+def fdir_findings() -> None:
+    """What the shipped FDIR campaigns find, from the last measurement of them (make bench, or
+    python -m benchmarks.fdir): the detection probability per failure kind, the detection times
+    and the false-alarm bound, as the flight software page quotes them."""
+    f = ROOT / "benchmarks" / "results" / "latest.json"
+    fd = (json.loads(f.read_text()) if f.is_file() else {}).get("fdir")
+    if not fd:
+        write("fdir_findings.md", "The FDIR campaigns have not been measured in this tree "
+              "(`python -m benchmarks.fdir` runs them).")
+        return
+    from marsis_sim.campaign.fdir_report import markdown_lines
+    L = [f"Measured at commit `{fd['commit'][:12]}` (`python -m benchmarks.fdir`)."]
+    for name in ("fdir_wheel_failures", "fdir_false_alarms"):
+        c = fd.get(name) or {}
+        every = next((r for r in (c.get("findings") or {}).get("requirements", []) if r["requirement"] == "*"), None)
+        L += ["", f"### `{name}`: {every['cases'] if every else '?'} cases in {c.get('wall_s', 0):.0f} s", ""]
+        if every:
+            L += ["| requirement | passed | of | demonstrated at 95 % | worst case (measured) |", "|---|---|---|---|---|"]
+            for r in c["findings"]["requirements"]:
+                name_r = "every requirement" if r["requirement"] == "*" else r["requirement"]
+                w = "" if r["worst_measured"] is None else f"case {r['worst_case']}: {r['worst_measured']:.4g}"
+                L.append(f"| {name_r} | {r['passed']} | {r['cases']} | {100 * r['demonstrated_95']:.2f} % | {w} |")
+        L += markdown_lines({"fdir": c.get("fdir")})[2:]
+    write("fdir_findings.md", "\n".join(L))
+
+
 def tests() -> None:
     """Per test file: tests and time, from the last ``make test`` (its JUnit file)."""
     import xml.etree.ElementTree as ET
@@ -426,6 +452,7 @@ def main() -> None:
         model(tmp)
     benchmarks()
     campaign_findings()
+    fdir_findings()
     tests()
     print(f"gen_docs: wrote {len(list(OUT.rglob('*')))} files into {OUT}")
 

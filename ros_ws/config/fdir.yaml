@@ -7,8 +7,9 @@ adcs:
       wheels:                        # each wheel's tachometer against its commanded torque
         enabled: true
         # [A] 0.01 N m s: a tenth of what 0.1 N m, a tenth of the motor's 1 N m, gives in the
-        # window; 2.5e4 times the residual's spread with the flown gyros (0.2 kg m^2 x their
-        # rate noise): a tachometer's own error, not modelled here, would set it in flight
+        # window; over a thousand times the residual with the flown gyros (0.2 kg m^2 times the
+        # rate estimate's error: tests/test_fdir.py bounds it); the tachometers are perfect
+        # here: a real one's noise would set the floor in flight
         threshold_nms: 0.01
         window_s: 1.0                # [A] the residual's window: ten control periods at 10 Hz
         persistence_s: 0.3           # [A] three periods beyond the threshold confirm a failure

@@ -141,6 +141,8 @@ def build_report(d: Path, target: float = 0.9973, confidence: float = 0.95, figu
     out["requirements"].append(requirement_stats(df, "*", target, confidence))
     from .pointing import pointing_over_cases
     out["pointing"] = pointing_over_cases(df)
+    from .fdir_report import fdir_over_cases
+    out["fdir"] = fdir_over_cases(df)
     for r in reqs:
         out["requirements"].append(requirement_stats(df, r, target, confidence))
     # the metrics' spread
@@ -221,6 +223,8 @@ def markdown(rep: dict) -> str:
                  + " | ".join(_fmt(m[f'p{p}']) for p in PERCENTILES) + f" | {_fmt(m['max'])} |")
     from .pointing import markdown_lines
     L += markdown_lines(rep)
+    from .fdir_report import markdown_lines as fdir_lines
+    L += fdir_lines(rep)
     for r, rows in rep["worst"].items():
         L += ["", f"## {r}", ""]
         if rep.get("figures", {}).get(r):
@@ -254,7 +258,8 @@ def summary_lines(rep: dict) -> list[str]:
         m = "not evaluable" if r["measured_arcsec"] is None else f"{r['measured_arcsec']:.4g} arcsec"
         lines.append(f"  {r['requirement']} (over the campaign): {'PASS' if r['passed'] else 'FAIL'}, {m}, "
                      f"limit {r['limit_arcsec']:g} arcsec")
-    return lines
+    from .fdir_report import summary_lines as fdir_summary
+    return lines + fdir_summary(rep)
 
 
 def write_report(d: Path, out: Path | None = None, target: float = 0.9973, confidence: float = 0.95) -> Path:

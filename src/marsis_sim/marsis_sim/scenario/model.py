@@ -55,7 +55,7 @@ SCENARIO_SCHEMA = {
                 "`sensors` node models them (gyros, star trackers), the software estimating its attitude on "
                 "board (its datasheet is that node's parameters)", "`ideal`"),
     "telecommands": ("the flight software's on-board timeline: a list of `{at_s: T, command: ...}` in time "
-                     "order within the run (set_mode, slew, unload, fdir: docs/reference/telecommands.md); the "
+                     "order within the run (set_mode, slew, unload, fdir: docs/reference/flight-software.md); the "
                      "`adcs` node needs modes.yaml", "none"),
 }
 SCENARIO_KEYS = tuple(SCENARIO_SCHEMA)
