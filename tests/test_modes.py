@@ -238,3 +238,34 @@ def test_through_ros_the_same_modes_and_the_same_numbers(tmp_path, installed_ker
     assert [h.step for h in hk[:3]] == [0, 10, 20] and hk[10].mode == "slew" and hk[40].mode == "inertial"
     assert {h.mode for h in hk} == {"nadir", "inertial", "slew"} and hk[-1].telecommands_refused == 1
     assert hk[-1].telecommands_accepted == 3 and list(hk[-1].wheel_in_use) == [True] * 4
+
+
+def test_fdir_puts_the_software_in_safe_mode_and_says_why():
+    """An estimate too uncertain for too long, and a wheel failure the others cannot absorb,
+    each take the software from nadir to safe mode (an event naming the cause); safe mode is
+    left only by telecommand, once the Sun is acquired."""
+    from marsis_adcs.config import load_params_files
+    from marsis_adcs.software import AttitudeSoftware
+    p = load_params_files([CONFIG / f for f in ("timing.yaml", "spacecraft.yaml", "wheels_four.yaml", "orbit.yaml",
+                                                "adcs_inertia_calibrated.yaml", "adcs.yaml", "thrusters.yaml",
+                                                "modes.yaml", "fdir.yaml")])
+    p["fdir"]["estimate"].update(max_sigma_rad=1e-4, persistence_s=1.0)
+    p["unloading"]["com_bus_m"] = [0.0, 0.0, 0.0]
+    sw = AttitudeSoftware(p, 0.1, sun_sensors=True)
+    q, w, h = (0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 1e-3), np.zeros(4)
+    qml, r, v = (0.0, 0.0, 0.0, 1.0), (3.6e6, 0.0, 0.0), (0.0, 4.0e3, 0.0)
+    codes = []
+    for k in range(30):
+        sigma = 5e-5 if k < 10 else 2e-4                 # above the bound from step 10
+        c = sw.step(k, q, w, 1e-3, 0.0, h, qml, [], sigma, r, v)
+        codes += [(e.step, e.code, e.text) for e in c.events]
+    assert [(s, c) for s, c, _ in codes] == [(20, "fdir_estimate_uncertain"), (20, "mode_change")]
+    assert codes[1][2] == "mode nadir -> safe: the attitude estimate is too uncertain" and sw.mode == "safe"
+    assert c.thruster_on_time_s is not None and not c.motor_torque_nm.any()          # the wheels idle
+    # a second software: wheels 1, 2 and 3 fail one after another; the third leaves two
+    sw = AttitudeSoftware(p, 0.1, sun_sensors=True)
+    sw.fdir.failed.extend([0, 1])
+    from marsis_adcs.fdir import Isolation
+    ev = sw._isolated(Isolation(2, 5, (0.0, 0.0, 0.3, 0.0), False)), *sw._to_safe(5, "the wheels cannot hold the attitude")
+    assert [e.code for e in ev] == ["fdir_wheel_unrecoverable", "mode_change"] and sw.mode == "safe"
+    assert ev[1].text == "mode nadir -> safe: the wheels cannot hold the attitude"

@@ -204,3 +204,45 @@ def test_thruster_commands_to_a_plant_without_thrusters_are_refused(installed_ke
         simulate(plant, 0.1, 3, lambda out: (np.zeros(3), np.full(8, 0.05)))
     tr = simulate(PlantModel(plant_parameters("calibrated", CONFIG)), 0.1, 3, lambda out: (np.zeros(3), np.zeros(8)))
     assert tr.thruster_on_s is None and tr.propellant_kg == 0.0        # nothing asked of them: fine
+
+
+def test_a_periapsis_pass_in_inertial_pointing_builds_momentum_that_the_thrusters_take_out(installed_kernel):
+    """inertial_orbit_unloading: after the slew (1131 s) the off-loading takes out what the
+    capture left (the body's orbit-rate momentum); then the pass through periapsis (1500 s) at
+    45 deg off the vertical builds momentum by the gravity gradient until it crosses the 0.5 N m s
+    start (measured at 1704 s) and the thrusters bring it below 0.2; the attitude meanwhile held
+    to 0.01 deg of the target (measured 0.0053); the propellant the plant counts is the
+    software's own count."""
+    import yaml
+    from conftest import ROOT
+    from marsis_adcs.inprocess import controller
+    from marsis_sim.launch import Scenario
+    from marsis_sim.params import deep_update
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
+    from marsis_sim.simulate import simulate
+    path = ROOT / "ros_ws/scenarios/inertial_orbit_unloading.yaml"
+    d = yaml.safe_load(path.read_text())
+    d["params_dir"] = str(CONFIG)
+    sc = Scenario.from_dict(d, path)
+    fsw = controller(deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc)), sc.step_s)
+    trace = []
+
+    def ctrl(out):
+        u = fsw(out)
+        trace.append((fsw.software.mode, fsw.software.unloader.active,
+                      fsw.last.law.attitude_error_angle_rad if fsw.last else 0.0))
+        return u
+    ctrl.events = fsw.events
+    tr = simulate(PlantModel(plant_parameters(sc)), sc.step_s, int(round(sc.duration_s / sc.step_s)), ctrl)
+    ev = [(e["step"], e["code"]) for e in tr.events if e["code"].startswith("unloading")]
+    assert [c for _, c in ev] == ["unloading_started", "unloading_ended"] * 2, ev
+    A = fsw.software.wheels_all.axes_body
+    H = np.linalg.norm(tr.wheel_momentum_nms @ A.T, axis=1)
+    k_end1, k_gg, k_end2 = ev[1][0], ev[2][0], ev[3][0]
+    assert 1500 < k_gg < 2000 and H[k_gg] >= 0.5 > H[k_end1 + 1]                     # the pass built it
+    assert H[k_end2] < 0.2 and H[k_end1:k_gg].min() < 0.2
+    during = [a for m, act, a in trace if act]
+    assert len(during) > 100 and max(during) < np.radians(0.01), np.degrees(max(during))
+    assert 0.0 < tr.propellant_kg < 0.01
+    assert fsw.software.propellant_kg == pytest.approx(tr.propellant_kg, rel=1e-12)

@@ -175,9 +175,20 @@ class AttitudeSoftware:
             if self.mode == "safe":
                 return self._safe_step(k, kn, events)
             out = self._law(k, kn, events)
-            if self.unloader is not None:   # the wheels leave out what the thrusters will put on the bus
+            if self.unloader is not None and self.mode != "slew":   # (a slew's momentum in the wheels is
+                # the body's, given back at its end: not off-loaded) the wheels leave out what the
+                # thrusters will put on the bus
+                was = self.unloader.active
                 on_s, thrust = self.unloader.step(self.wheels_all.axes_body @ h, self.dt)
                 alloc = allocate(self.wheels, out.torque_body_nm - thrust, h, self.dt)
+                if self.unloader.active != was:
+                    size = float(np.linalg.norm(self.wheels_all.axes_body @ h))
+                    events.append(Event(k, "INFO", "unloading_started" if not was else "unloading_ended",
+                                        f"wheel off-loading {'started' if not was else 'ended'}: the wheels' momentum "
+                                        f"{size:.3f} N m s"))
+            elif self.unloader is not None:
+                on_s = np.zeros(self.n_thrusters)
+                alloc = allocate(self.wheels, out.torque_body_nm, h, self.dt)
             else:
                 alloc = allocate(self.wheels, out.torque_body_nm, h, self.dt)
         except ValueError:
