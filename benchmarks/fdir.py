@@ -2,8 +2,9 @@
 alone into the last results): the shipped campaigns ``fdir_wheel_failures`` (a failure of each
 kind on each wheel at a dispersed time and size: the detection probability per kind, with its
 confidence interval, and the detection times) and ``fdir_false_alarms`` (1000 nominal runs on
-the flown sensors: the false-alarm rate's bound per run and per hour), and the wall time each
-took. ``tools/gen_docs.py`` writes the page the documentation quotes from these."""
+the flown sensors: the false-alarm rate's bound per run and per hour) and
+``safe_mode_acquisition`` (from any attitude and a tumble of up to 2 deg/s per axis: how often,
+and how fast, safe mode acquires the Sun), and the wall time each took. ``tools/gen_docs.py`` writes the page the documentation quotes from these."""
 from __future__ import annotations
 
 import json
@@ -15,7 +16,7 @@ from pathlib import Path
 from benchmarks import ROOT
 from benchmarks.campaign import findings, run
 
-SPECS = ("fdir_wheel_failures", "fdir_false_alarms")
+SPECS = ("fdir_wheel_failures", "fdir_false_alarms", "safe_mode_acquisition")
 
 
 def main() -> dict:
@@ -26,7 +27,8 @@ def main() -> dict:
             d = Path(tmp) / name
             wall = run(ROOT / "ros_ws" / "campaigns" / f"{name}.yaml", d)
             rep = build_report(d)
-            out[name] = {"wall_s": wall, "fdir": rep.get("fdir"), "findings": findings(d)}
+            out[name] = {"wall_s": wall, "fdir": rep.get("fdir"), "safe_mode": rep.get("safe_mode"),
+                         "findings": findings(d)}
             fa = (rep.get("fdir") or {}).get("false_alarms") or {}
             print(f"  {name}: {rep['cases']} cases in {wall:.1f} s; false alarms {fa.get('events')} in "
                   f"{fa.get('hours', 0):.1f} h, per hour at most {fa.get('per_hour_upper95', float('nan')):.3g} (95 %)")

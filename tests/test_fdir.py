@@ -157,7 +157,7 @@ def test_the_fdir_requirements_on_a_run_without_a_failure():
 
 
 @pytest.mark.integration
-@pytest.mark.parametrize("kind, wheel", [("stuck", "rw_1"), ("friction", "rw_3")])
+@pytest.mark.parametrize("kind, wheel", [("stuck", "rw_1"), ("no_torque", "rw_2"), ("friction", "rw_3")])
 def test_through_ros_the_same_isolation_and_the_same_numbers(tmp_path, installed_kernel, kind, wheel):
     """The scenario through the nodes: the flight software's node isolates the same wheel at
     the same step (its Event on /marsis/events, recorded; its status marks the wheel out of

@@ -269,3 +269,28 @@ def test_fdir_puts_the_software_in_safe_mode_and_says_why():
     ev = sw._isolated(Isolation(2, 5, (0.0, 0.0, 0.3, 0.0), False)), *sw._to_safe(5, "the wheels cannot hold the attitude")
     assert [e.code for e in ev] == ["fdir_wheel_unrecoverable", "mode_change"] and sw.mode == "safe"
     assert ev[1].text == "mode nadir -> safe: the wheels cannot hold the attitude"
+
+
+def test_an_off_loading_by_telecommand_at_its_time_and_one_refused():
+    """The timeline's unload at 2 s starts the off-loading (an event saying so) when the wheels
+    hold more than its stop; with less, the same command is refused with the reason."""
+    from marsis_adcs.config import load_params_files
+    from marsis_adcs.software import AttitudeSoftware
+    files = ("timing.yaml", "spacecraft.yaml", "wheels_four.yaml", "orbit.yaml", "adcs_inertia_calibrated.yaml",
+             "adcs.yaml", "thrusters.yaml", "modes.yaml")
+    for h_each, expect in ((1.0, "unloading_started"), (0.1, "telecommand_refused")):
+        p = load_params_files([CONFIG / f for f in files])
+        p["unloading"]["com_bus_m"] = [0.0, 0.0, 0.0]
+        p["timeline"] = {"tc_000": {"at_s": 2.0, "command": "unload"}}
+        sw = AttitudeSoftware(p, 0.1)
+        h = np.array([h_each, -h_each, h_each, h_each])                 # |A h| = 2 h_each / sqrt(3) ... > stop
+        got = []
+        for k in range(25):
+            c = sw.step(k, (0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 1e-3), 1e-3, 0.0, h, (0.0, 0.0, 0.0, 1.0), [],
+                        float("nan"), (3.6e6, 0.0, 0.0), (0.0, 4.0e3, 0.0))
+            got += [(e.step, e.code, e.text) for e in c.events]
+        assert [(s, code) for s, code, _ in got] == [(20, expect)], got
+        if expect == "telecommand_refused":
+            assert "is already below the off-loading's stop (1 N m s)" in got[0][2]
+        else:
+            assert got[0][2] == "wheel off-loading started by telecommand" and sw.unloader.active

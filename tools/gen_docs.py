@@ -405,7 +405,7 @@ def fdir_findings() -> None:
         return
     from marsis_sim.campaign.fdir_report import markdown_lines
     L = [f"Measured at commit `{fd['commit'][:12]}` (`python -m benchmarks.fdir`)."]
-    for name in ("fdir_wheel_failures", "fdir_false_alarms"):
+    for name in ("fdir_wheel_failures", "fdir_false_alarms", "safe_mode_acquisition"):
         c = fd.get(name) or {}
         every = next((r for r in (c.get("findings") or {}).get("requirements", []) if r["requirement"] == "*"), None)
         L += ["", f"### `{name}`: {every['cases'] if every else '?'} cases in {c.get('wall_s', 0):.0f} s", ""]
@@ -415,7 +415,8 @@ def fdir_findings() -> None:
                 name_r = "every requirement" if r["requirement"] == "*" else r["requirement"]
                 w = "" if r["worst_measured"] is None else f"case {r['worst_case']}: {r['worst_measured']:.4g}"
                 L.append(f"| {name_r} | {r['passed']} | {r['cases']} | {100 * r['demonstrated_95']:.2f} % | {w} |")
-        L += markdown_lines({"fdir": c.get("fdir")})[2:]
+        L += [x for x in markdown_lines({"fdir": c.get("fdir"), "safe_mode": c.get("safe_mode")})
+              if not x.startswith("## ")]
     write("fdir_findings.md", "\n".join(L))
 
 

@@ -18,7 +18,7 @@ adcs:
         max_torque_nm: 5.0             # [A] a quarter of a thruster pair's 22 N m
         deadband_rad: 0.02             # [A] 1.1 deg: nothing fires inside it (and below the rate's)
         deadband_rad_s: 2.0e-4         # [A] 0.011 deg/s, about a pair's minimum impulse on the bus
-        search_rate_rad_s: 0.005       # [A] 0.29 deg/s: a turn in 21 min with no Sun in sight
+        search_rate_rad_s: 0.01        # [A] 0.57 deg/s: half a turn in 5.2 min with no Sun in sight
         acquired_rad: 0.035            # [A] 2 deg of the Sun on its axis ...
         acquired_rad_s: 5.0e-4         # [A] ... with the rates under 0.03 deg/s ...
         acquired_s: 30.0               # [A] ... for 30 s: the Sun acquired

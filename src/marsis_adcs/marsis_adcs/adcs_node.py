@@ -70,6 +70,10 @@ class _NotYet(Exception):
     """No attitude to control yet (flown sensors before the first star tracker solution)."""
 
 
+class _Blind(Exception):
+    """No attitude estimate, and safe mode commanding on the gyros and sun sensors."""
+
+
 class AdcsNode(Node):
     def __init__(self):
         super().__init__("adcs", automatically_declare_parameters_from_overrides=True)
@@ -166,11 +170,12 @@ class AdcsNode(Node):
                                    m.q_mci_to_tracker.w])) for m in fr.star_trackers]
         e = self.nav.step(box["gyro"], trk, np.array([qo.x, qo.y, qo.z, qo.w]))
         self._est = (step, fr.header.stamp, e)      # published after the command (off the loop's path)
-        if not e.valid:
-            return None
         sun = [(m.sensor, (_ns(m.header.stamp) - self.t0_ns) * 1e-9, m.valid,
                 np.array([m.sun_body.x, m.sun_body.y, m.sun_body.z]) if m.valid else np.zeros(3))
                for m in fr.sun_sensors]
+        box["sun"] = sun
+        if not e.valid:
+            return None
         box["trackers"] = trk
         return e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est, sun, attitude_sigma(e.covariance)
 
@@ -214,7 +219,17 @@ class AdcsNode(Node):
             known = self._estimate(step, box)
             if known is None:
                 sw.idle()
-                raise _NotYet("attitude not yet determined: no valid star tracker measurement yet")
+                c = sw.step_blind(step, self.nav.raw_rate_body(), whl.momentum_nms, box.get("sun", ())) \
+                    if self.nav is not None else None
+                if c is not None:                   # the timeline, and safe mode, with no attitude
+                    events = c.events
+                    u = c.motor_torque_nm
+                    if c.thruster_on_time_s is not None:
+                        thrusters = [float(x) for x in c.thruster_on_time_s]
+                if c is None or c.law is None:
+                    raise _NotYet("attitude not yet determined: no valid star tracker measurement yet")
+                st.detail = "safe mode on the gyros and sun sensors (no attitude estimate yet)"
+                raise _Blind()
             q, w, sun, sigma = known
             qo = orb.q_mci_to_lvlh
             self.last_h = list(whl.momentum_nms)
@@ -234,7 +249,9 @@ class AdcsNode(Node):
             st.torque_limited = [bool(b) for b in alloc.torque_limited]
             st.momentum_limited = [bool(b) for b in alloc.momentum_limited]
         except _NotYet as exc:
-            st.mode, st.detail = AdcsStatus.MODE_STANDBY, str(exc)
+            st.mode, st.detail = (AdcsStatus.MODE_STANDBY if sw.mode != "safe" else AdcsStatus.MODE_SAFE), str(exc)
+        except _Blind:
+            st.mode = AdcsStatus.MODE_SAFE
         except ValueError as exc:
             st.mode, st.detail = AdcsStatus.MODE_FAULT, str(exc)
             self.get_logger().error(f"step {step}: FAULT, zero torque: {exc}")

@@ -88,9 +88,14 @@ def flown_controller(parameters: Mapping, step_s: float):
         k = step.k
         step.k += 1
         e = step.estimate = nav.step(inputs.gyro, inputs.trackers, inputs.q_mci_to_lvlh)
-        if not e.valid:
+        if not e.valid:                     # no attitude yet: the timeline, and safe mode, still run
             sw.idle()
-            return _zero(sw)
+            c = sw.step_blind(k, nav.raw_rate_body(), inputs.wheel_momentum_nms, inputs.sun)
+            if c is None:
+                return _zero(sw)
+            step.events.extend(c.events)
+            step.last = c if c.law is not None else step.last
+            return _answer(sw, c)
         try:
             c = sw.step(k, e.q_lvlh_to_body_est, e.omega_body_mci_rad_s_est, inputs.lvlh_rate_rad_s,
                         inputs.lvlh_accel_rad_s2, inputs.wheel_momentum_nms, inputs.q_mci_to_lvlh, inputs.sun,

@@ -132,6 +132,15 @@ class AttitudeDetermination:
         self.early: list[tuple[float, np.ndarray]] = []      # (t at the end, delta angles) before the start
         self.last_rate: np.ndarray | None = None
 
+    def raw_rate_body(self) -> np.ndarray | None:
+        """The last gyro sample's rate in body axes [rad/s], no bias removed: what safe mode
+        reads before any star tracker solution (None before the first sample)."""
+        if self.last_rate is None:
+            return None
+        if not hasattr(self, "_Ginv"):
+            self._Ginv = np.linalg.inv(np.asarray(self.p.filter.gyro_axes_body, dtype=float))
+        return self._Ginv @ self.last_rate
+
     def step(self, gyro: list, trackers: list, q_mci_to_lvlh) -> Estimate:
         """One control period: ``gyro`` its samples ``(t_end_s, mean rate (3,) [rad/s] in the
         gyros' axes)``, in time order; ``trackers`` the measurements delivered in it

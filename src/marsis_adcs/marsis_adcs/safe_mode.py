@@ -8,8 +8,9 @@ rates,
     tau = kp theta e - kd omega,    e = (a x s) / |a x s|,  theta = angle(a, s)
 
 and, with no Sun in any sensor's field, it damps the rates to a search spin of
-``search_rate_rad_s`` about body Z, then about body Y after each full turn (a spin about one
-axis misses the two caps about it that no head sees). The torque is limited to
+``search_rate_rad_s`` about body Z, then about body Y after each half turn (the two heads, back
+to back along X, have then looked all round but for the two caps about the spin axis, which
+the other spin sees). The torque is limited to
 ``max_torque_nm`` and given by the thrusters (pulse-width modulated within the control period,
 never shorter than their minimum pulse: :class:`.thrusters.ThrusterAllocator`); inside the
 dead band (``deadband_rad`` and ``deadband_rad_s``) nothing fires. The wheels are commanded
@@ -100,8 +101,8 @@ class SunAcquisition:
         a = p.sun_axis_body
         if sun_body is None:
             self.angle_rad = math.nan
-            turn = 2.0 * math.pi / p.search_rate_rad_s
-            axis = np.array([0.0, 0.0, 1.0]) if int(self.t_search // turn) % 2 == 0 else np.array([0.0, 1.0, 0.0])
+            half = math.pi / p.search_rate_rad_s       # half a turn: the back-to-back heads have seen all
+            axis = np.array([0.0, 0.0, 1.0]) if int(self.t_search // half) % 2 == 0 else np.array([0.0, 1.0, 0.0])
             self.t_search += self.dt
             self.t_good = 0.0
             tau = -p.kd_nms_per_rad * (w - p.search_rate_rad_s * axis)

@@ -201,6 +201,30 @@ class AttitudeSoftware:
             self.propellant_kg += float(np.sum(on_s)) * self._kg_per_s
         return StepCommand(alloc.motor_torque_nm, on_s, out, alloc, events)
 
+    def step_blind(self, k: int, omega_body_rad_s, wheel_momentum_nms, sun=()) -> StepCommand | None:
+        """A step with no attitude estimate (no star tracker solution yet, flown sensors): the
+        timeline's telecommands still run (those that need an attitude are refused), and safe
+        mode acts, its law needing none (the gyros' raw rate, the sun sensors). None: nothing
+        to command (standby); else its command (``law`` None: standby, with the events)."""
+        if self.modes is None or omega_body_rad_s is None:
+            return None
+        h = np.asarray(wheel_momentum_nms, dtype=float)
+        kn = Knowledge(None, tuple(float(x) for x in omega_body_rad_s), float("nan"), float("nan"), None, list(sun))
+        events = []
+        for tc in self.modes.due(k * self.dt):
+            events += self._run(k, tc, kn, h)
+        if self.fdir is not None:
+            self.fdir.reset()
+        if self.mode == "safe":
+            c = self._safe_step(k, kn, events)
+            if self.fdir is not None:
+                self.fdir.reset()
+            return c
+        u = np.zeros(self.n_wheels)
+        none = np.zeros(self.n_wheels, dtype=bool)
+        return StepCommand(u, None if self.unloader is None else np.zeros(self.n_thrusters), None,
+                           Allocation(u, np.zeros(3), none, none.copy()), events)
+
     # ---- the modes ----
     def _law(self, k: int, kn: Knowledge, events: list) -> ControlOutput:
         """The pointing law of the mode: nadir (the paper's), inertial or a slew's segments."""
@@ -239,6 +263,8 @@ class AttitudeSoftware:
         why = m.check(tc, self.unload_reason(h) if tc.command == "unload" else "")
         if not why and tc.command == "fdir" and self.fdir is None:
             why = "refused: no wheel FDIR (fdir.yaml)"
+        if not why and kn.q_lvlh_to_body is None and tc.key not in ("set_mode:safe", "fdir"):
+            why = "refused: no attitude estimate yet (no star tracker solution)"
         if not why and tc.command not in ("fdir", "unload") and tc.key != "set_mode:safe" and (
                 kn.q_mci_to_lvlh is None or kn.orbit is None):
             why = "refused: no navigation solution (the orbit's position and velocity)"

@@ -24,6 +24,7 @@ analysis. :func:`analyze` returns a plain dict (the JSON layout of ``marsis anal
      "fdir": {"failure": {"wheel", "t_s", "step", "kind"} | None,
               "isolations": [{"wheel", "t_s", "step", "code"}], "detected": bool | None,
               "detection_s": float | None, "false_alarms": int},
+     "modes": {"transitions": [{"t_s", "from", "to"}], "safe_entered_s", "sun_acquired_s", "acquisition_s"},
      "not_evaluable": {"axes.pitch.settling_band_s": "the run ended at 20.1 s, before ...", ...},
      "thresholds": {...}}
 
@@ -375,7 +376,8 @@ def analyze(s: RunSeries, th: Thresholds = Thresholds()) -> dict:
             "disturbance": {"start_s": cov.start, "end_s": d1, "peak_nm": cov.peak_nm,
                             "planned_end_s": cov.planned_end, "recorded_end_s": cov.recorded_end},
             "axes": axes, "wheels": wheels, "booms": booms, "realtime": rt, "events": s.events,
-            "pointing": pointing_metrics(s, th), "fdir": fdir_metrics(s.events), "not_evaluable": cov.missing,
+            "pointing": pointing_metrics(s, th), "fdir": fdir_metrics(s.events), "modes": modes_metrics(s.events),
+            "not_evaluable": cov.missing,
             "thresholds": {**asdict(th), "pointing": [asdict(x) for x in th.pointing]}}   # (as JSON gives it back)
 
 
@@ -397,6 +399,22 @@ def fdir_metrics(events: list) -> dict:
     return {"failure": fail, "isolations": iso, "detected": None if fail is None else bool(hit),
             "detection_s": _r(hit[0]["t_s"] - fail["t_s"]) if hit else None,
             "false_alarms": len(iso) - len(hit[:1])}
+
+
+def modes_metrics(events: list) -> dict:
+    """The flight software's modes judged from the run's events: each transition ``(t_s, from,
+    to)``, when safe mode was entered, and how long the Sun's acquisition took from then
+    (``acquisition_s``; None without safe mode or without an acquisition)."""
+    import re
+    moves = []
+    for e in events:
+        m = re.match(r"mode (\w+) -> (\w+)", e["text"]) if e["code"] == "mode_change" else None
+        if m:
+            moves.append({"t_s": e["t_s"], "from": m.group(1), "to": m.group(2)})
+    safe = next((m["t_s"] for m in moves if m["to"] == "safe"), None)
+    sun = next((e["t_s"] for e in events if e["code"] == "sun_acquired" and safe is not None and e["t_s"] >= safe), None)
+    return {"transitions": moves, "safe_entered_s": safe, "sun_acquired_s": sun,
+            "acquisition_s": _r(sun - safe) if sun is not None else None}
 
 
 def pointing_metrics(s: RunSeries, th: Thresholds) -> dict:

@@ -1,6 +1,7 @@
-"""The wheels' FDIR over a campaign's cases (no ROS imports): the detection probability of each
-failure kind and its detection times, and the false-alarm rate, each with its confidence
-bound, from each case's ``fdir`` metrics (:func:`..analysis.run_metrics.fdir_metrics`).
+"""The wheels' FDIR and safe mode over a campaign's cases (no ROS imports): the detection
+probability of each failure kind and its detection times, the false-alarm rate, and safe mode's
+Sun acquisition, each with its confidence bound, from each case's ``fdir`` and ``modes``
+metrics (:func:`..analysis.run_metrics.fdir_metrics`, :func:`~..analysis.run_metrics.modes_metrics`).
 
 - Detection: of the cases with a wheel failure, those whose failed wheel was isolated; the
   probability with its exact (Clopper-Pearson) 95 % interval, per kind.
@@ -61,11 +62,42 @@ def fdir_over_cases(df) -> dict | None:
                              "per_hour_upper95": poisson_upper(events, hours)}}
 
 
+def safe_over_cases(df) -> dict | None:
+    """Safe mode's Sun acquisition over the cases that entered it: how many acquired the Sun,
+    the probability with its Clopper-Pearson interval, and the times from safe mode's start."""
+    t, n = [], 0
+    for s, mj in zip(df["status"], df["metrics_json"]):
+        if s != "ok" or not isinstance(mj, str):
+            continue
+        md = json.loads(mj).get("modes") or {}
+        if md.get("safe_entered_s") is None:
+            continue
+        n += 1
+        if md.get("acquisition_s") is not None:
+            t.append(md["acquisition_s"])
+    if not n:
+        return None
+    a = np.array(t, dtype=float)
+    return {"cases": n, "acquired": len(t), "probability": len(t) / n, "ci95": clopper_pearson(len(t), n),
+            "acquisition_s": {"p50": float(np.median(a)), "p95": float(np.percentile(a, 95)),
+                              "max": float(a.max())} if a.size else None}
+
+
 def markdown_lines(rep: dict) -> list[str]:
+    L = []
+    sm = rep.get("safe_mode")
+    if sm:
+        lo, hi = sm["ci95"]
+        t = sm["acquisition_s"]
+        L += ["", "## Safe mode", "",
+              f"The Sun acquired in {sm['acquired']} of {sm['cases']} cases that entered safe mode: probability "
+              f"{sm['probability']:.4f} [{lo:.4f}, {hi:.4f}] (Clopper-Pearson 95 %)"
+              + (f"; the time from safe mode's start p50 {t['p50']:.0f} s, p95 {t['p95']:.0f} s, max {t['max']:.0f} s."
+                 if t else ".")]
     fd = rep.get("fdir")
     if not fd:
-        return []
-    L = ["", "## Wheel FDIR", "",
+        return L
+    L += ["", "## Wheel FDIR", "",
          "Detection: the cases whose failed wheel was isolated, with the Clopper-Pearson 95 % interval; "
          "false alarms: isolations of a wheel that had not failed, per run (Clopper-Pearson) and per hour of "
          "simulated flight (the exact Poisson 95 % upper bound).", ""]
@@ -87,10 +119,15 @@ def markdown_lines(rep: dict) -> list[str]:
 
 
 def summary_lines(rep: dict) -> list[str]:
+    out = []
+    sm = rep.get("safe_mode")
+    if sm:
+        lo, hi = sm["ci95"]
+        out.append(f"  safe mode: the Sun acquired in {sm['acquired']}/{sm['cases']}, probability {sm['probability']:.4f} "
+                   f"[{lo:.4f}, {hi:.4f}]" + (f", time max {sm['acquisition_s']['max']:.0f} s" if sm["acquisition_s"] else ""))
     fd = rep.get("fdir")
     if not fd:
-        return []
-    out = []
+        return out
     for kind, d in fd["detection"].items():
         lo, hi = d["ci95"]
         out.append(f"  wheel FDIR, {kind}: detected {d['detected']}/{d['cases']}, probability {d['probability']:.4f} "

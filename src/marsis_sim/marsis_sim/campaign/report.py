@@ -141,8 +141,9 @@ def build_report(d: Path, target: float = 0.9973, confidence: float = 0.95, figu
     out["requirements"].append(requirement_stats(df, "*", target, confidence))
     from .pointing import pointing_over_cases
     out["pointing"] = pointing_over_cases(df)
-    from .fdir_report import fdir_over_cases
+    from .fdir_report import fdir_over_cases, safe_over_cases
     out["fdir"] = fdir_over_cases(df)
+    out["safe_mode"] = safe_over_cases(df)
     for r in reqs:
         out["requirements"].append(requirement_stats(df, r, target, confidence))
     # the metrics' spread

@@ -16,7 +16,7 @@ from ..params import ParameterError, check_number, config_dir, load_yaml
 
 KEYS = ("max_pointing_error_deg", "settling", "min_oscillation_damping", "min_wheel_momentum_margin",
         "no_torque_saturation",
-        "no_momentum_saturation", "max_boom_tip_deflection_m", "realtime", "pointing", "fdir")
+        "no_momentum_saturation", "max_boom_tip_deflection_m", "realtime", "pointing", "fdir", "safe_mode")
 #: ``fdir:`` keys: the injected wheel failure isolated within max_detection_s (a run with no
 #: failure cannot show it: not evaluable), and no isolation of a wheel that had not failed
 FDIR_KEYS = ("max_detection_s", "no_false_alarm")
@@ -120,6 +120,9 @@ def load_requirements(path: str | Path | None = None) -> dict:
         if not isinstance(r["fdir"].get("no_false_alarm", True), bool):
             raise ParameterError(f"{path}: requirements.fdir.no_false_alarm = {r['fdir']['no_false_alarm']!r}: "
                                  f"allowed true or false")
+    if "safe_mode" in r:
+        _check_keys(path, r["safe_mode"], ("max_acquisition_s",), ("requirements", "safe_mode"))
+        _number(path, r["safe_mode"], "max_acquisition_s", "safe_mode.", 0.0, 1e7)
     if "pointing" in r:
         r = dict(r, pointing=pointing_specs(path, r["pointing"]))
     return r
@@ -262,6 +265,18 @@ def evaluate(req: dict, m: dict, wheel_capacity_nms: float) -> list[Verdict]:
                           lambda v, lim=sp.max_arcsec: v <= lim,
                           f"{ix['independent_samples']:g} independent of {ix['samples']} samples"))
     out.extend(fdir_verdicts(req.get("fdir") or {}, m))
+    if "safe_mode" in req:
+        lim, md = req["safe_mode"]["max_acquisition_s"], m.get("modes") or {}
+        name = f"Sun acquired in safe mode within {lim:g} s"
+        if md.get("safe_entered_s") is None:
+            m.setdefault("not_evaluable", {})["modes.acquisition_s"] = "the run never entered safe mode"
+            out.append(_judge(m, name, "modes.acquisition_s", None, lim, "s", None))
+        elif md.get("acquisition_s") is None:
+            out.append(Verdict(name, math.inf, lim, "s", False, f"safe mode from {md['safe_entered_s']:g} s, "
+                               f"the Sun never acquired"))
+        else:
+            out.append(Verdict(name, md["acquisition_s"], lim, "s", md["acquisition_s"] <= lim,
+                               f"safe mode from {md['safe_entered_s']:g} s"))
     out.append(completed_verdict(m))
     bad = [e for e in m.get("events", []) if e["code"] == "invalid_command"]
     out.append(Verdict("commands valid (none rejected by the plant)", len(bad), 0, "", not bad,
