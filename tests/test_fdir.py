@@ -70,24 +70,14 @@ def test_bad_fdir_parameters_name_the_key():
 
 
 def scenario(tmp_path, failure: dict | None, name: str = "f"):
-    from marsis_sim.launch import Scenario
-    d = yaml.safe_load(SCENARIO.read_text())
-    d["params_dir"] = str(CONFIG)
-    d["name"] = name
-    d["faults"] = {"wheel_failure": failure} if failure else {}
-    return Scenario.from_dict(d, SCENARIO, tmp_path / "bags")
+    from helpers.inprocess import shipped_scenario
+    return shipped_scenario("fdir_wheel_failure", tmp_path / "bags", name=name,
+                            faults={"wheel_failure": failure} if failure else {})
 
 
 def in_process(sc):
-    from marsis_adcs.inprocess import controller
-    from marsis_sim.physics.disturbance import TorqueProfile
-    from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.scenario.derived import plant_parameters
-    from marsis_sim.simulate import simulate
-    fsw = controller(sc.merged["adcs"], sc.step_s)
-    tr = simulate(PlantModel(plant_parameters(sc)), sc.step_s, int(round(sc.duration_s / sc.step_s)), fsw,
-                  TorqueProfile.from_dict(sc.merged["disturbance"]))
-    return tr, fsw
+    from helpers.inprocess import run_scenario_in_process
+    return run_scenario_in_process(sc)
 
 
 def verdicts(sc, tr):
@@ -184,31 +174,18 @@ BLINDED = ROOT / "ros_ws/scenarios/flown_blinded_tracker.yaml"
 
 
 def blinded(tmp_path, **over):
-    from marsis_sim.launch import Scenario
+    from helpers.inprocess import shipped_scenario
     d = yaml.safe_load(BLINDED.read_text())
-    d["params_dir"] = str(CONFIG)
-    d["nodes"]["adcs"]["params"].append("fdir.yaml")
+    nodes = d["nodes"]
+    nodes["adcs"]["params"].append("fdir.yaml")
     if over:
-        d["nodes"]["adcs"]["overrides"] = over
-    return Scenario.from_dict(d, BLINDED, tmp_path / "bags")
+        nodes["adcs"]["overrides"] = over
+    return shipped_scenario("flown_blinded_tracker", tmp_path / "bags", nodes=nodes)
 
 
 def blinded_in_process(sc):
-    from marsis_adcs.inprocess import controller
-    from marsis_sim.params import deep_update
-    from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
-    from marsis_sim.sensors.loop import FlownSensing
-    from marsis_sim.simulate import simulate
-    p = deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
-    sp = sc.merged["sensors"]
-    sensing = FlownSensing(sp, sc.step_s, sp["orbit"]["mars_radius_m"], sc.epoch_ns())
-    fsw = controller.flown(p, sc.step_s)
-
-    def ctrl(out):
-        return fsw(sensing.inputs(out))
-    ctrl.events = fsw.events
-    return simulate(PlantModel(plant_parameters(sc)), sc.step_s, int(round(sc.duration_s / sc.step_s)), ctrl)
+    from helpers.inprocess import run_scenario_in_process
+    return run_scenario_in_process(sc)[0]
 
 
 def test_a_blinded_tracker_is_dropped_and_taken_back_and_a_lost_attitude_is_safe_mode(tmp_path, installed_kernel):
@@ -248,29 +225,10 @@ def test_on_the_flown_sensors_the_residual_is_a_thousandth_of_the_threshold(tmp_
     residual reads the body rate through the estimate, so its noise is 0.2 kg m^2 times the rate
     estimate's error: under a thousandth of fdir.yaml's 0.01 N m s (measured 5.9e-6 at most),
     and no wheel is isolated."""
-    from marsis_adcs.inprocess import controller
-    from marsis_sim.launch import Scenario
-    from marsis_sim.params import deep_update
-    from marsis_sim.physics.disturbance import TorqueProfile
-    from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
-    from marsis_sim.sensors.loop import FlownSensing
-    from marsis_sim.simulate import simulate
-    path = ROOT / "ros_ws/scenarios/fdir_flown_nominal.yaml"
-    d = yaml.safe_load(path.read_text())
-    d["params_dir"] = str(CONFIG)
-    sc = Scenario.from_dict(d, path, tmp_path / "bags")
-    p = deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
-    sp = sc.merged["sensors"]
-    sensing = FlownSensing(sp, sc.step_s, sp["orbit"]["mars_radius_m"], sc.epoch_ns())
-    fsw = controller.flown(p, sc.step_s)
+    from helpers.inprocess import run_scenario_in_process, shipped_scenario
     res = []
-
-    def ctrl(out):
-        u = fsw(sensing.inputs(out))
-        res.append(list(fsw.software.fdir.residual_nms))
-        return u
-    simulate(PlantModel(plant_parameters(sc)), sc.step_s, 1000, ctrl, TorqueProfile.from_dict(sc.merged["disturbance"]))
+    _, fsw = run_scenario_in_process(shipped_scenario("fdir_flown_nominal", tmp_path / "bags"),
+                                     lambda f, out: res.append(list(f.software.fdir.residual_nms)))
     r = np.abs(np.array(res[20:]))
     assert r.max() < 1e-3 * fsw.software.fdir.params.threshold_nms and r.max() > 0.0
     assert fsw.software.fdir.isolations == []

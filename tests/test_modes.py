@@ -139,27 +139,16 @@ SLEW = ROOT / "ros_ws/scenarios/slew_and_back.yaml"
 
 
 def slew_scenario(tmp_path, **change):
-    from marsis_sim.launch import Scenario
-    d = yaml.safe_load(SLEW.read_text())
-    d.update(params_dir=str(CONFIG), **change)
-    return Scenario.from_dict(d, SLEW, tmp_path / "bags")
+    from helpers.inprocess import shipped_scenario
+    return shipped_scenario("slew_and_back", tmp_path / "bags", **change)
 
 
 def slew_in_process(sc):
-    from marsis_adcs.inprocess import controller
-    from marsis_sim.params import deep_update
-    from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
-    from marsis_sim.simulate import simulate
-    fsw = controller(deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc)), sc.step_s)
+    """The scenario in process, with each step's mode and the law's attitude error."""
+    from helpers.inprocess import run_scenario_in_process
     errors = []
-
-    def ctrl(out):
-        u = fsw(out)
-        errors.append((fsw.software.mode, fsw.last.law.attitude_error_angle_rad if fsw.last else 0.0))
-        return u
-    ctrl.events = fsw.events
-    tr = simulate(PlantModel(plant_parameters(sc)), sc.step_s, int(round(sc.duration_s / sc.step_s)), ctrl)
+    tr, fsw = run_scenario_in_process(sc, lambda f, out: errors.append(
+        (f.software.mode, f.last.law.attitude_error_angle_rad if f.last else 0.0)))
     return tr, fsw, errors
 
 

@@ -7,42 +7,21 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import yaml
-
-from conftest import CONFIG, ROOT
-
-SCENARIO = ROOT / "ros_ws/scenarios/safe_mode_tumble.yaml"
-
 
 def scenario(tmp_path, **change):
-    from marsis_sim.launch import Scenario
-    d = yaml.safe_load(SCENARIO.read_text())
-    d.update(params_dir=str(CONFIG), **change)
-    return Scenario.from_dict(d, SCENARIO, tmp_path / "bags")
+    from helpers.inprocess import shipped_scenario
+    return shipped_scenario("safe_mode_tumble", tmp_path / "bags", **change)
 
 
 def in_process(sc):
-    """The scenario in process: its sensors (marsis_sim.sensors.loop) and the flight software's
-    flown controller, as a campaign case runs them."""
-    from marsis_adcs.inprocess import controller
-    from marsis_sim.params import deep_update
-    from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
-    from marsis_sim.sensors.loop import FlownSensing
-    from marsis_sim.simulate import simulate
-    p = deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
-    sp = sc.merged["sensors"]
-    sensing = FlownSensing(sp, sc.step_s, sp["orbit"]["mars_radius_m"], sc.epoch_ns())
-    fsw = controller.flown(p, sc.step_s)
+    """The scenario in process, with each step's mode, Sun angle and body rate."""
+    from helpers.inprocess import run_scenario_in_process
     trace = []
 
-    def ctrl(out):
-        u = fsw(sensing.inputs(out))
+    def note(fsw, out):
         s = fsw.software
         trace.append((s.mode, s.safe.angle_rad, float(np.linalg.norm(out.omega_body_mci_rad_s))))
-        return u
-    ctrl.events = fsw.events
-    tr = simulate(PlantModel(plant_parameters(sc)), sc.step_s, int(round(sc.duration_s / sc.step_s)), ctrl)
+    tr, fsw = run_scenario_in_process(sc, note)
     return tr, fsw, trace
 
 

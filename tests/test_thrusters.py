@@ -213,28 +213,10 @@ def test_a_periapsis_pass_in_inertial_pointing_builds_momentum_that_the_thruster
     start (measured at 1704 s) and the thrusters bring it below 0.2; the attitude meanwhile held
     to 0.01 deg of the target (measured 0.0053); the propellant the plant counts is the
     software's own count."""
-    import yaml
-    from conftest import ROOT
-    from marsis_adcs.inprocess import controller
-    from marsis_sim.launch import Scenario
-    from marsis_sim.params import deep_update
-    from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
-    from marsis_sim.simulate import simulate
-    path = ROOT / "ros_ws/scenarios/inertial_orbit_unloading.yaml"
-    d = yaml.safe_load(path.read_text())
-    d["params_dir"] = str(CONFIG)
-    sc = Scenario.from_dict(d, path)
-    fsw = controller(deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc)), sc.step_s)
+    from helpers.inprocess import run_scenario_in_process, shipped_scenario
     trace = []
-
-    def ctrl(out):
-        u = fsw(out)
-        trace.append((fsw.software.mode, fsw.software.unloader.active,
-                      fsw.last.law.attitude_error_angle_rad if fsw.last else 0.0))
-        return u
-    ctrl.events = fsw.events
-    tr = simulate(PlantModel(plant_parameters(sc)), sc.step_s, int(round(sc.duration_s / sc.step_s)), ctrl)
+    tr, fsw = run_scenario_in_process(shipped_scenario("inertial_orbit_unloading", None), lambda f, out: trace.append(
+        (f.software.mode, f.software.unloader.active, f.last.law.attitude_error_angle_rad if f.last else 0.0)))
     ev = [(e["step"], e["code"]) for e in tr.events if e["code"].startswith("unloading")]
     assert [c for _, c in ev] == ["unloading_started", "unloading_ended"] * 2, ev
     A = fsw.software.wheels_all.axes_body

@@ -22,3 +22,6 @@ adcs:
         acquired_rad: 0.035            # [A] 2 deg of the Sun on its axis ...
         acquired_rad_s: 5.0e-4         # [A] ... with the rates under 0.03 deg/s ...
         acquired_s: 30.0               # [A] ... for 30 s: the Sun acquired
+        sun_memory_s: 120.0            # [A] the Sun out of every head's field: its last direction,
+                                       # carried along by the gyros, is steered to this long before
+                                       # the search starts again

@@ -15,3 +15,47 @@ def adcs_controller(config_dir, dt: float, vehicle_set: str | None = "predictive
     if vehicle_set is not None:
         files.append(config_dir / f"adcs_inertia_{vehicle_set}.yaml")
     return controller(load_params_files([*files, config_dir / "adcs.yaml"]), dt)
+
+
+def shipped_scenario(name: str, out_dir, **change):
+    """A shipped scenario (``ros_ws/scenarios/NAME.yaml``) with the tree's parameter files and
+    some of its keys changed (``change``), checked as the launcher checks it."""
+    import yaml
+    from conftest import CONFIG, ROOT
+    from marsis_sim.launch import Scenario
+    path = ROOT / "ros_ws" / "scenarios" / f"{name}.yaml"
+    d = yaml.safe_load(path.read_text())
+    d.update(params_dir=str(CONFIG), **change)
+    return Scenario.from_dict(d, path, out_dir)
+
+
+def run_scenario_in_process(sc, on_step=None, n_steps: int | None = None):
+    """A scenario in process, as a campaign case runs it: its plant, its disturbance, the flight
+    software with what the launcher adds to its parameters and, with ``sensors: flown``, the
+    sensors (marsis_sim.sensors.loop) and the flight software's flown form. ``on_step(fsw,
+    out)`` after each step's command. Returns ``(trajectory, the flight software's step)``; the
+    software's events are among the trajectory's."""
+    from marsis_sim.params import deep_update
+    from marsis_sim.physics.disturbance import TorqueProfile
+    from marsis_sim.physics.plant_model import PlantModel
+    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
+    from marsis_sim.simulate import simulate
+    p = deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
+    if sc.sensors == "flown":
+        from marsis_sim.sensors.loop import FlownSensing
+        sp = sc.merged["sensors"]
+        sensing = FlownSensing(sp, sc.step_s, sp["orbit"]["mars_radius_m"], sc.epoch_ns())
+        fsw = controller.flown(p, sc.step_s)
+        read = sensing.inputs
+    else:
+        fsw, read = controller(p, sc.step_s), (lambda out: out)
+
+    def ctrl(out):
+        u = fsw(read(out))
+        if on_step is not None:
+            on_step(fsw, out)
+        return u
+    ctrl.events = fsw.events
+    prof = TorqueProfile.from_dict(sc.merged["disturbance"]) if "disturbance" in sc.merged else None
+    n = int(round(sc.duration_s / sc.step_s)) if n_steps is None else n_steps
+    return simulate(PlantModel(plant_parameters(sc)), sc.step_s, n, ctrl, prof), fsw

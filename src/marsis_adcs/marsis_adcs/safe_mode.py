@@ -2,7 +2,8 @@
 
 The attitude knowledge is not trusted: the law reads the body rate (the gyros, bias removed
 when the estimator has a bias) and the Sun direction the coarse sun sensors give (the mean of
-the valid heads; between their samples, the last one turned by the measured rate). It turns the safe-mode axis ``sun_axis_body`` onto the Sun and damps the
+the valid heads; between their samples, and for a while once it leaves their fields, the last
+one turned by the measured rate). It turns the safe-mode axis ``sun_axis_body`` onto the Sun and damps the
 rates,
 
     tau = kp theta e - kd omega,    e = (a x s) / |a x s|,  theta = angle(a, s)
@@ -40,6 +41,7 @@ class SafeParams:
     acquired_rad: float
     acquired_rad_s: float
     acquired_s: float
+    sun_memory_s: float
 
     @classmethod
     def from_dict(cls, p: Mapping) -> "SafeParams":
@@ -51,7 +53,7 @@ class SafeParams:
                    number(p, s + "max_torque_nm", 1e-3, 1e3), number(p, s + "deadband_rad", 0.0, 1.0),
                    number(p, s + "deadband_rad_s", 0.0, 0.1), number(p, s + "search_rate_rad_s", 1e-5, 0.1),
                    number(p, s + "acquired_rad", 1e-4, 1.0), number(p, s + "acquired_rad_s", 1e-7, 0.1),
-                   number(p, s + "acquired_s", 0.0, 1e5))
+                   number(p, s + "acquired_s", 0.0, 1e5), number(p, s + "sun_memory_s", 0.0, 1e5))
 
 
 class SunAcquisition:
@@ -64,23 +66,32 @@ class SunAcquisition:
         self.acquired = False
         self.angle_rad = math.nan        # the Sun's angle from the axis (NaN: not seen)
         self.sun_body = None             # the Sun's direction as last seen, carried along
+        self.unseen_s = 0.0              # how long every head has said it is out of view
 
     def reset(self) -> None:
         self.t_search = self.t_good = 0.0
         self.acquired = False
         self.sun_body = None
+        self.unseen_s = 0.0
 
     def observe(self, sun: list, omega_body_rad_s) -> np.ndarray | None:
         """The Sun's direction in body axes now, from the step's readings ``(name, t_s, valid,
-        sun_body)``: their mean when one is valid; None when they all say the Sun is out of
-        view; with no reading this step (the heads sample slower than the loop), the last one
-        carried along by the gyros' rate (a fixed direction seen from a turning body)."""
-        if sun:
-            self.sun_body = self.sun_direction(sun)
-        elif self.sun_body is not None:
+        sun_body)``: their mean when one is valid; else the last one seen carried along by the
+        gyros' rate (a fixed direction seen from a turning body): between the heads' samples,
+        and for ``sun_memory_s`` once they all say it left their fields (a turn that overshoots
+        the field's edge comes back to it); then None (the search)."""
+        seen = self.sun_direction(sun) if sun else None
+        if seen is not None:
+            self.sun_body, self.unseen_s = seen, 0.0
+            return seen
+        if sun:                              # every head says: not in my field of view
+            self.unseen_s += self.dt
+        if self.sun_body is not None and self.unseen_s <= self.p.sun_memory_s:
             w = np.asarray(omega_body_rad_s, dtype=float)
             s = self.sun_body - np.cross(w, self.sun_body) * self.dt
             self.sun_body = s / float(np.linalg.norm(s))
+        else:
+            self.sun_body = None
         return self.sun_body
 
     @staticmethod
