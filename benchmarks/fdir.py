@@ -29,9 +29,12 @@ def main() -> dict:
             rep = build_report(d)
             out[name] = {"wall_s": wall, "fdir": rep.get("fdir"), "safe_mode": rep.get("safe_mode"),
                          "findings": findings(d)}
-            fa = (rep.get("fdir") or {}).get("false_alarms") or {}
-            print(f"  {name}: {rep['cases']} cases in {wall:.1f} s; false alarms {fa.get('events')} in "
-                  f"{fa.get('hours', 0):.1f} h, per hour at most {fa.get('per_hour_upper95', float('nan')):.3g} (95 %)")
+            fa = (rep.get("fdir") or {}).get("false_alarms")
+            sm = rep.get("safe_mode")
+            said = (f"false alarms {fa['events']} in {fa['hours']:.1f} h, per hour at most "
+                    f"{fa['per_hour_upper95']:.3g} (95 %)" if fa else
+                    f"the Sun acquired in {sm['acquired']} of {sm['cases']}" if sm else "")
+            print(f"  {name}: {rep['cases']} cases in {wall:.1f} s; {said}")
     out["commit"] = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True,
                                    text=True).stdout.strip()
     return out

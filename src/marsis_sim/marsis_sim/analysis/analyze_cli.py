@@ -61,6 +61,13 @@ def metrics_text(bag: str, m: dict) -> str:
                 f"  (n/e: {ix['detail']})" if lvl is None and own is None else
                 f"  (the run's own level {own:.3f} arcsec, not claimable: {ix['detail']})" if lvl is None
                 else f"  ({ix['independent_samples']:g} independent samples)"))
+    md = m.get("modes") or {}
+    if md.get("transitions"):
+        tr = md["transitions"]
+        moves = ", ".join(f"{x['from']} -> {x['to']} at {x['t_s']:g} s" for x in tr[:6])
+        lines.append(f"  modes: {moves}" + (f" and {len(tr) - 6} more" if len(tr) > 6 else "")
+                     + (f"; the Sun acquired {md['acquisition_s']:g} s into safe mode" if md.get("acquisition_s")
+                        is not None else ""))
     f = m.get("fdir") or {}
     if f.get("failure") or f.get("isolations"):
         fl = f.get("failure")
