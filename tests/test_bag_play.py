@@ -48,8 +48,9 @@ def record_while_playing(src, out, *play_args):
 def test_played_bag_recorded_again_is_byte_identical(recorded, tmp_path):
     from marsis_sim.bag.dataset import open_bag
     out = record_while_playing(recorded, tmp_path / "again", "--rate", "5")
-    assert f"played {8 * (N + 1)} messages" in out, out
     a, b = open_bag(recorded), open_bag(tmp_path / "again")
+    hk = a.topics["/marsis/adcs/housekeeping"].count            # (1 Hz: not one per step)
+    assert hk == int(N * DT) + 1 and f"played {8 * (N + 1) + hk} messages" in out, out
     for topic in DATA_TOPICS:
         assert b.topics[topic].count == a.topics[topic].count == N + 1, topic
         assert b.raw(topic)[1] == a.raw(topic)[1], topic                       # byte-identical payloads

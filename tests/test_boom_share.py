@@ -84,7 +84,7 @@ def test_a_rigid_plant_has_no_booms_to_hold(tmp_path):
 
 def test_bad_input_is_one_line_before_anything_runs(tmp_path):
     from conftest import marsis_cli
-    for args, msg in ((["nonexist"], "no shipped spec of that name: shipped: fdir_wheel_failures, flown_closed_loop"),
+    for args, msg in ((["nonexist"], "no shipped spec of that name: shipped: fdir_false_alarms, fdir_wheel_failures, flown_closed_loop"),
                       (["paper_closed_loop", "--cases", "-1"], "--cases = -1: allowed 0 or more"),
                       (["paper_closed_loop", "--json", str(tmp_path / "no" / "x.json")], "does not exist")):
         r = marsis_cli("campaign", "booms", *args, timeout=60)

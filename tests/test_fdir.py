@@ -232,3 +232,22 @@ def test_on_the_flown_sensors_the_residual_is_a_thousandth_of_the_threshold(tmp_
     r = np.abs(np.array(res[20:]))
     assert r.max() < 1e-3 * fsw.software.fdir.params.threshold_nms and r.max() > 0.0
     assert fsw.software.fdir.isolations == []
+
+
+def test_an_fdir_function_disabled_and_enabled_by_telecommand(tmp_path, installed_kernel):
+    """The timeline disables the wheels' FDIR at 11 s: rw_2 seizing at 12 s goes unnoticed; it
+    is enabled again at 14 s and isolates rw_2 within a second, from the commanded torques the
+    seized wheel does not take (each change an event)."""
+    from helpers.inprocess import run_scenario_in_process, shipped_scenario
+    d = yaml.safe_load(SCENARIO.read_text())
+    nodes = d["nodes"]
+    nodes["adcs"]["params"] += ["orbit.yaml", "modes.yaml"]
+    sc = shipped_scenario("fdir_wheel_failure", tmp_path / "bags", nodes=nodes,
+                          faults={"wheel_failure": {"wheel": "rw_2", "from_s": 12.0, "kind": "stuck"}},
+                          telecommands=[{"at_s": 11.0, "command": "fdir", "function": "wheels", "enable": False},
+                                        {"at_s": 14.0, "command": "fdir", "function": "wheels", "enable": True}])
+    tr, fsw = run_scenario_in_process(sc, n_steps=300)
+    ev = [(e["step"], e["code"]) for e in tr.events]
+    assert ev[:3] == [(110, "fdir_disabled"), (120, "wheel_failure"), (140, "fdir_enabled")], ev
+    iso = fsw.software.fdir.isolations
+    assert [i.wheel for i in iso] == [1] and 140 < iso[0].step <= 150

@@ -207,7 +207,7 @@ def test_thruster_commands_to_a_plant_without_thrusters_are_refused(installed_ke
 
 
 def test_a_periapsis_pass_in_inertial_pointing_builds_momentum_that_the_thrusters_take_out(installed_kernel):
-    """inertial_orbit_unloading: after the slew (1131 s) the off-loading takes out what the
+    """inertial_orbit_unloading's first 5000 s: after the slew (1131 s) the off-loading takes out what the
     capture left (the body's orbit-rate momentum); then the pass through periapsis (1500 s) at
     45 deg off the vertical builds momentum by the gravity gradient until it crosses the 0.5 N m s
     start (measured at 1704 s) and the thrusters bring it below 0.2; the attitude meanwhile held
@@ -215,7 +215,7 @@ def test_a_periapsis_pass_in_inertial_pointing_builds_momentum_that_the_thruster
     software's own count."""
     from helpers.inprocess import run_scenario_in_process, shipped_scenario
     trace = []
-    tr, fsw = run_scenario_in_process(shipped_scenario("inertial_orbit_unloading", None), lambda f, out: trace.append(
+    tr, fsw = run_scenario_in_process(shipped_scenario("inertial_orbit_unloading", None, duration_s=5000.0), lambda f, out: trace.append(
         (f.software.mode, f.software.unloader.active, f.last.law.attitude_error_angle_rad if f.last else 0.0)))
     ev = [(e["step"], e["code"]) for e in tr.events if e["code"].startswith("unloading")]
     assert [c for _, c in ev] == ["unloading_started", "unloading_ended"] * 2, ev
@@ -228,3 +228,5 @@ def test_a_periapsis_pass_in_inertial_pointing_builds_momentum_that_the_thruster
     assert len(during) > 100 and max(during) < np.radians(0.01), np.degrees(max(during))
     assert 0.0 < tr.propellant_kg < 0.01
     assert fsw.software.propellant_kg == pytest.approx(tr.propellant_kg, rel=1e-12)
+    ended = [e["text"] for e in tr.events if e["code"] == "unloading_ended"][-1]
+    assert "deg of its command meanwhile" in ended and "kg of propellant" in ended       # the report, said

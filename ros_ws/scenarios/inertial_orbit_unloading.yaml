@@ -9,7 +9,7 @@
 # puts in the wheels is the body's, given back at its end). The calibrated flexible vehicle on four wheels,
 # the ideal sensors, 1 Hz.
 name: inertial_orbit_unloading
-duration_s: 5000.0
+duration_s: 35096.0           # one orbit: 2 pi sqrt(a^3 / mu) for 250 x 15 000 km
 step_s: 1.0
 mode: lockstep
 out_dir: bags

@@ -17,13 +17,13 @@ def adcs_controller(config_dir, dt: float, vehicle_set: str | None = "predictive
     return controller(load_params_files([*files, config_dir / "adcs.yaml"]), dt)
 
 
-def shipped_scenario(name: str, out_dir, **change):
-    """A shipped scenario (``ros_ws/scenarios/NAME.yaml``) with the tree's parameter files and
-    some of its keys changed (``change``), checked as the launcher checks it."""
+def shipped_scenario(shipped: str, out_dir, **change):
+    """A shipped scenario (``ros_ws/scenarios/SHIPPED.yaml``) with the tree's parameter files and
+    some of its keys changed (``change``, its ``name`` too), checked as the launcher checks it."""
     import yaml
     from conftest import CONFIG, ROOT
     from marsis_sim.launch import Scenario
-    path = ROOT / "ros_ws" / "scenarios" / f"{name}.yaml"
+    path = ROOT / "ros_ws" / "scenarios" / f"{shipped}.yaml"
     d = yaml.safe_load(path.read_text())
     d.update(params_dir=str(CONFIG), **change)
     return Scenario.from_dict(d, path, out_dir)

@@ -181,11 +181,7 @@ class AttitudeSoftware:
                 was = self.unloader.active
                 on_s, thrust = self.unloader.step(self.wheels_all.axes_body @ h, self.dt)
                 alloc = allocate(self.wheels, out.torque_body_nm - thrust, h, self.dt)
-                if self.unloader.active != was:
-                    size = float(np.linalg.norm(self.wheels_all.axes_body @ h))
-                    events.append(Event(k, "INFO", "unloading_started" if not was else "unloading_ended",
-                                        f"wheel off-loading {'started' if not was else 'ended'}: the wheels' momentum "
-                                        f"{size:.3f} N m s"))
+                events += self._unloading_report(k, was, h, out.attitude_error_angle_rad)
             elif self.unloader is not None:
                 on_s = np.zeros(self.n_thrusters)
                 alloc = allocate(self.wheels, out.torque_body_nm, h, self.dt)
@@ -200,6 +196,25 @@ class AttitudeSoftware:
         if on_s is not None:
             self.propellant_kg += float(np.sum(on_s)) * self._kg_per_s
         return StepCommand(alloc.motor_torque_nm, on_s, out, alloc, events)
+
+    def _unloading_report(self, k: int, was: bool, h, error_rad: float) -> list:
+        """The off-loading's start and end as events; the end says how far the attitude was
+        from its command meanwhile and the propellant it took (the software's own count)."""
+        now = self.unloader.active
+        size = float(np.linalg.norm(self.wheels_all.axes_body @ h))
+        if now and not was:
+            self._unload_from = (self.propellant_kg, 0.0)
+        if now or was:
+            kg0, worst = getattr(self, "_unload_from", (self.propellant_kg, 0.0))
+            self._unload_from = (kg0, max(worst, float(error_rad)))
+        if now == was:
+            return []
+        if now:
+            return [Event(k, "INFO", "unloading_started", f"wheel off-loading started: the wheels' momentum {size:.3f} N m s")]
+        kg0, worst = self._unload_from
+        return [Event(k, "INFO", "unloading_ended", f"wheel off-loading ended: the wheels' momentum {size:.3f} N m s; "
+                      f"the attitude within {np.degrees(worst):.4f} deg of its command meanwhile; "
+                      f"{self.propellant_kg - kg0 + 0.0:.6f} kg of propellant")]
 
     def step_blind(self, k: int, omega_body_rad_s, wheel_momentum_nms, sun=()) -> StepCommand | None:
         """A step with no attitude estimate (no star tracker solution yet, flown sensors): the
@@ -281,6 +296,7 @@ class AttitudeSoftware:
                           f"FDIR {tc.function} {'enabled' if tc.enable else 'disabled'} by telecommand")]
         if tc.command == "unload":
             self.unloader.law.active = True
+            self._unload_from = (self.propellant_kg, 0.0)
             return [Event(k, "INFO", "unloading_started", "wheel off-loading started by telecommand")]
         if tc.key == "set_mode:safe":
             return self._to_safe(k, "telecommand set_mode safe")
