@@ -27,7 +27,7 @@ def test_telecommands_by_hand_to_a_running_simulation(tmp_path):
     from marsis_sim.launch.domain import live_runs
     d = yaml.safe_load((ROOT / "ros_ws/scenarios/slew_and_back.yaml").read_text())
     name = f"tc_by_hand_{tmp_path.name}"[:60]
-    d.update(name=name, params_dir=str(CONFIG), duration_s=1500.0, out_dir=str(tmp_path / "bags"))
+    d.update(name=name, params_dir=str(CONFIG), duration_s=900.0, out_dir=str(tmp_path / "bags"))
     d.pop("telecommands")
     f = tmp_path / "run.yaml"
     f.write_text(yaml.safe_dump(d))
