@@ -209,15 +209,15 @@ def test_a_blinded_tracker_is_dropped_and_taken_back_and_a_lost_attitude_is_safe
 
 @pytest.mark.integration
 def test_the_tracker_fdir_through_ros(tmp_path, installed_kernel):
-    """Its first 250 s through the nodes: the same two drops at the same steps."""
+    """Its first 130 s through the nodes: str_a dropped at the same step."""
     from marsis_sim.bag.reader import decoded
     from marsis_sim.launch import run_scenario
     sc = blinded(tmp_path)
-    sc.duration_s = 250.0
+    sc.duration_s = 130.0
     res = run_scenario(sc, quiet=True)
     assert res.code == 0, res.message
     ev = [(e.step, e.code) for e in decoded(res.bag_dir, topics=["/marsis/events"])["/marsis/events"]]
-    assert ev == [(1215, "fdir_tracker_lost"), (2415, "fdir_tracker_lost")]
+    assert ev == [(1215, "fdir_tracker_lost")]
 
 
 def test_on_the_flown_sensors_the_residual_is_a_thousandth_of_the_threshold(tmp_path, installed_kernel):

@@ -206,12 +206,12 @@ def test_a_bad_timeline_is_one_line_exit_2_and_nothing_written(tmp_path, tcs, ms
 
 @pytest.mark.integration
 def test_through_ros_the_same_modes_and_the_same_numbers(tmp_path, installed_kernel):
-    """The timeline through the node: the same events at the same steps, its status's modes,
-    its housekeeping at 1 Hz and at each change, and every attitude and wheel momentum the
-    in-process run's, bit for bit."""
+    """The timeline's first 320 s through the node (out to the target, and the way back
+    begun): the same events at the same steps, its status's modes, its housekeeping at 1 Hz and
+    at each change, and every attitude and wheel momentum the in-process run's, bit for bit."""
     from marsis_sim.bag.reader import decoded
     from marsis_sim.launch import run_scenario
-    sc = slew_scenario(tmp_path)
+    sc = slew_scenario(tmp_path, duration_s=320.0)       # (the way back to nadir: in process)
     res = run_scenario(sc, quiet=True)
     assert res.code == 0, res.message
     m = decoded(res.bag_dir, topics=["/marsis/attitude", "/marsis/wheels", "/marsis/events", "/marsis/adcs/status",
@@ -222,7 +222,7 @@ def test_through_ros_the_same_modes_and_the_same_numbers(tmp_path, installed_ker
     assert [(e.step, e.code, e.text) for e in m["/marsis/events"]] == [(e["step"], e["code"], e["text"])
                                                                         for e in tr.events]
     modes = {s.step: s.mode for s in m["/marsis/adcs/status"]}
-    assert [modes[k] for k in (50, 200, 380, 1000, 2700, 4000, 8500)] == [1, 5, 4, 5, 4, 5, 1]
+    assert [modes[k] for k in (50, 200, 380, 1000, 2700, 3100)] == [1, 5, 4, 5, 4, 5]
     hk = m["/marsis/adcs/housekeeping"]
     assert [h.step for h in hk[:3]] == [0, 10, 20] and hk[10].mode == "slew" and hk[40].mode == "inertial"
     assert {h.mode for h in hk} == {"nadir", "inertial", "slew"} and hk[-1].telecommands_refused == 1

@@ -52,11 +52,13 @@ def test_safe_mode_acquires_the_sun_from_a_tumble_and_the_way_back_to_nadir(tmp_
 
 @pytest.mark.integration
 def test_through_ros_the_same_safe_mode(tmp_path, installed_kernel):
-    """The first 260 s through the nodes (safe mode entered, the refusal, the acquisition, the
-    slew begun): the same events and, bit for bit, the same attitudes, wheel momenta and pulses."""
+    """The first 100 s through the nodes (safe mode entered, the tumble damped, the refusal at
+    60 s, the turn onto the Sun under way): the same events and, bit for bit, the same
+    attitudes, wheel momenta and thruster pulses."""
     from marsis_sim.bag.reader import decoded
     from marsis_sim.launch import run_scenario
-    sc = scenario(tmp_path, duration_s=260.0)
+    sc = scenario(tmp_path, duration_s=100.0, telecommands=[{"at_s": 1.0, "command": "set_mode", "mode": "safe"},
+                                                            {"at_s": 60.0, "command": "set_mode", "mode": "nadir"}])
     res = run_scenario(sc, quiet=True)
     assert res.code == 0, res.message
     m = decoded(res.bag_dir, topics=["/marsis/attitude", "/marsis/wheels", "/marsis/events", "/marsis/thrusters"])

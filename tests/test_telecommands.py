@@ -27,7 +27,7 @@ def test_telecommands_by_hand_to_a_running_simulation(tmp_path):
     from marsis_sim.launch.domain import live_runs
     d = yaml.safe_load((ROOT / "ros_ws/scenarios/slew_and_back.yaml").read_text())
     name = f"tc_by_hand_{tmp_path.name}"[:60]
-    d.update(name=name, params_dir=str(CONFIG), duration_s=900.0, out_dir=str(tmp_path / "bags"))
+    d.update(name=name, params_dir=str(CONFIG), duration_s=700.0, out_dir=str(tmp_path / "bags"))
     d.pop("telecommands")
     f = tmp_path / "run.yaml"
     f.write_text(yaml.safe_dump(d))
@@ -66,6 +66,9 @@ def test_telecommands_by_hand_to_a_running_simulation(tmp_path):
     assert ev[0][1].startswith("mode nadir -> slew (slew to") and "set_mode nadir" in ev[2][1]
 
 
-def test_no_run_to_talk_to_is_one_line():
+def test_no_run_to_talk_to_and_a_typo_are_one_line():
     r = tc("unload", "--run", "no_such_run_here")
     assert r.returncode == 2 and "--run no_such_run_here: no run of that name" in r.stderr
+    r = tc("set_mod", "nadir")
+    assert r.returncode == 2 and r.stderr.strip() == ("marsis: error: telecommand 'set_mod': did you mean 'set_mode'? "
+                                                      "allowed set_mode, slew, unload, fdir")

@@ -416,7 +416,7 @@ def fdir_findings() -> None:
                 w = "" if r["worst_measured"] is None else f"case {r['worst_case']}: {r['worst_measured']:.4g}"
                 L.append(f"| {name_r} | {r['passed']} | {r['cases']} | {100 * r['demonstrated_95']:.2f} % | {w} |")
         L += [x for x in markdown_lines({"fdir": c.get("fdir"), "safe_mode": c.get("safe_mode")})
-              if not x.startswith("## ")]
+              if not x.startswith("## ") and not (x.startswith("Detection: the cases") and x in L)]
     write("fdir_findings.md", "\n".join(L))
 
 

@@ -64,7 +64,9 @@ def request_dict(a) -> dict:
 def cmd_tc(a) -> int:
     modes = importlib.import_module("marsis_adcs.modes")        # the flight software's vocabulary
     if a.command not in modes.COMMANDS:
-        raise ParameterError(f"telecommand {a.command!r}: allowed {', '.join(modes.COMMANDS)}")
+        from ..keycheck import closest
+        raise ParameterError(f"telecommand {a.command!r}: {closest(a.command, list(modes.COMMANDS))}allowed "
+                             f"{', '.join(modes.COMMANDS)}")
     d = request_dict(a)
     try:
         modes.Telecommand.from_dict(d, "telecommand")
