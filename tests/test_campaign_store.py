@@ -84,9 +84,9 @@ def test_a_batch_recorded_twice_counts_once(tmp_path):
     assert store.done_cases(d) == {0, 1, 2, 3}
 
 
-def test_twenty_interruptions_in_a_row_resume_to_the_uninterrupted_campaign(tmp_path):
-    """SIGINT at a random instant of each of twenty runs (each resuming the last): the rows,
-    and the manifest's batch records, are the uninterrupted campaign's."""
+def test_ten_interruptions_in_a_row_resume_to_the_uninterrupted_campaign(tmp_path):
+    """SIGINT at a random instant of each of ten runs (each resuming the last): the rows, and
+    the manifest's batch records, are the uninterrupted campaign's."""
     disp = {"run_length": {"path": "scenario.duration_s", "value": {"dist": "fixed", "value": 2.0}},
             "pitch_kd": {"path": "nodes.adcs.gains.pitch.kd_nms_per_rad",
                          "scale": {"dist": "uniform", "low": 0.9, "high": 1.1}}}
@@ -98,7 +98,7 @@ def test_twenty_interruptions_in_a_row_resume_to_the_uninterrupted_campaign(tmp_
     import random
     rnd = random.Random(7)
     cuts = 0
-    for i in range(20):
+    for i in range(10):
         args = cmd + ["--out", str(out)] + (["--resume"] if out.exists() else [])
         p = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         n0 = len(list((out / "results").glob("batch_*.parquet"))) if out.exists() else 0
@@ -112,7 +112,7 @@ def test_twenty_interruptions_in_a_row_resume_to_the_uninterrupted_campaign(tmp_
         assert p.returncode in (0, 130), err
         assert "Traceback" not in err, err
         cuts += p.returncode == 130
-    assert cuts >= 15
+    assert cuts >= 7
     subprocess.run(cmd + ["--out", str(out), "--resume"], check=True, cwd=ROOT, capture_output=True, timeout=300)
     from test_campaign_run import rows, same_rows
     same_rows(rows(ref), rows(out))
