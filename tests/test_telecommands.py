@@ -49,7 +49,9 @@ def test_telecommands_by_hand_to_a_running_simulation(tmp_path):
                                                              if r.get("scenario") == name))})
         res = json.loads(slew.stdout.strip().splitlines()[-1])
         assert res["accepted"] and res["reached"], res
-        assert res["feedback"] > 100 and res["last_time_to_go_s"] < 0.2 and res["final_error_rad"] < 1e-3
+        # feedback every step, counting down (the last few may cross the result on the wire)
+        assert res["feedback"] > 100 and res["first_time_to_go_s"] > 100.0 > 2.0 > res["least_time_to_go_s"]
+        assert res["final_error_rad"] < 1e-3
         refused = tc("unload", "--run", name)                          # inertial allows it; no thrusters here
         assert refused.returncode == 1 and "refused" in refused.stderr and "no thrusters" in refused.stderr
         back = tc("set_mode", "nadir", "--run", name)

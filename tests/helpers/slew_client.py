@@ -38,7 +38,8 @@ def main():
         rclpy.spin_until_future_complete(node, res, timeout_sec=60.0)
         r = res.result().result
         out.update(reached=r.reached, final_error_rad=r.final_error_rad, detail=r.detail, feedback=len(feedback),
-                   last_time_to_go_s=feedback[-1].feedback.time_to_go_s if feedback else None)
+                   least_time_to_go_s=min(f.feedback.time_to_go_s for f in feedback) if feedback else None,
+                   first_time_to_go_s=feedback[0].feedback.time_to_go_s if feedback else None)
     print(json.dumps(out), flush=True)
     node.destroy_node()
     rclpy.shutdown()

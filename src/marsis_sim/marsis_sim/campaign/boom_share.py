@@ -44,6 +44,25 @@ def _series(spec: CampaignSpec, case: Case, factories: dict):
     return case_series(p, trs[0])
 
 
+def _series_of(job) -> object:
+    spec, case = job
+    return _series(spec, case, {})
+
+
+def _all_series(spec: CampaignSpec, cases: list) -> list:
+    """The series of ``cases`` (each run alone), on the machine's cores when there are several
+    (forked workers: each case is independent; the results are the sequential ones)."""
+    import os
+    n = min(len(cases), os.cpu_count() or 1)
+    if n < 2:
+        factories: dict = {}
+        return [_series(spec, c, factories) for c in cases]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("fork")) as pool:
+        return list(pool.map(_series_of, [(spec, c) for c in cases]))
+
+
 def boom_share(spec: CampaignSpec, cases: int = 0) -> dict:
     """The nominal case (the base scenario, no dispersion) and the first ``cases`` dispersed
     cases of ``spec``, each beside its rigid twin: ``{"scenario", "cases": [{"case", "indices":
@@ -59,13 +78,12 @@ def boom_share(spec: CampaignSpec, cases: int = 0) -> dict:
     boresight, specs = default_pointing()
     from ..sil.requirements import load_requirements
     bounds = {sp.key: sp.max_arcsec for sp in load_requirements(spec.requirements_path).get("pointing", ())}
-    factories: dict = {}
     todo = [("nominal", Case(-1, {}, _absolute(spec, spec.scenario)))]
     todo += [(i, build(spec, i, base)) for i in range(cases)]
+    runs = _all_series(spec, [x for _, c in todo for x in (c, Case(c.id, c.draws, rigid_twin(c.scenario)))])
     out = []
-    for label, c in todo:
-        flex = _series(spec, c, factories)
-        rig = _series(spec, Case(c.id, c.draws, rigid_twin(c.scenario)), factories)
+    for j, (label, c) in enumerate(todo):
+        flex, rig = runs[2 * j], runs[2 * j + 1]
         t = flex.t_s
         fi = evaluate_indices(t, flex.euler_rad, specs, boresight, flex.euler_est_rad)
         ri = evaluate_indices(t, rig.euler_rad, specs, boresight, rig.euler_est_rad)
