@@ -34,7 +34,7 @@ def test_an_eigenaxis_slew_follows_its_trapezoid_and_ends_on_the_target():
     th = math.radians(30.0)
     from marsis_adcs.attitude import quat_product
     q1 = quat_product(q0, (*(ax * math.sin(th / 2)), math.cos(th / 2)))
-    s = Slew.plan("mci", 100.0, q0, q1, lim)
+    s = Slew.plan(100.0, q0, q1, lim)
     np.testing.assert_allclose(s.axis, ax, atol=1e-12)
     assert s.angle_rad == pytest.approx(th, rel=1e-12)
     assert s.duration_s == pytest.approx((th - 0.08) / 0.002 + 80.0, rel=1e-12)
@@ -51,7 +51,7 @@ def test_an_eigenaxis_slew_follows_its_trapezoid_and_ends_on_the_target():
         np.testing.assert_allclose(w, ax * s.profile(t)[1], atol=1e-15)
     q_end, w_end, _ = s.command(100.0 + s.duration_s + 1.0)
     assert eigenaxis_error(q_end, q1)[1] < 1e-12 and w_end == (0.0, 0.0, 0.0)
-    short = Slew.plan("mci", 0.0, q0, quat_product(q0, (*(ax * math.sin(0.01)), math.cos(0.01))), lim)
+    short = Slew.plan(0.0, q0, quat_product(q0, (*(ax * math.sin(0.01)), math.cos(0.01))), lim)
     assert short.duration_s == pytest.approx(2 * math.sqrt(0.02 / 5e-5), rel=1e-12)   # a triangle
 
 

@@ -35,12 +35,11 @@ def run_scenario_in_process(sc, on_step=None, n_steps: int | None = None):
     sensors (marsis_sim.sensors.loop) and the flight software's flown form. ``on_step(fsw,
     out)`` after each step's command. Returns ``(trajectory, the flight software's step)``; the
     software's events are among the trajectory's."""
-    from marsis_sim.params import deep_update
     from marsis_sim.physics.disturbance import TorqueProfile
     from marsis_sim.physics.plant_model import PlantModel
-    from marsis_sim.scenario.derived import flight_software_additions, plant_parameters
+    from marsis_sim.scenario.derived import flight_software_parameters, plant_parameters
     from marsis_sim.simulate import simulate
-    p = deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
+    p = flight_software_parameters(sc)
     if sc.sensors == "flown":
         from marsis_sim.sensors.loop import FlownSensing
         sp = sc.merged["sensors"]

@@ -32,8 +32,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .config import ConfigError, from_ros_parameters, number
-from .navigation import AttitudeDetermination, NavigationParams
-from .inprocess import attitude_sigma
+from .navigation import AttitudeDetermination, NavigationParams, attitude_sigma
 from .software import AttitudeSoftware
 from .telecommand_node import SlewActions, telecommand_from_request
 
@@ -90,10 +89,8 @@ class AdcsNode(Node):
         self.nav = AttitudeDetermination(NavigationParams.from_dict(p)) if mode == "flown" else None
         # the control step: the law, the wheels' FDIR (fdir.yaml), the off-loading by the
         # thrusters (thrusters.yaml's unloading) and the modes (modes.yaml), where the parameters
-        # hold them; the timeline is checked here as before the run
+        # hold them (its timeline checked by the scenario's pre-flight, against the run's length)
         self.sw = AttitudeSoftware(p, self.dt, sun_sensors=self.nav is not None)
-        from .modes import timeline
-        timeline(p, (p.get("duration_s") if isinstance(p.get("duration_s"), (int, float)) else None))
         self.last_h = None                                  # the last tachometers (an unload's check)
         self.hk_every = max(1, int(round(1.0 / self.dt)))   # housekeeping at 1 Hz
         self.tc_refused = 0                                 # by hand, refused at once

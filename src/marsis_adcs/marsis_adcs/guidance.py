@@ -55,25 +55,34 @@ class SlewLimits:
                    number(p, "modes.slew.max_accel_rad_s2", 1e-7, 0.01))
 
 
+def turned(q_mci_to_start, axis, profile: tuple):
+    """``(q_mci_to_cmd, omega_cmd, alpha_cmd)``: the start attitude turned about ``axis`` (its
+    own axes) by a profile's ``(angle, rate, acceleration)``; rate and acceleration in the
+    commanded axes (the axis is the same in both)."""
+    th, w, al = profile
+    s, c = math.sin(0.5 * th), math.cos(0.5 * th)
+    q = quat_product(q_mci_to_start, (axis[0] * s, axis[1] * s, axis[2] * s, c))
+    return q, tuple(x * w for x in axis), tuple(x * al for x in axis)
+
+
 @dataclass(frozen=True)
 class Slew:
-    """An eigenaxis slew in frame ``ref`` from ``q_ref_to_start`` to ``q_ref_to_target``,
-    starting at ``t0_s``. ``axis`` is the eigenaxis in the start attitude's axes (= the target's)."""
+    """An eigenaxis slew from ``q_mci_to_start`` to ``q_mci_to_target``, both at rest
+    inertially, starting at ``t0_s``. ``axis`` is the eigenaxis in the start attitude's axes
+    (= the target's)."""
 
-    ref: str
     t0_s: float
-    q_ref_to_start: tuple
-    q_ref_to_target: tuple
+    q_mci_to_start: tuple
+    q_mci_to_target: tuple
     axis: tuple
     angle_rad: float
     limits: SlewLimits
 
     @classmethod
-    def plan(cls, ref: str, t0_s: float, q_ref_to_start: Sequence, q_ref_to_target: Sequence,
-             limits: SlewLimits) -> "Slew":
-        e, ang = eigenaxis_error(tuple(float(x) for x in q_ref_to_start), tuple(float(x) for x in q_ref_to_target))
+    def plan(cls, t0_s: float, q_mci_to_start: Sequence, q_mci_to_target: Sequence, limits: SlewLimits) -> "Slew":
+        e, ang = eigenaxis_error(tuple(float(x) for x in q_mci_to_start), tuple(float(x) for x in q_mci_to_target))
         axis = (1.0, 0.0, 0.0) if ang == 0.0 else tuple(x / ang for x in e)
-        return cls(ref, float(t0_s), tuple(q_ref_to_start), tuple(q_ref_to_target), axis, float(ang), limits)
+        return cls(float(t0_s), tuple(q_mci_to_start), tuple(q_mci_to_target), axis, float(ang), limits)
 
     @property
     def accel_s(self) -> float:
@@ -104,15 +113,11 @@ class Slew:
         return self.angle_rad - 0.5 * a * r * r, a * r, -a
 
     def command(self, t_s: float):
-        """``(q_ref_to_cmd, omega_cmd, alpha_cmd)`` at ``t_s``: the commanded attitude in the
-        reference frame, and its rate and acceleration relative to it, in the commanded axes."""
-        th, w, al = self.profile(t_s)
+        """``(q_mci_to_cmd, omega_cmd, alpha_cmd)`` at ``t_s`` (:func:`turned`); from its end,
+        the target itself, at rest."""
         if t_s - self.t0_s >= self.duration_s:
-            return self.q_ref_to_target, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-        s, c = math.sin(0.5 * th), math.cos(0.5 * th)
-        turn = (self.axis[0] * s, self.axis[1] * s, self.axis[2] * s, c)
-        q = quat_product(self.q_ref_to_start, turn)
-        return q, tuple(x * w for x in self.axis), tuple(x * al for x in self.axis)
+            return self.q_mci_to_target, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+        return turned(self.q_mci_to_start, self.axis, self.profile(t_s))
 
     def done(self, t_s: float) -> bool:
         return t_s - self.t0_s >= self.duration_s
@@ -146,10 +151,7 @@ class Spin:
         return self.rate0 * t + 0.5 * a * t * t, self.rate0 + a * t, a
 
     def command(self, t_s: float):
-        th, w, al = self.profile(t_s)
-        s, c = math.sin(0.5 * th), math.cos(0.5 * th)
-        q = quat_product(self.q_mci_to_start, (self.axis[0] * s, self.axis[1] * s, self.axis[2] * s, c))
-        return q, tuple(x * w for x in self.axis), tuple(x * al for x in self.axis)
+        return turned(self.q_mci_to_start, self.axis, self.profile(t_s))
 
     def done(self, t_s: float) -> bool:
         return t_s - self.t0_s >= self.duration_s
@@ -220,7 +222,7 @@ def join_nadir(now_s: float, t0_s: float, q_mci_to_start, q_mci_to_lvlh, orbit: 
     for _ in range(100):
         tau = abs(n) / a
         aim = orbit.lvlh_ahead(q_mci_to_lvlh, end + 0.5 * tau - now_s)
-        slew = Slew.plan("mci", t0_s, q_mci_to_start, aim, limits)
+        slew = Slew.plan(t0_s, q_mci_to_start, aim, limits)
         was, end = end, t0_s + slew.duration_s
         n = orbit.rate_ahead(end + 0.5 * tau - now_s)
         if abs(end - was) < 1e-6:
@@ -230,22 +232,17 @@ def join_nadir(now_s: float, t0_s: float, q_mci_to_start, q_mci_to_lvlh, orbit: 
     return [slew, Spin(end, aim, (0.0, 0.0, 1.0), 0.0, float(n), a)]
 
 
-def track(q_ref_to_body, omega_body_mci_rad_s, q_ref_to_cmd, omega_cmd, alpha_cmd, ref_rate_rad_s: float,
-          ref_accel_rad_s2: float, kp, kd, J):
-    """Eq. 28 following a commanded motion: ``(tau, theta lambda, theta, rate error)`` (body
-    axes). The reference frame turns about its z axis at ``ref_rate_rad_s`` relative to
-    inertial (LVLH: the orbit rate; MCI: 0); the commanded attitude moves relative to it at
-    ``omega_cmd`` (commanded axes), accelerating at ``alpha_cmd``. As the nadir law, the
-    commanded motion is seen in the current body axes."""
-    q, w = tuple(float(x) for x in q_ref_to_body), [float(x) for x in omega_body_mci_rad_s]
-    e_vec, e_ang = eigenaxis_error(q, q_ref_to_cmd)
-    z_body = rotate_to_body(q, (0.0, 0.0, 1.0))
-    q_cmd_to_body = quat_product(quat_inverse(q_ref_to_cmd), q)
+def track(q_mci_to_body, omega_body_mci_rad_s, q_mci_to_cmd, omega_cmd, alpha_cmd, kp, kd, J):
+    """Eq. 28 following a commanded motion in inertial space: ``(tau, theta lambda, theta,
+    rate error)`` (body axes); the commanded attitude moves at ``omega_cmd`` (its own axes),
+    accelerating at ``alpha_cmd``. As the nadir law, the commanded motion is seen in the
+    current body axes."""
+    q, w = tuple(float(x) for x in q_mci_to_body), [float(x) for x in omega_body_mci_rad_s]
+    e_vec, e_ang = eigenaxis_error(q, q_mci_to_cmd)
+    q_cmd_to_body = quat_product(quat_inverse(q_mci_to_cmd), q)
     w_rel = rotate_to_body(q_cmd_to_body, omega_cmd)
-    a_rel = rotate_to_body(q_cmd_to_body, alpha_cmd)
-    n, ndot = float(ref_rate_rad_s), float(ref_accel_rad_s2)
-    rate_err = [n * z_body[i] + w_rel[i] - w[i] for i in range(3)]
-    acc = [ndot * z_body[i] + a_rel[i] for i in range(3)]
+    acc = rotate_to_body(q_cmd_to_body, alpha_cmd)
+    rate_err = [w_rel[i] - w[i] for i in range(3)]
     tau = [kp[i] * e_vec[i] + kd[i] * rate_err[i] + (J[i][0] * acc[0] + J[i][1] * acc[1] + J[i][2] * acc[2])
            for i in range(3)]
     return tau, e_vec, e_ang, rate_err

@@ -12,7 +12,7 @@ import numpy as np
 
 from .allocation import AllocationBatch, WheelConfig
 from .control_law import LawBatch, NadirHoldLaw
-from .navigation import AttitudeDetermination, NavigationParams
+from .navigation import AttitudeDetermination, NavigationParams, attitude_sigma
 from .software import AttitudeSoftware
 
 AXES = ("roll", "yaw", "pitch")
@@ -45,13 +45,6 @@ def controller(parameters: Mapping, step_s: float):
         return _answer(sw, c)
 
     return _attach(step, sw)
-
-
-def attitude_sigma(covariance) -> float:
-    """The estimate's largest 1-sigma attitude error [rad]: the square root of the largest
-    eigenvalue of its attitude block (the node's and the in-process loop's alike)."""
-    P = np.asarray(covariance, dtype=float).reshape(6, 6)[:3, :3]
-    return float(np.sqrt(max(np.linalg.eigvalsh(0.5 * (P + P.T)).max(), 0.0)))
 
 
 def _zero(sw: AttitudeSoftware):

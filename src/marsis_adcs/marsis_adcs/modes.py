@@ -33,7 +33,6 @@ from typing import Mapping
 from .config import ConfigError
 from .guidance import SlewLimits, unit_quaternion
 
-MODES = ("standby", "nadir", "fault", "safe", "inertial", "slew")     # AdcsStatus.MODE_* by index
 COMMANDS = {"set_mode": ("mode",), "slew": ("target_q_mci_to_body",), "unload": (), "fdir": ("function", "enable")}
 SET_MODES = ("nadir", "inertial", "safe")
 FDIR_FUNCTIONS = ("wheels",)

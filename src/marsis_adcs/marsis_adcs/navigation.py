@@ -109,6 +109,13 @@ class NavigationParams:
         return cls(fp, 1.0 / rate)
 
 
+def attitude_sigma(covariance) -> float:
+    """An estimate's largest 1-sigma attitude error [rad]: the square root of the largest
+    eigenvalue of its attitude block (the node's and the in-process loop's alike)."""
+    P = np.asarray(covariance, dtype=float).reshape(6, 6)[:3, :3]
+    return float(np.sqrt(max(np.linalg.eigvalsh(0.5 * (P + P.T)).max(), 0.0)))
+
+
 @dataclass
 class Estimate:
     """What the flight software believes at one step (None fields: not yet determined)."""
@@ -131,15 +138,12 @@ class AttitudeDetermination:
         self.f: GyroStellarMEKF | None = None
         self.early: list[tuple[float, np.ndarray]] = []      # (t at the end, delta angles) before the start
         self.last_rate: np.ndarray | None = None
+        self.Ginv = np.linalg.inv(np.asarray(p.filter.gyro_axes_body, dtype=float))   # gyro axes to body
 
     def raw_rate_body(self) -> np.ndarray | None:
         """The last gyro sample's rate in body axes [rad/s], no bias removed: what safe mode
         reads before any star tracker solution (None before the first sample)."""
-        if self.last_rate is None:
-            return None
-        if not hasattr(self, "_Ginv"):
-            self._Ginv = np.linalg.inv(np.asarray(self.p.filter.gyro_axes_body, dtype=float))
-        return self._Ginv @ self.last_rate
+        return None if self.last_rate is None else self.Ginv @ self.last_rate
 
     def step(self, gyro: list, trackers: list, q_mci_to_lvlh) -> Estimate:
         """One control period: ``gyro`` its samples ``(t_end_s, mean rate (3,) [rad/s] in the

@@ -61,18 +61,16 @@ class SunAcquisition:
 
     def __init__(self, p: SafeParams, dt_s: float):
         self.p, self.dt = p, float(dt_s)
+        self.angle_rad = math.nan        # the Sun's angle from the axis (NaN: not seen)
+        self.reset()
+
+    def reset(self) -> None:
+        """Safe mode starts (again): no search done, nothing acquired, no Sun seen yet."""
         self.t_search = 0.0              # time spent searching (no Sun)
         self.t_good = 0.0                # time within the acquisition bounds
         self.acquired = False
-        self.angle_rad = math.nan        # the Sun's angle from the axis (NaN: not seen)
         self.sun_body = None             # the Sun's direction as last seen, carried along
         self.unseen_s = 0.0              # how long every head has said it is out of view
-
-    def reset(self) -> None:
-        self.t_search = self.t_good = 0.0
-        self.acquired = False
-        self.sun_body = None
-        self.unseen_s = 0.0
 
     def observe(self, sun: list, omega_body_rad_s) -> np.ndarray | None:
         """The Sun's direction in body axes now, from the step's readings ``(name, t_s, valid,

@@ -77,6 +77,7 @@ class AttitudeSoftware:
         self.names = list((p.get("wheels") or {}).get("names") or [f"wheel {i}" for i in range(self.n_wheels)])
         self.unloader = None
         self.propellant_kg = 0.0          # the software's own count, from the on-times it commanded
+        self._unload_from = (0.0, 0.0)    # an off-loading's start: the propellant then, its worst error
         if "unloading" in p:
             from .thrusters import Unloader
             self.unloader = Unloader(p)
@@ -90,7 +91,7 @@ class AttitudeSoftware:
         if "trackers" in (p.get("fdir") or {}) and sun_sensors:        # (the flown sensors only)
             from .fdir import TrackerWatch
             self.tracker_watch = TrackerWatch.from_dict(p)
-        self.modes = None
+        self.modes = self.safe = None
         if "modes" in p:
             from .modes import ModeManager
             why = ("" if sun_sensors and self.unloader is not None else
@@ -98,7 +99,6 @@ class AttitudeSoftware:
                    "it needs the thrusters (thrusters.yaml)")
             self.modes = ModeManager(p, can_safe=why, can_unload="" if self.unloader else "no thrusters (thrusters.yaml)")
             self.mu_m3_s2 = number(p, "orbit.mu_m3_s2", 1e5, 1e21)      # (orbit.yaml: the way back to nadir)
-            self.safe = None
             if not why:
                 from .safe_mode import SafeParams, SunAcquisition
                 from .thrusters import ThrusterAllocator
@@ -175,18 +175,15 @@ class AttitudeSoftware:
             if self.mode == "safe":
                 return self._safe_step(k, kn, events)
             out = self._law(k, kn, events)
-            if self.unloader is not None and self.mode != "slew":   # (a slew's momentum in the wheels is
-                # the body's, given back at its end: not off-loaded) the wheels leave out what the
-                # thrusters will put on the bus
+            tau = out.torque_body_nm
+            if self.unloader is not None and self.mode == "slew":    # (a slew's momentum in the wheels is
+                on_s = np.zeros(self.n_thrusters)                     # the body's, given back at its end)
+            elif self.unloader is not None:     # the wheels leave out what the thrusters will put on the bus
                 was = self.unloader.active
                 on_s, thrust = self.unloader.step(self.wheels_all.axes_body @ h, self.dt)
-                alloc = allocate(self.wheels, out.torque_body_nm - thrust, h, self.dt)
+                tau = tau - thrust
                 events += self._unloading_report(k, was, h, out.attitude_error_angle_rad)
-            elif self.unloader is not None:
-                on_s = np.zeros(self.n_thrusters)
-                alloc = allocate(self.wheels, out.torque_body_nm, h, self.dt)
-            else:
-                alloc = allocate(self.wheels, out.torque_body_nm, h, self.dt)
+            alloc = allocate(self.wheels, tau, h, self.dt)
         except ValueError:
             if self.fdir is not None:       # zero torque goes out (the caller's FAULT)
                 self.fdir.commanded(np.zeros(self.n_wheels))
@@ -205,7 +202,7 @@ class AttitudeSoftware:
         if now and not was:
             self._unload_from = (self.propellant_kg, 0.0)
         if now or was:
-            kg0, worst = getattr(self, "_unload_from", (self.propellant_kg, 0.0))
+            kg0, worst = self._unload_from
             self._unload_from = (kg0, max(worst, float(error_rad)))
         if now == was:
             return []
@@ -228,17 +225,14 @@ class AttitudeSoftware:
         events = []
         for tc in self.modes.due(k * self.dt):
             events += self._run(k, tc, kn, h)
-        if self.fdir is not None:
-            self.fdir.reset()
         if self.mode == "safe":
             c = self._safe_step(k, kn, events)
-            if self.fdir is not None:
-                self.fdir.reset()
-            return c
-        u = np.zeros(self.n_wheels)
-        none = np.zeros(self.n_wheels, dtype=bool)
-        return StepCommand(u, None if self.unloader is None else np.zeros(self.n_thrusters), None,
-                           Allocation(u, np.zeros(3), none, none.copy()), events)
+        else:
+            c = StepCommand(np.zeros(self.n_wheels), None if self.unloader is None else np.zeros(self.n_thrusters),
+                            None, _no_wheel_torque(self.n_wheels), events)
+        if self.fdir is not None:           # (no rate to read the momenta with: its window starts again)
+            self.fdir.reset()
+        return c
 
     # ---- the modes ----
     def _law(self, k: int, kn: Knowledge, events: list) -> ControlOutput:
@@ -259,7 +253,7 @@ class AttitudeSoftware:
             while len(st.segments) > 1 and st.segments[0].done(t):
                 st.segments.pop(0)
             q_cmd, w_cmd, a_cmd = st.segments[0].command(t)
-        tau, e, ang, rate = track(kn.q_mci_to_body, kn.omega_body_mci_rad_s, q_cmd, w_cmd, a_cmd, 0.0, 0.0, kp, kd, J)
+        tau, e, ang, rate = track(kn.q_mci_to_body, kn.omega_body_mci_rad_s, q_cmd, w_cmd, a_cmd, kp, kd, J)
         out = ControlOutput(np.array(tau), np.array(e), ang, np.array(rate))
         if mode == "slew" and len(st.segments) == 1 and st.segments[0].done(t):
             st.mode = st.after
@@ -317,7 +311,7 @@ class AttitudeSoftware:
             detail = (f"a slew of {np.degrees(back[0].angle_rad):.3f} deg back to nadir and the orbit rate's "
                       f"spin-up, {back[0].duration_s + back[1].duration_s:.1f} s")
         else:                                                     # slew to an inertial target
-            sl = Slew.plan("mci", t_start, start, tc.target_q_mci_to_body, lim)
+            sl = Slew.plan(t_start, start, tc.target_q_mci_to_body, lim)
             segs.append(sl)
             st.after = "inertial"
             detail = f"a slew of {np.degrees(sl.angle_rad):.3f} deg, {sl.duration_s:.1f} s" + (
@@ -348,13 +342,13 @@ class AttitudeSoftware:
                                 f"{np.degrees(self.safe.angle_rad):.2f} deg from the axis"))
         on = self.safe_thrusters.on_times(tau, self.dt)
         self.propellant_kg += float(np.sum(on)) * self._kg_per_s
-        u = np.zeros(self.n_wheels)
+        alloc = _no_wheel_torque(self.n_wheels)
         if self.fdir is not None:
-            self.fdir.commanded(u)
-        none = np.zeros(self.n_wheels, dtype=bool)
+            self.fdir.commanded(alloc.motor_torque_nm)
         ang = self.safe.angle_rad
         out = ControlOutput(tau, np.zeros(3), float(ang) if ang == ang else 0.0, -np.asarray(kn.omega_body_mci_rad_s))
-        return StepCommand(u, on, out, Allocation(u, np.zeros(3), none, none.copy()), events)
+        return StepCommand(alloc.motor_torque_nm, on, out, alloc, events)
+
     def _isolated(self, iso: Isolation) -> Event:
         """The isolated wheel commanded no more; the event that says so."""
         self.wheels = without(self.wheels_all, self.fdir.failed)
@@ -367,6 +361,12 @@ class AttitudeSoftware:
                          f"wheels take over")
         return Event(iso.step, "ERROR", "fdir_wheel_unrecoverable",
                      f"wheel {name} failed: {why}; the wheels left cannot span the three axes")
+
+
+def _no_wheel_torque(n: int) -> Allocation:
+    """The allocation of a step that commands the wheels nothing (safe mode, standby)."""
+    u = np.zeros(n)
+    return Allocation(u, np.zeros(3), np.zeros(n, dtype=bool), np.zeros(n, dtype=bool))
 
 
 class EstimateWatch:

@@ -38,24 +38,20 @@ class SlewActions:
                                    goal_callback=self._goal, cancel_callback=lambda _g: CancelResponse.REJECT)
 
     def _goal(self, goal) -> GoalResponse:
-        sw = self.node.sw
         try:
             tc = Telecommand.from_dict({"command": "slew", "target_q_mci_to_body": list(goal.target_q_mci_to_body)},
                                        "slew goal")
         except ValueError as exc:
-            self.node.get_logger().warn(f"slew goal refused: {exc}")
-            self.node.tc_refused += 1
-            return GoalResponse.REJECT
+            return self._refuse(str(exc))
         if self.active is not None:
-            self.node.get_logger().warn("slew goal refused: a slew goal is running")
-            self.node.tc_refused += 1
-            return GoalResponse.REJECT
-        a = sw.modes.submit(tc)
-        if not a.accepted:
-            self.node.get_logger().warn(f"slew goal refused: {a.reason}")
-            self.node.tc_refused += 1
-            return GoalResponse.REJECT
-        return GoalResponse.ACCEPT
+            return self._refuse("a slew goal is running")
+        a = self.node.sw.modes.submit(tc)
+        return GoalResponse.ACCEPT if a.accepted else self._refuse(a.reason)
+
+    def _refuse(self, why: str) -> GoalResponse:
+        self.node.get_logger().warn(f"slew goal refused: {why}")
+        self.node.tc_refused += 1
+        return GoalResponse.REJECT
 
     async def _execute(self, handle):
         fut = Future()

@@ -77,11 +77,8 @@ def prepare(spec: CampaignSpec, case: Case) -> Prepared:
                                  model.wheels.max_torque_nm, plant_command_topic(sc)) if node is not None else None
     params, sensing = (sc.merged[node] if node else None), None
     if node == "adcs":
-        from ..scenario.derived import flight_software_additions
-        from ..params import _copy, deep_update
-        more = flight_software_additions(sc)
-        if more:
-            params = deep_update(_copy(params), more)
+        from ..scenario.derived import flight_software_parameters
+        params = flight_software_parameters(sc)
     if sc.sensors == "flown":
         from ..sensors.loop import FlownSensing
         sp = sc.merged["sensors"]
@@ -107,20 +104,13 @@ def batch_controller(spec: CampaignSpec, cases: list[Prepared], factories: dict)
         steps = [factory.flown(p.params, dt) for p in cases]
 
         def flown(bo):
-            u, on = [], []
+            answers = []
             for b, (s, p) in enumerate(zip(steps, cases)):
-                a = s(p.sensing.inputs(bo.case(b)))
-                if isinstance(a, tuple):                  # (motor torques, thruster on-times)
-                    a, t = a
-                    on.append(np.asarray(t, dtype=float))
-                u.append(np.asarray(a, dtype=float))
+                answers.append(s(p.sensing.inputs(bo.case(b))))
                 e = getattr(s, "estimate", None)          # the estimate, as the node publishes it
                 ok = e is not None and e.valid
                 p.estimates.append((True, e.q_lvlh_to_body_est) if ok else (False, np.zeros(4)))
-            if on and len(on) != len(u):
-                raise ParameterError("a batch of flown cases some with thrusters and some without: "
-                                     "run them as two campaigns")
-            return (np.stack(u), np.stack(on)) if on else np.stack(u)
+            return stacked(answers)
         flown.case_events = lambda b: getattr(steps[b], "events", [])
         return flown, [getattr(s, "applied", {}) for s in steps]
     if hasattr(factory, "batch"):
@@ -132,9 +122,21 @@ def batch_controller(spec: CampaignSpec, cases: list[Prepared], factories: dict)
     steps = [factory(p.params, dt) for p in cases]
 
     def each(bo):
-        return np.stack([np.asarray(s(bo.case(b)), dtype=float) for b, s in enumerate(steps)])
+        return stacked([s(bo.case(b)) for b, s in enumerate(steps)])
     each.case_events = lambda b: getattr(steps[b], "events", [])
     return each, [getattr(s, "applied", {}) for s in steps]
+
+
+def stacked(answers: list):
+    """Single controllers' answers as a batch's: the motor torques (B, N), or with thrusters
+    ``(torques, on-times (B, thrusters))`` (a controller answers ``(torques, on-times)``)."""
+    tuples = [isinstance(a, tuple) for a in answers]
+    if any(tuples) and not all(tuples):
+        raise ParameterError("a batch of cases some with thrusters and some without: run them as two campaigns")
+    if tuples and tuples[0]:
+        return (np.stack([np.asarray(a[0], dtype=float) for a in answers]),
+                np.stack([np.asarray(a[1], dtype=float) for a in answers]))
+    return np.stack([np.asarray(a, dtype=float) for a in answers])
 
 
 def step_batch(spec: CampaignSpec, cases: list[Prepared], deadline: float | None = None,

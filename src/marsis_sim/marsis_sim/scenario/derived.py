@@ -64,6 +64,13 @@ def wheel_capacity_nms(sc) -> float:
     return WheelParams.from_dict(p).max_momentum_nms
 
 
+def flight_software_parameters(sc: Scenario) -> dict:
+    """The shipped flight software's parameters in a scenario: its node's (files and overrides)
+    with what the launcher adds (:func:`flight_software_additions`), a copy."""
+    from ..params import deep_update
+    return deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
+
+
 def flight_software_additions(sc: Scenario) -> dict:
     """Everything the launcher adds to the flight software's parameters from the scenario (the
     ROS tier and the in-process one alike): the flown sensors' datasheet, the timeline."""

@@ -279,16 +279,14 @@ def _check_flight_software(path: Path, sc: "Scenario") -> None:
     ``timeline.tc_003`` is the scenario's ``telecommands[3]``."""
     import importlib
     import re
-    from ..params import deep_update
-    from .derived import flight_software_additions
+    from .derived import flight_software_parameters
     mod, fn = FSW_CHECK.split(":")
     try:
         check = getattr(importlib.import_module(mod), fn)
     except ImportError:                     # (a tree without the flight software: nothing to check)
         return
-    p = deep_update(deep_update({}, sc.merged["adcs"]), flight_software_additions(sc))
     try:
-        check(p, sc.duration_s)
+        check(flight_software_parameters(sc), sc.duration_s)
     except ValueError as exc:
         msg = re.sub(r"timeline\.tc_(\d+)", lambda m: f"telecommands[{int(m.group(1))}]", str(exc))
         raise ParameterError(f"{path}: node 'adcs': {msg}") from None
