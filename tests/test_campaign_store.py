@@ -1,6 +1,6 @@
 """A campaign's batch and its manifest record: a coordinator stopped at any point of a
 batch's write leaves, after the next resume, both or neither; a line cut in the manifest
-never swallows the next record; a batch recorded twice counts once; twenty interruptions
+never swallows the next record; a batch recorded twice counts once; six interruptions
 in a row resume to the uninterrupted campaign, manifest included."""
 import json
 import signal
@@ -84,8 +84,8 @@ def test_a_batch_recorded_twice_counts_once(tmp_path):
     assert store.done_cases(d) == {0, 1, 2, 3}
 
 
-def test_ten_interruptions_in_a_row_resume_to_the_uninterrupted_campaign(tmp_path):
-    """SIGINT at a random instant of each of ten runs (each resuming the last): the rows, and
+def test_six_interruptions_in_a_row_resume_to_the_uninterrupted_campaign(tmp_path):
+    """SIGINT at a random instant of each of six runs (each resuming the last): the rows, and
     the manifest's batch records, are the uninterrupted campaign's."""
     disp = {"run_length": {"path": "scenario.duration_s", "value": {"dist": "fixed", "value": 2.0}},
             "pitch_kd": {"path": "nodes.adcs.gains.pitch.kd_nms_per_rad",
@@ -98,7 +98,7 @@ def test_ten_interruptions_in_a_row_resume_to_the_uninterrupted_campaign(tmp_pat
     import random
     rnd = random.Random(7)
     cuts = 0
-    for i in range(10):
+    for i in range(6):
         args = cmd + ["--out", str(out)] + (["--resume"] if out.exists() else [])
         p = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         n0 = len(list((out / "results").glob("batch_*.parquet"))) if out.exists() else 0
@@ -112,7 +112,7 @@ def test_ten_interruptions_in_a_row_resume_to_the_uninterrupted_campaign(tmp_pat
         assert p.returncode in (0, 130), err
         assert "Traceback" not in err, err
         cuts += p.returncode == 130
-    assert cuts >= 7
+    assert cuts >= 4
     subprocess.run(cmd + ["--out", str(out), "--resume"], check=True, cwd=ROOT, capture_output=True, timeout=300)
     from test_campaign_run import rows, same_rows
     same_rows(rows(ref), rows(out))

@@ -23,6 +23,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -446,11 +447,13 @@ def main() -> None:
     cli_reference()
     parameters()
     exit_codes()
-    with tempfile.TemporaryDirectory() as t:
+    with tempfile.TemporaryDirectory() as t, ThreadPoolExecutor(1) as pool:
         tmp = Path(t)
+        (tmp / "model").mkdir()
+        modelled = pool.submit(model, tmp / "model")    # independent of the runs: beside them, on the other core
         bags = runs(tmp)
         topics(bags)
-        model(tmp)
+        modelled.result()
     benchmarks()
     campaign_findings()
     fdir_findings()

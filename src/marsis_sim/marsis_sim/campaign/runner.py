@@ -18,8 +18,15 @@ import time
 import traceback
 import weakref
 
-#: seconds a case's process may overrun its case_timeout_s before it is killed
+#: seconds a case's process may overrun its case_timeout_s before it is killed, at most (its
+#: own deadline check stops a slow loop at the next step, ms after; the grace is for the row's
+#: analysis and delivery): half the timeout, between 1 s and this
 KILL_GRACE_S = 5.0
+
+
+def kill_grace_s(timeout_s: float) -> float:
+    """How long past ``timeout_s`` [s] a case's process is given before it is killed [s]."""
+    return min(KILL_GRACE_S, max(1.0, 0.5 * timeout_s))
 _local = threading.local()
 _all: weakref.WeakSet = weakref.WeakSet()     # every case process of this process (to stop at Ctrl-C)
 _stopping = threading.Event()
@@ -216,7 +223,7 @@ class CaseProcess:
                                        (draws or [{}])[0] or {}, time.perf_counter() - t0)]
                 kind, payload = self.conn.recv()
                 if kind == "started":
-                    deadline = time.monotonic() + timeout_s + KILL_GRACE_S
+                    deadline = time.monotonic() + timeout_s + kill_grace_s(timeout_s)
                 elif kind == "row":
                     rows.append(payload)
                 elif kind == "fatal":
