@@ -313,9 +313,11 @@ class PlantNode(Node):
         self.exit_code = code
 
     def publish_state(self) -> None:
+        """Step k's state, what the loop waits for first: the attitude and the orbit (the sensors
+        node's inputs, with the flown sensors), the wheels (the flight software's), then the
+        rest. A cross-process publish costs 0.1-0.2 ms here: the order is the loop's path."""
         out: PlantOutputs = self.model.outputs()
         k, st = self.k, stamp(out.t_s, self.epoch)
-        self.pub_clock.publish(Clock(clock=st))
         a = AttitudeState(step=k, q_lvlh_to_body=quat(out.q_lvlh_to_body),
                           q_mci_to_body=quat(out.q_mci_to_body),
                           omega_body_mci_rad_s=vec3(out.omega_body_mci_rad_s),
@@ -323,6 +325,15 @@ class PlantNode(Node):
                           roll_rad=out.euler_rad[0], pitch_rad=out.euler_rad[1], yaw_rad=out.euler_rad[2])
         a.header.stamp, a.header.frame_id = st, "body"
         self.pub_att.publish(a)
+        o = out.orbit
+        om = OrbitState(step=k, position_mci_m=Point(x=float(o.r_mci_m[0]), y=float(o.r_mci_m[1]),
+                                                      z=float(o.r_mci_m[2])),
+                        velocity_mci_m_s=vec3(o.v_mci_m_s), true_anomaly_rad=o.true_anomaly_rad,
+                        radius_m=o.radius_m, altitude_m=o.radius_m - self.model.orbit.p.mars_radius_m,
+                        lvlh_rate_rad_s=o.lvlh_rate_rad_s, lvlh_accel_rad_s2=o.lvlh_accel_rad_s2,
+                        q_mci_to_lvlh=quat(o.q_mci_to_lvlh))
+        om.header.stamp, om.header.frame_id = st, "mci"
+        self.pub_orb.publish(om)
         axes = self.model.wheels.axes_body
         w = WheelState(step=k, wheel_names=self.wheel_names,
                        axis_body=[vec3(axes[:, i]) for i in range(axes.shape[1])],
@@ -334,15 +345,7 @@ class PlantNode(Node):
                        momentum_body_nms=vec3(out.wheel_momentum_body_nms))
         w.header.stamp, w.header.frame_id = st, "body"
         self.pub_whl.publish(w)
-        o = out.orbit
-        om = OrbitState(step=k, position_mci_m=Point(x=float(o.r_mci_m[0]), y=float(o.r_mci_m[1]),
-                                                      z=float(o.r_mci_m[2])),
-                        velocity_mci_m_s=vec3(o.v_mci_m_s), true_anomaly_rad=o.true_anomaly_rad,
-                        radius_m=o.radius_m, altitude_m=o.radius_m - self.model.orbit.p.mars_radius_m,
-                        lvlh_rate_rad_s=o.lvlh_rate_rad_s, lvlh_accel_rad_s2=o.lvlh_accel_rad_s2,
-                        q_mci_to_lvlh=quat(o.q_mci_to_lvlh))
-        om.header.stamp, om.header.frame_id = st, "mci"
-        self.pub_orb.publish(om)
+        self.pub_clock.publish(Clock(clock=st))
         b = BoomState(step=k, boom_names=list(out.boom_names),
                       tip_deflection_body_m=[vec3(v) for v in out.boom_tip_deflection_body_m],
                       modal_coordinates=out.modal_coordinates.tolist(), modal_rates=out.modal_rates.tolist())

@@ -70,8 +70,8 @@ class SensorsNode(Node):
         self.prev_step = k
         w = to_array(att.omega_body_mci_rad_s)
         frame = SensorFrame(step=k)
-        imus = []
         frame.header.stamp, frame.header.frame_id = att.header.stamp, "body"
+        gyro = []
         if k > 0:
             sec, ns = sim_parts(att.header.stamp.sec, att.header.stamp.nanosec, self.epoch)
             t_end = sec + ns * 1e-9
@@ -80,16 +80,11 @@ class SensorsNode(Node):
             r = self.suite.step(k - 1, t_end, self.prev_rate, w, np.array([q.x, q.y, q.z, q.w]),
                                 np.array([p.x, p.y, p.z]))
             for t_s, dth in r.gyro:
-                m = Imu()
-                m.header.stamp, m.header.frame_id = stamp(t_s, self.epoch), "gyro"
-                m.orientation_covariance[0] = -1.0                       # no orientation
-                m.angular_velocity = vec3(np.asarray(dth) / self.suite.gyro.dt)
-                m.angular_velocity_covariance = self.rate_cov
-                m.linear_acceleration_covariance[0] = -1.0               # no accelerometers
-                imus.append(m)
-                frame.gyro_stamp_ns.append(m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec)
-                v = m.angular_velocity
-                frame.gyro_rate_rad_s.extend((v.x, v.y, v.z))
+                st = stamp(t_s, self.epoch)
+                rate = [float(x) for x in np.asarray(dth) / self.suite.gyro.dt]
+                gyro.append((st, rate))
+                frame.gyro_stamp_ns.append(st.sec * 1_000_000_000 + st.nanosec)
+                frame.gyro_rate_rad_s.extend(rate)
             frame.gyro_samples = len(r.gyro)
             for name, meas in r.trackers:
                 st = StarTrackerMeasurement(tracker=name, valid=bool(meas.valid), status=STATUS[meas.why],
@@ -103,7 +98,13 @@ class SensorsNode(Node):
                 frame.sun_sensors.append(ss)
         self.prev_rate = w
         self.pub_frame.publish(frame)            # the flight software's input first: on the loop's path
-        for m in imus:
+        for st, rate in gyro:                    # then the same samples for any other reader
+            m = Imu()
+            m.header.stamp, m.header.frame_id = st, "gyro"
+            m.orientation_covariance[0] = -1.0                       # no orientation
+            m.angular_velocity = vec3(rate)
+            m.angular_velocity_covariance = self.rate_cov
+            m.linear_acceleration_covariance[0] = -1.0               # no accelerometers
             self.pub_gyro.publish(m)
 
 
