@@ -95,6 +95,14 @@ class GyroStellarMEKF:
         I3 = np.eye(3)
         self.Q = np.block([[(sv * sv * dt + su * su * dt ** 3 / 3) * I3, (-0.5 * su * su * dt * dt) * I3],
                            [(-0.5 * su * su * dt * dt) * I3, (su * su * dt) * I3]])
+        self._Phi = np.eye(6)                       # the transition's constant part (its bias block)
+        self._Phi[:3, 3:] = -dt * I3
+        # each tracker's measurement matrix and noise (its mounting is fixed)
+        self._HR = {}
+        for name, (q_bs, sig) in p.trackers.items():
+            H = np.zeros((3, 6))
+            H[:, :3] = _dcm(q_bs).T
+            self._HR[name] = (H, np.diag(np.asarray(sig, dtype=float) ** 2))
 
     # ---- the state now ----
     @property
@@ -121,11 +129,11 @@ class GyroStellarMEKF:
     def _propagate(self, s: _Sample, dtheta) -> _Sample:
         dt = self.p.gyro_period_s
         dphi = self.Ginv @ np.asarray(dtheta, dtype=float) - s.b * dt
-        q = _mul(s.q, _dq(dphi))
+        dq = _dq(dphi)
+        q = _mul(s.q, dq)
         q /= np.linalg.norm(q)
-        Phi = np.eye(6)
-        Phi[:3, :3] = _dcm(_dq(dphi)).T                    # the error carried into the new body axes
-        Phi[:3, 3:] = -dt * np.eye(3)
+        Phi = self._Phi.copy()
+        Phi[:3, :3] = _dcm(dq).T                            # the error carried into the new body axes
         P = Phi @ s.P @ Phi.T + self.Q
         return _Sample(s.t_s + dt, q, s.b.copy(), 0.5 * (P + P.T), np.asarray(dtheta, dtype=float))
 
@@ -141,16 +149,14 @@ class GyroStellarMEKF:
         i = next((j for j in range(len(self.hist) - 1, -1, -1) if abs(self.hist[j].t_s - t_s) <= 1e-6), None)
         if i is None:
             return None
-        q_bs, sig = self.p.trackers[name]
+        q_bs = self.p.trackers[name][0]
+        H, R = self._HR[name]
         s = self.hist[i]
         qm = np.asarray(q_mci_to_st, dtype=float)
         d = _mul(_conj(_mul(s.q, q_bs)), qm)
         if d[3] < 0:
             d = -d
         z = 2.0 * d[:3]
-        H = np.zeros((3, 6))
-        H[:, :3] = _dcm(q_bs).T
-        R = np.diag(np.asarray(sig, dtype=float) ** 2)
         S = H @ s.P @ H.T + R
         K = s.P @ H.T @ np.linalg.inv(S)
         dx = K @ z

@@ -50,7 +50,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from ..physics.disturbance import stamp_parts
+from ..physics.epoch import sim_ns_array
 from .metrics import ARCSEC_RAD, fit_damped_sine, settling_time, settling_time_p2p
 
 AXES = ("roll", "pitch", "yaw")
@@ -205,7 +205,7 @@ def series_from_trajectory(tr, wheel_names, boom_names=(), run: dict | None = No
     """The series of an in-process :class:`~marsis_sim.simulate.Trajectory`
     (``run``: its record, as :func:`marsis_sim.bag.run_record.plan` makes it, with ``end``)."""
     # times as the messages stamp them, whole nanoseconds, so that both sources agree exactly
-    t_ns = np.array([sec * 1_000_000_000 + ns for sec, ns in map(stamp_parts, tr.t_s)], dtype=np.int64)
+    t_ns = sim_ns_array(tr.t_s)
     t = _exact(t_ns - t_ns[0])
     return RunSeries(t, tr.euler_rad, tuple(wheel_names), tr.wheel_speed_rad_s,
                      tr.wheel_momentum_nms, tr.wheel_torque_saturated, tr.wheel_momentum_saturated,

@@ -39,6 +39,13 @@ def sim_ns(t_s: float) -> int:
     return int(round(t_s * 1e9))
 
 
+def sim_ns_array(t_s) -> "np.ndarray":
+    """:func:`sim_ns` of each of many times [s], as int64 (the same integers: numpy's product and
+    round-half-to-even are Python's, and the times are below 2**53 ns)."""
+    import numpy as np
+    return np.rint(np.asarray(t_s, dtype=float) * 1e9).astype(np.int64)
+
+
 def ros_parts(t_s: float, epoch: int = 0) -> tuple[int, int]:
     """``(sec, nanosec)`` of the ROS time of simulation time ``t_s``."""
     return divmod(epoch + sim_ns(t_s), 1_000_000_000)
