@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from datetime import datetime, timezone
 
+import numpy as np
+
 from ..params import ParameterError
 
 
@@ -39,10 +41,9 @@ def sim_ns(t_s: float) -> int:
     return int(round(t_s * 1e9))
 
 
-def sim_ns_array(t_s) -> "np.ndarray":
+def sim_ns_array(t_s) -> np.ndarray:
     """:func:`sim_ns` of each of many times [s], as int64 (the same integers: numpy's product and
     round-half-to-even are Python's, and the times are below 2**53 ns)."""
-    import numpy as np
     return np.rint(np.asarray(t_s, dtype=float) * 1e9).astype(np.int64)
 
 
