@@ -81,7 +81,10 @@ class CommandGates:
         Returns them and ``{case: reason}`` for the cases stopped (``stop`` policy)."""
         U = np.array(U, dtype=float)
         present = np.asarray(present, dtype=bool)
-        judge = np.ones(self.B, dtype=bool) if cases is None else np.isin(np.arange(self.B), cases)
+        judge = np.ones(self.B, dtype=bool)
+        if cases is not None:
+            judge[:] = False
+            judge[np.asarray(cases, dtype=int)] = True
         valid = (present & judge & np.isfinite(U).all(axis=1)
                  & (np.abs(U) <= self.reject_above_nm[:, None]).all(axis=1))
         if (self.watchdog_on & valid).any():

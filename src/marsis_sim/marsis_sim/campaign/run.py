@@ -54,8 +54,23 @@ class Progress:
             print(text, flush=True)
 
 
-def plan_batches(todo: list[int], batch_cases: int, first_index: int = 0) -> list[Batch]:
-    return [Batch(first_index + i, todo[j:j + batch_cases]) for i, j in enumerate(range(0, len(todo), batch_cases))]
+def plan_batches(todo: list[int], batch_cases: int, first_index: int = 0, workers: int = 1) -> list[Batch]:
+    """The cases ``todo`` as batches of at most ``batch_cases``, in order: as many as that needs,
+    rounded up to a multiple of ``workers``, the cases shared evenly between them (sizes differ
+    by one at most). Every worker then has the same work: with 1109 cases in batches of 64 on
+    two workers, 17 full batches and one of 21 left one worker a whole batch (some 4 s) alone
+    at the end. A case's row does not depend on its batch."""
+    if not todo:
+        return []
+    n = -(-len(todo) // max(batch_cases, 1))
+    n = min(-(-n // max(workers, 1)) * max(workers, 1), len(todo))
+    size, extra = divmod(len(todo), n)
+    out, j = [], 0
+    for i in range(n):
+        k = size + (i < extra)
+        out.append(Batch(first_index + i, todo[j:j + k]))
+        j += k
+    return out
 
 
 def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "local", workers: int | None = None,
@@ -83,7 +98,7 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
         raise
     todo = [c for c in range(total) if c not in done]
     first = 1 + max((int(f.stem.split("_")[1]) for f in (out / store.RESULTS).glob("batch_*.parquet")), default=-1)
-    batches = plan_batches(todo, spec.batch_cases, first)
+    batches = plan_batches(todo, spec.batch_cases, first, workers)
     spec_ref = (str(spec.path), spec.cases, spec.digest(), str(out))
     progress = Progress(len(todo), quiet)
     t0 = time.monotonic()

@@ -50,7 +50,9 @@ def link_in_process(nodes: list) -> list[str]:
     and drop those subscriptions: the message goes on to the other processes over DDS as
     before, and the composed reader gets the same object at once, in the publisher's callback,
     instead of a delivery through the executor (two per step of the sensors node's inputs,
-    on the loop's critical path). Returns the linked topics."""
+    on the loop's critical path). The publishing node learns which of its topics are linked
+    (``linked_topics``): such a publish runs its reader before it returns. Returns the linked
+    topics."""
     publishers = {}
     for n in nodes:
         for pub in n.publishers:
@@ -61,8 +63,9 @@ def link_in_process(nodes: list) -> list[str]:
             found = [(owner, pub) for owner, pub in publishers.get(sub.topic_name, []) if owner is not n]
             if len(found) != 1 or found[0][1].msg_type is not sub.msg_type:
                 continue                                 # another process publishes it: over DDS
-            pub = found[0][1]
+            owner, pub = found[0]
             pub.publish = _tee(pub.publish, sub.callback)
+            owner.linked_topics = getattr(owner, "linked_topics", frozenset()) | {sub.topic_name}
             linked.append(f"{sub.topic_name} -> {n.get_name()}")
             n.destroy_subscription(sub)
     return linked

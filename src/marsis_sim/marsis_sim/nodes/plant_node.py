@@ -315,7 +315,10 @@ class PlantNode(Node):
     def publish_state(self) -> None:
         """Step k's state, what the loop waits for first: the attitude and the orbit (the sensors
         node's inputs, with the flown sensors), the wheels (the flight software's), then the
-        rest. A cross-process publish costs 0.1-0.2 ms here: the order is the loop's path."""
+        rest. A cross-process publish costs 0.1-0.2 ms here: the order is the loop's path. With
+        the sensors node composed beside the plant (its inputs linked in process: its frame is
+        measured and sent inside the orbit's publish), the wheels go before the orbit, so that
+        the flight software has them when the frame comes."""
         out: PlantOutputs = self.model.outputs()
         k, st = self.k, stamp(out.t_s, self.epoch)
         a = AttitudeState(step=k, q_lvlh_to_body=quat(out.q_lvlh_to_body),
@@ -333,7 +336,9 @@ class PlantNode(Node):
                         lvlh_rate_rad_s=o.lvlh_rate_rad_s, lvlh_accel_rad_s2=o.lvlh_accel_rad_s2,
                         q_mci_to_lvlh=quat(o.q_mci_to_lvlh))
         om.header.stamp, om.header.frame_id = st, "mci"
-        self.pub_orb.publish(om)
+        linked = self.topic["orbit"] in getattr(self, "linked_topics", ())
+        if not linked:
+            self.pub_orb.publish(om)
         axes = self.model.wheels.axes_body
         w = WheelState(step=k, wheel_names=self.wheel_names,
                        axis_body=[vec3(axes[:, i]) for i in range(axes.shape[1])],
@@ -345,6 +350,8 @@ class PlantNode(Node):
                        momentum_body_nms=vec3(out.wheel_momentum_body_nms))
         w.header.stamp, w.header.frame_id = st, "body"
         self.pub_whl.publish(w)
+        if linked:
+            self.pub_orb.publish(om)
         self.pub_clock.publish(Clock(clock=st))
         b = BoomState(step=k, boom_names=list(out.boom_names),
                       tip_deflection_body_m=[vec3(v) for v in out.boom_tip_deflection_body_m],
