@@ -82,6 +82,8 @@ class DampedSineProjection:
         self.Bx = np.empty(4)
         self.Bx[2:] = self.B[2:] @ x
         self._at = None
+        self._scale = None                   # the scaled Gram matrix at the filled point
+        self._fit = None                     # (point, coefficients, residual) last solved there
 
     def fill(self, p) -> None:
         """The oscillating rows and the Gram matrix at ``p`` (kept: Levenberg-Marquardt asks
@@ -100,12 +102,15 @@ class DampedSineProjection:
         self.G[2:, :2] = self.G[:2, 2:].T
         self.Bx[:2] = B[:2] @ self.x
         self._at = (float(p[0]), float(p[1]))
+        self._scale = None
 
     def _scaled(self) -> tuple[np.ndarray, np.ndarray]:
-        """The Gram matrix with the rows scaled to one size, and the scales."""
-        d = np.sqrt(np.diag(self.G))
-        sc = np.where(d == 0, 1.0, d)
-        return self.G / np.outer(sc, sc), sc
+        """The Gram matrix with the rows scaled to one size, and the scales (once per point)."""
+        if self._scale is None:
+            d = np.sqrt(np.diag(self.G))
+            sc = np.where(d == 0, 1.0, d)
+            self._scale = (self.G / np.outer(sc, sc), sc)
+        return self._scale
 
     def solve(self) -> np.ndarray:
         """The linear coefficients at the filled point by the normal equations (4 x 4; the rows
@@ -116,10 +121,18 @@ class DampedSineProjection:
         except np.linalg.LinAlgError:
             return np.linalg.lstsq(self.B.T, self.x, rcond=None)[0]
 
+    def _solved(self, p) -> tuple[np.ndarray, np.ndarray]:
+        """``(coefficients, residual)`` at ``p`` (kept: Levenberg-Marquardt asks the Jacobian
+        where it has just evaluated the residual)."""
+        self.fill(p)
+        if self._fit is None or self._fit[0] != self._at:
+            c = self.solve()
+            self._fit = (self._at, c, c @ self.B - self.x)
+        return self._fit[1], self._fit[2]
+
     def resid(self, p) -> np.ndarray:
         """The model's residual at ``p`` with its best linear coefficients."""
-        self.fill(p)
-        return self.solve() @ self.B - self.x
+        return self._solved(p)[1].copy()
 
     def jac(self, p) -> np.ndarray:
         """``dr/dp = P_perp dB c - pinv(B)^T dB^T r`` (n x 2), ``dB`` nonzero in the two
@@ -127,9 +140,7 @@ class DampedSineProjection:
         s, B = self.s, self.B
         f, z = abs(p[0]), np.exp(p[1])
         q = max(1 - z * z, 1e-12)
-        self.fill(p)
-        c = self.solve()
-        r = c @ B - self.x
+        c, r = self._solved(p)
         Gs, sc = self._scaled()
         two_pi = 2 * np.pi * (1.0 if p[0] >= 0 else -1.0)
         J = np.empty((self.n, 2))
