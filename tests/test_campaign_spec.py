@@ -26,6 +26,10 @@ MISTAKES = [
      "dispersions.x.value: low = 0.5 must be below high = 0.1"),
     (lambda d: d["dispersions"].update(x={"path": "nodes.plant.vehicle.damping_ratio", "value": {"dist": "uniform", "low": 0.01, "high": 5.0}}),
      "the dispersions at the high end of what they can draw"),
+    # a refused end is said of its own dispersion, not of a normal one beside it
+    (lambda d: d["dispersions"].update(x={"path": "nodes.plant.vehicle.damping_ratio", "value": {"dist": "uniform", "low": 0.01, "high": 5.0}},
+                                       y={"path": "faults.sensor.attitude_bias_rad[2]", "value": {"dist": "normal", "mean": 0.0, "sigma": 4.8e-6}}),
+     "the dispersions at the high end of what they can draw: "),
     (lambda d: d["dispersions"].update(x={"path": "nodes.plant.vehicle.damping_ratio", "value": {"dist": "normal", "mean": 0.03, "sigma": 0.01}}),
      "dispersions.x: a normal distribution can draw any value, and -0.07 (mean - 10 sigma) is refused"),
     (lambda d: d["dispersions"].update(x={"inertia": "nodes.plant.vehicle.bus.inertia_kgm2", "scale": {"dist": "uniform", "low": 0.2, "high": 3.0}}),

@@ -208,6 +208,13 @@ def preflight(spec: CampaignSpec) -> None:
             load_factory(factory, spec.path.parent)
         except ParameterError as exc:
             raise ParameterError(f"{spec.path}:{lines.get(('campaign', 'controller'), '?')}: {exc}") from None
+    # the bounded ones at their ends (the normals at their middle: their far values below, each
+    # with its own message), so that a refused end is said of its own dispersion
+    for label, pick in (("low", 0), ("high", 1)):
+        draws = {dim: _bound(d, dim, None if d.dist_of(dim).kind == "normal" else pick)
+                 for d in spec.dispersions for dim in d.dims}
+        _check_case(spec, base, draws, f"the dispersions at the {label} end of what they can draw")
+    _check_case(spec, base, None, "case 0")
     for disp in spec.dispersions:             # an unbounded one, alone at its far values
         at = f"{spec.path}:{lines.get(('dispersions', disp.name), '?')}: dispersions.{disp.name}"
         for dim in disp.dims:
@@ -224,10 +231,6 @@ def preflight(spec: CampaignSpec) -> None:
                                          f"{'+' if sgn > 0 else '-'} {UNBOUNDED_SIGMAS:g} sigma) is refused: "
                                          f"{str(exc).split(': ', 2)[-1]}; give a truncnormal with low and high "
                                          f"inside the allowed range") from None
-    for label, pick in (("low", 0), ("high", 1)):
-        draws = {dim: _bound(d, dim, pick) for d in spec.dispersions for dim in d.dims}
-        _check_case(spec, base, draws, f"the dispersions at the {label} end of what they can draw")
-    _check_case(spec, base, None, "case 0")
 
 
 def _bound(d: Dispersion, dim: str, pick: int | None):

@@ -69,7 +69,8 @@ def cmd_run(a) -> int:
     from .run import run_campaign
     from .spec import CampaignSpec
     check_engine_options(a)
-    spec = CampaignSpec.load(spec_file(a.spec), a.cases)
+    # the pre-flight checks run in run_campaign, beside the start of the case processes
+    spec = CampaignSpec.load(spec_file(a.spec), a.cases, preflight=a.dry_run)
     out = Path(a.out) if a.out else default_out(spec)
     if a.dry_run:
         from .case import build
@@ -82,7 +83,8 @@ def cmd_run(a) -> int:
         print("  case 0: " + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}"
                                        for k, v in case.draws.items()))
         return 0
-    r = run_campaign(spec, out, a.engine, a.workers, a.scheduler, a.resume, a.quiet, a.connect_timeout)
+    r = run_campaign(spec, out, a.engine, a.workers, a.scheduler, a.resume, a.quiet, a.connect_timeout,
+                     check_spec=True)
     if r.lost:
         print(f"marsis: error: {r.lost} after {r.ran} of {r.cases} cases: the finished batches are kept in "
               f"{r.out_dir}; `{resume_command(a, r.out_dir)}` runs the rest", file=sys.stderr)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import signal
+import threading
 import uuid
 from dataclasses import dataclass
 
@@ -40,6 +41,24 @@ class LocalEngine:
         self.workers = workers
         self.pool = cf.ThreadPoolExecutor(max_workers=workers, thread_name_prefix="marsis-case",
                                           initializer=hold_stop_signals)
+
+    def prestart(self, spec_ref) -> None:
+        """Every thread's case process started now, each by its thread (so that it dies with
+        it), before the first batch: a task per thread, held at a barrier until all have one."""
+        from .runner import prestart
+        gate = threading.Barrier(self.workers)
+
+        def start():
+            try:
+                gate.wait(timeout=10.0)
+            except threading.BrokenBarrierError:
+                pass
+            try:
+                prestart(spec_ref)
+            except Exception:                  # (its first batch starts it again, and says why)
+                pass
+        for _ in range(self.workers):
+            self.pool.submit(start)
 
     def submit(self, spec_ref, batch: Batch, timeout_s: float):
         return self.pool.submit(run_batch, spec_ref, batch.cases, timeout_s, batch.draws)

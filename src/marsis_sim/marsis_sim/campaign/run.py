@@ -75,11 +75,13 @@ def plan_batches(todo: list[int], batch_cases: int, first_index: int = 0, worker
 
 def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "local", workers: int | None = None,
                  scheduler: str | None = None, resume: bool = False, quiet: bool = False,
-                 connect_timeout_s: float = CONNECT_TIMEOUT_S) -> CampaignResult:
+                 connect_timeout_s: float = CONNECT_TIMEOUT_S, check_spec: bool = False) -> CampaignResult:
     """Run every case of ``spec`` not yet in ``out_dir``; interrupted (Ctrl-C, SIGTERM), it
     keeps every finished batch and returns ``interrupted`` = 128 + the signal; an engine that
     stops answering (a Dask scheduler killed) keeps them too and returns ``lost``. Nothing is
-    written before the engine answers (a scheduler address that does not: ParameterError)."""
+    written before the engine answers (a scheduler address that does not: ParameterError).
+    ``check_spec``: ``spec`` was loaded without its pre-flight (``CampaignSpec.load(...,
+    preflight=False)``): it runs here, while the local engine's case processes start."""
     import signal
     out = Path(out_dir).resolve()
     total = spec.total_cases
@@ -92,14 +94,22 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
         os.environ.setdefault(var, "1")
     eng = engine(engine_name, workers, scheduler, connect_timeout_s)
     try:
+        if check_spec:
+            if hasattr(eng, "prestart"):
+                eng.prestart(spec.ref(out))
+            from .case import preflight
+            preflight(spec)
         done = store.begin(out, spec, total, resume)
     except BaseException:
         eng.close()
+        if check_spec:
+            from .runner import kill_all
+            kill_all(stopping=False)          # the case processes started for it
         raise
     todo = [c for c in range(total) if c not in done]
     first = 1 + max((int(f.stem.split("_")[1]) for f in (out / store.RESULTS).glob("batch_*.parquet")), default=-1)
     batches = plan_batches(todo, spec.batch_cases, first, workers)
-    spec_ref = (str(spec.path), spec.cases, spec.digest(), str(out))
+    spec_ref = spec.ref(out)
     progress = Progress(len(todo), quiet)
     t0 = time.monotonic()
     ran = failed = passed = 0

@@ -35,7 +35,7 @@ _stopping = threading.Event()
 def load_spec(spec_path: str, cases: int | None, digest: str, results_dir: str | None = None):
     """The campaign's spec in a worker, refused when it is not the one the campaign began with."""
     from .spec import CampaignSpec
-    spec = CampaignSpec.load(spec_path, cases)
+    spec = CampaignSpec.load(spec_path, cases, preflight=False)     # (its coordinator checked it)
     if spec.digest() != digest:
         raise RuntimeError("the campaign's spec or its files changed while it ran")
     spec.results_dir = results_dir
@@ -59,6 +59,7 @@ def _child(conn, spec_path: str, cases: int | None, digest: str, results_dir: st
         return
     base = base_scenario(spec)
     factories: dict = {}
+    _warm_up(spec, base)
     while True:
         try:
             msg = conn.recv()
@@ -70,6 +71,26 @@ def _child(conn, spec_path: str, cases: int | None, digest: str, results_dir: st
         conn.send(("started", ids))
         for row in _run_cases(spec, base, ids, draws, factories):
             conn.send(("row", row))
+
+
+def _warm_up(spec, base) -> None:
+    """Before the first batch (which may not have come yet: the coordinator is still checking
+    the spec), what every in-process case needs first: the stepping's and the analysis' modules,
+    and the models a case shares (the booms' springless planes), by preparing case 0 once.
+    Nothing of it is kept but what the cases would build the same; a failure here is the first
+    batch's to report."""
+    if spec.tier != "inprocess":
+        return
+    import importlib
+    try:
+        from .case import build
+        from .inprocess import prepare
+        prepare(spec, build(spec, 0, base))
+        # the stepping, the analysis, its fits (scipy.optimize) and its bounds (scipy.stats)
+        for name in ("marsis_sim.simulate", "marsis_sim.analysis.run_metrics", "scipy.optimize", "scipy.stats"):
+            importlib.import_module(name)
+    except Exception:
+        pass
 
 
 def _run_cases(spec, base, ids: list[int], draws: list | None, factories: dict) -> list[dict]:
@@ -274,6 +295,15 @@ def _process_for(spec_ref: tuple) -> CaseProcess:
     return cur
 
 
+def prestart(spec_ref: tuple) -> None:
+    """Start this thread's case process for ``spec_ref`` now, without waiting for it (an
+    engine's thread, ahead of its first batch: the interpreter's start and imports, a second or
+    so, then run beside the coordinator's own checks of the spec)."""
+    p = _process_for(spec_ref)
+    if p.proc is None:
+        p.start()
+
+
 def run_batch(spec_ref: tuple, case_ids: list[int], timeout_s: float, draws: list | None = None) -> list[dict]:
     """The rows of ``case_ids`` (in order), each case isolated. ``spec_ref``: (spec path, cases
     override, digest, results directory); ``draws``: the points of a worst-case search, else the spec's own.
@@ -312,9 +342,11 @@ def close_thread_process() -> None:
         _local.proc = None
 
 
-def kill_all() -> None:
-    """Stop every case process of this process now (the coordinator was interrupted)."""
-    _stopping.set()
+def kill_all(stopping: bool = True) -> None:
+    """Kill every case process of this process now: the coordinator was interrupted (and no
+    new one starts: ``stopping``), or its campaign was refused before its first batch."""
+    if stopping:
+        _stopping.set()
     for p in list(_all):
         try:
             p.kill()

@@ -115,7 +115,10 @@ class CampaignSpec:
 
     # ---- loading ------------------------------------------------------------------------
     @classmethod
-    def load(cls, path: str | Path, cases: int | None = None) -> "CampaignSpec":
+    def load(cls, path: str | Path, cases: int | None = None, preflight: bool = True) -> "CampaignSpec":
+        """The spec at ``path`` (``cases``: its number of cases instead of the file's), checked
+        whole by :func:`.case.preflight` unless ``preflight`` is False (a case process, whose
+        coordinator has checked it, and which verifies the digest)."""
         from ..scenario.model import check_run_name
         path = Path(path).resolve()
         doc = load_yaml(path, "campaign spec")
@@ -160,9 +163,15 @@ class CampaignSpec:
         worst = _worst(path, doc.get("worst"), {d.name for d in disps}, lines)
         spec = cls(path, c["name"], scen, req, int(n), seed, tier, sampling, ctrl, batch, float(timeout), keep, disps,
                    ccmd, worst, load_yaml(scen, "scenario file"), path.read_text())
-        from .case import preflight
-        preflight(spec)
+        if preflight:
+            from .case import preflight as check
+            check(spec)
         return spec
+
+    def ref(self, out_dir: str | Path) -> tuple:
+        """What a case process is told of the campaign writing to ``out_dir``: (the spec's path,
+        its cases, its digest, the results directory)."""
+        return (str(self.path), self.cases, self.digest(), str(Path(out_dir).resolve()))
 
     # ---- identity -----------------------------------------------------------------------
     def identity(self) -> dict:

@@ -135,7 +135,7 @@ class Evaluator:
         self.spec, self.out, self.space = spec, out, space
         self.column, self.sign = objective_of(metric)
         self.eng = engine(engine_name, workers, scheduler, connect_timeout_s)
-        self.spec_ref = (str(spec.path), spec.cases, spec.digest(), str(out))
+        self.spec_ref = spec.ref(out)
         self.next_case = 0
         self.next_batch = 0
         self.rows: list[dict] = []
