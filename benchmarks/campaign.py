@@ -146,16 +146,19 @@ def findings(out: Path) -> dict:
     return {"cases": rep["cases"], "requirements": reqs}
 
 
-def paper_campaign(tmp: Path) -> dict:
-    """The shipped 1109-case campaign: its wall time, its per-case costs, what it finds."""
+def paper_campaign(tmp: Path, runs: int = 3) -> dict:
+    """The shipped 1109-case campaign, run ``runs`` times (this shared machine's speed moves by
+    a third between minutes: one run says little): the median wall time and each run's, the
+    per-case costs of the median run, what it finds."""
     from benchmarks.runs import reference_s
     before = reference_s()
-    wall = run(SPEC, tmp / "paper")
+    walls = [run(SPEC, tmp / f"paper{i}") for i in range(runs)]
     ref = [before, reference_s()]
-    c = costs(tmp / "paper")
+    mid = sorted(range(runs), key=walls.__getitem__)[runs // 2]
+    c = costs(tmp / f"paper{mid}")
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
-    return {"wall_s": wall, "cases": c["cases"], **c, "reference_s": ref, "limit": limit(c, os.cpu_count() or 1),
-            "findings": findings(tmp / "paper"), "findings_commit": commit}
+    return {"wall_s": walls[mid], "walls_s": walls, "cases": c["cases"], **c, "reference_s": ref,
+            "limit": limit(c, os.cpu_count() or 1), "findings": findings(tmp / f"paper{mid}"), "findings_commit": commit}
 
 
 def worst_searches(tmp: Path) -> dict:
@@ -196,7 +199,8 @@ def main() -> dict:
         lim = c["limit"]
         pw = lim["parts_wall_s"]
         rest = wall - sum(pw.values())
-        print(f"  paper closed loop, {c['cases']} cases of 130 s, local engine ({cores} workers): {wall:.1f} s "
+        print(f"  paper closed loop, {c['cases']} cases of 130 s, local engine ({cores} workers): {wall:.1f} s, the "
+              f"median of {len(p['walls_s'])} runs ({', '.join(f'{w:.1f}' for w in p['walls_s'])} s) "
               f"(goal 30 s: {'met' if wall <= 30 else 'NOT met'}); per case median prep {c['prep_s']:.0f} ms, "
               f"stepping {c['step_s']:.0f} ms, analysis {c['analysis_s']:.0f} ms; the machine's reference loop "
               f"{c['reference_s'][0]:.3f} s before it, {c['reference_s'][1]:.3f} s after")

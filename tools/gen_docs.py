@@ -305,7 +305,9 @@ def benchmarks() -> None:
     p = cp["paper_1109"]
     L += ["## Campaigns", "",
           f"- The paper's closed loop, {p['cases']} dispersed cases of 130 s, default engine: **{p['wall_s']:.1f} s** "
-          f"(goal 30 s); per case (median) preparation {p['prep_s']:.0f} ms, stepping {p['step_s']:.0f} ms, "
+          + (f"(the median of {len(p['walls_s'])} runs: {', '.join(f'{w:.1f}' for w in p['walls_s'])} s) "
+             if "walls_s" in p else "")
+          + f"(goal 30 s); per case (median) preparation {p['prep_s']:.0f} ms, stepping {p['step_s']:.0f} ms, "
           f"analysis {p['analysis_s']:.0f} ms"
           + (f" (the machine's reference loop {p['reference_s'][0]:.3f} s before it, {p['reference_s'][1]:.3f} s after)"
              if "reference_s" in p else "") + "."]

@@ -9,7 +9,7 @@
       tier: inprocess               # inprocess | ros
       sampling: random              # random | lhs | sobol | saltelli
       controller: module:function   # in process: factory(parameters, step_s) -> step(outputs) -> torques
-      batch_cases: 16               # cases per task of the engine
+      batch_cases: 16               # cases per task of the engine, at most
       case_timeout_s: 120           # wall time of one case
       keep_bags: failed             # ros tier: all | failed | none
       controller_command: CMD       # ros tier: the controller in place of the scenario's adcs
@@ -61,7 +61,7 @@ CAMPAIGN_SCHEMA = {
     "controller_command": ("ros tier: the controller's command line, run in place of the scenario's `adcs` "
                            "(as `marsis sil --controller`); `{spec_dir}` is the spec's directory",
                            "the scenario's controller"),
-    "batch_cases": ("cases per task sent to a worker, 1..10000", "16"),
+    "batch_cases": ("cases per task sent to a worker at most (the cases shared evenly between the workers), 1..10000", "16"),
     "case_timeout_s": ("wall time a case may take before it is stopped and recorded as timed out [s]", "300"),
     "keep_bags": ("ros tier: keep `all` bags, only the `failed` cases' bags, or `none`", "`failed`"),
 }
