@@ -125,6 +125,15 @@ class DaskEngine:
             self.client = distributed.Client(self.cluster, set_as_default=False)
         self.workers = workers
 
+    def prestart(self, spec_ref) -> None:
+        """Every worker's case process started now, by a task on that worker (as the local
+        engine's threads do: :meth:`LocalEngine.prestart`); the futures are kept, since Dask
+        drops a task whose future is gone."""
+        from .runner import prestart
+        workers = list(self.client.scheduler_info().get("workers", {}))
+        self._warming = [self.client.submit(prestart, spec_ref, workers=[w], allow_other_workers=False, pure=False,
+                                            key=f"marsis-start-{uuid.uuid4().hex[:8]}") for w in workers]
+
     def submit(self, spec_ref, batch: Batch, timeout_s: float):
         return self.client.submit(run_batch, spec_ref, batch.cases, timeout_s, batch.draws, pure=False,
                                   key=f"marsis-batch-{batch.index}-{uuid.uuid4().hex[:8]}")

@@ -298,7 +298,12 @@ def _process_for(spec_ref: tuple) -> CaseProcess:
 def prestart(spec_ref: tuple) -> None:
     """Start this thread's case process for ``spec_ref`` now, without waiting for it (an
     engine's thread, ahead of its first batch: the interpreter's start and imports, a second or
-    so, then run beside the coordinator's own checks of the spec)."""
+    so, then run beside the coordinator's own checks of the spec). In a daemonic process (see
+    :func:`run_batch`) the cases run in the thread: its spec and base scenario are loaded."""
+    import multiprocessing as mp
+    if mp.current_process().daemon:
+        _in_thread(spec_ref)
+        return
     p = _process_for(spec_ref)
     if p.proc is None:
         p.start()
