@@ -200,7 +200,7 @@ def runs(tmp: Path) -> Path:
     return bags
 
 
-def model(tmp: Path) -> None:
+def model() -> None:
     marsis("audit", "--markdown", OUT / "audit.md")
     marsis("modes", "--markdown", OUT / "modes.md", "--plot", OUT / "figures" / "modes", "--mode", "10", "--mode", "13")
     marsis("budget", "--markdown", OUT / "budget.md")
@@ -451,8 +451,7 @@ def main() -> None:
     exit_codes()
     with tempfile.TemporaryDirectory() as t, ThreadPoolExecutor(1) as pool:
         tmp = Path(t)
-        (tmp / "model").mkdir()
-        modelled = pool.submit(model, tmp / "model")    # independent of the runs: beside them, on the other core
+        modelled = pool.submit(model)       # independent of the runs: beside them, on the other core
         bags = runs(tmp)
         topics(bags)
         modelled.result()

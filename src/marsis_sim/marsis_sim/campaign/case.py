@@ -211,8 +211,7 @@ def preflight(spec: CampaignSpec) -> None:
     # the bounded ones at their ends (the normals at their middle: their far values below, each
     # with its own message), so that a refused end is said of its own dispersion
     for label, pick in (("low", 0), ("high", 1)):
-        draws = {dim: _bound(d, dim, None if d.dist_of(dim).kind == "normal" else pick)
-                 for d in spec.dispersions for dim in d.dims}
+        draws = {dim: _bound(d, dim, pick) for d in spec.dispersions for dim in d.dims}
         _check_case(spec, base, draws, f"the dispersions at the {label} end of what they can draw")
     _check_case(spec, base, None, "case 0")
     for disp in spec.dispersions:             # an unbounded one, alone at its far values
@@ -234,19 +233,16 @@ def preflight(spec: CampaignSpec) -> None:
 
 
 def _bound(d: Dispersion, dim: str, pick: int | None):
-    """A value the dispersion can draw: the low (0) or high (1) end of its support (a normal's
-    at mean -/+ UNBOUNDED_SIGMAS sigma, its unbounded check above), or None: its middle."""
+    """A value the dispersion can draw: the low (0) or high (1) end of its support, or None: its
+    middle. A normal has no ends: its middle always (its far values have a check of their own)."""
     dist = d.dist_of(dim)
     if dist.kind == "choice":
         return dist.values[0 if pick in (0, None) else -1]
     if dist.kind == "fixed":
         return dist.a
-    lo, hi = dist.support()
-    if dist.kind == "normal":
-        lo, hi = dist.a - UNBOUNDED_SIGMAS * dist.b, dist.a + UNBOUNDED_SIGMAS * dist.b
-    if pick is None:
+    if pick is None or dist.kind == "normal":
         return dist.ppf(0.5)
-    return lo if pick == 0 else hi
+    return dist.support()[pick]
 
 
 def _check_case(spec: CampaignSpec, base, draws, label: str) -> None:

@@ -81,7 +81,7 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
     stops answering (a Dask scheduler killed) keeps them too and returns ``lost``. Nothing is
     written before the engine answers (a scheduler address that does not: ParameterError).
     ``check_spec``: ``spec`` was loaded without its pre-flight (``CampaignSpec.load(...,
-    preflight=False)``): it runs here, while the local engine's case processes start."""
+    preflight=False)``): it runs here, while the engine's case processes start."""
     import signal
     out = Path(out_dir).resolve()
     total = spec.total_cases
@@ -93,10 +93,10 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")
     eng = engine(engine_name, workers, scheduler, connect_timeout_s)
+    spec_ref = spec.ref(out)
     try:
         if check_spec:
-            if hasattr(eng, "prestart"):
-                eng.prestart(spec.ref(out))
+            eng.prestart(spec_ref)
             from .case import preflight
             preflight(spec)
         done = store.begin(out, spec, total, resume)
@@ -109,7 +109,6 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, engine_name: str = "lo
     todo = [c for c in range(total) if c not in done]
     first = 1 + max((int(f.stem.split("_")[1]) for f in (out / store.RESULTS).glob("batch_*.parquet")), default=-1)
     batches = plan_batches(todo, spec.batch_cases, first, workers)
-    spec_ref = spec.ref(out)
     progress = Progress(len(todo), quiet)
     t0 = time.monotonic()
     ran = failed = passed = 0
